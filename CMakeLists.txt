@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(quell VERSION 0.1.0 DESCRIPTION "Learning input shaping on a DDS-distributed robot simulation"
+        LANGUAGES C CXX)  # C: idlc_generate makes C sources
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(QUELL_WERROR "Treat warnings as errors" OFF)
+option(QUELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(CycloneDDS 0.10 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(OpenSSL REQUIRED)   # SHA-256 of the determinism witnesses
+find_package(CLI11 REQUIRED)
+
+# Bit-identical results across builds and placements: no fused multiply-add contraction.
+add_compile_options(-ffp-contract=off)
+
+if(QUELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for Quell's own code (not for the C that idlc generates).
+add_library(quell_warnings INTERFACE)
+target_compile_options(quell_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual $<$<BOOL:${QUELL_WERROR}>:-Werror>>)
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(idl)
+add_subdirectory(components)
+add_subdirectory(tests)

@@ -1,0 +1,32 @@
+# The DDS layer: RAII entities, QoS profiles, waitset with shutdown guard, and the lockstep
+# cycle handshake (tick level: TickInput/TickOutput; trial level: Session).
+
+# The loopback configuration is compiled in, from the one file users see.
+set(QUELL_LOOPBACK_XML ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QUELL_LOOPBACK_XML})
+file(READ ${QUELL_LOOPBACK_XML} QUELL_LOOPBACK_CONFIG)
+configure_file(quell_loopback_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/quell_loopback_config.hpp @ONLY)
+
+add_library(quell_common
+  src/error.cpp
+  src/qos.cpp
+  src/participant.cpp
+  src/entities.cpp
+  src/waitset.cpp
+  src/tick_sequence.cpp
+  src/peer_table.cpp
+  src/session.cpp
+  src/digest.cpp)
+target_include_directories(quell_common
+  PUBLIC include
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL::Crypto PRIVATE quell_warnings)
+
+add_executable(quell_common_test
+  test/qos_test.cpp
+  test/errors_test.cpp
+  test/tick_sequence_test.cpp
+  test/peer_table_test.cpp
+  test/digest_test.cpp)
+target_link_libraries(quell_common_test PRIVATE quell_common quell_test_support quell_warnings)
+gtest_discover_tests(quell_common_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

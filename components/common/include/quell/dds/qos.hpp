@@ -1,0 +1,66 @@
+// QoS profiles named by purpose (ARCHITECTURE.md, "Topics"), and an owning dds_qos_t.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace quell::dds {
+
+// Owns a dds_qos_t; copyable so that a profile can be tweaked per entity.
+class Qos {
+ public:
+  Qos();
+  Qos(const Qos& other);
+  Qos& operator=(const Qos& other);
+  Qos(Qos&& other) noexcept;
+  Qos& operator=(Qos&& other) noexcept;
+  ~Qos();
+
+  [[nodiscard]] dds_qos_t* get() const noexcept { return qos_; }
+
+  // Tags an entity with the component and robot it serves (user data
+  // "quell:component=NAME;robot=N"), so that a peer that fails can be named by everyone who
+  // sees it fail, and a stream can tell its own robot's readers from other robots'.
+  Qos& identity(const std::string& component, uint32_t robot = kAnyRobot);
+
+  static constexpr uint32_t kAnyRobot = ~0u;
+
+ private:
+  dds_qos_t* qos_;
+};
+
+// Liveliness lease of the lockstep and Status writers: a killed or stopped process loses
+// liveliness this long after its last sign of life.
+inline constexpr std::chrono::milliseconds kDefaultLivelinessLease{400};
+
+namespace qos {
+
+// Tick-by-tick streams (JointCommand, JointTorque, PlantState, Acceleration): reliable,
+// keep-all with bounded resources (back-pressure instead of loss), volatile, automatic
+// liveliness with a short lease so that a dead writer is noticed.
+Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
+
+// The current value of something (Trial, Status): reliable, transient-local, keep-last 1 per
+// instance; a late joiner gets it. Liveliness as above: Status is every component's heartbeat.
+Qos latched_state(std::chrono::milliseconds lease = kDefaultLivelinessLease);
+
+// A record of things that happened (TrialResult): reliable, transient-local, keep-last
+// `depth`, so that a tool that joins late still sees the recent history.
+Qos event(int32_t depth);
+
+// Resource limits of lockstep streams: how far a writer may run ahead of a slow reader
+// before it blocks (samples per instance), and for how long it may block.
+inline constexpr int32_t kLockstepMaxSamplesPerInstance = 256;
+inline constexpr int32_t kLockstepMaxInstances = 64;  // robots on one domain
+inline constexpr std::chrono::seconds kMaxBlockingTime{2};
+
+// The reader side of a profile: the same, but requesting no liveliness lease, so that a writer
+// of any lease (a tool's default is infinite) matches; the writer's own lease still tells the
+// reader when it has died.
+Qos for_reader(Qos profile);
+
+}  // namespace qos
+}  // namespace quell::dds

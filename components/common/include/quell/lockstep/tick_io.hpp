@@ -1,0 +1,196 @@
+// The tick-level handshake on one lockstep stream: TickInput delivers exactly the sample
+// stamped with the tick asked for; TickOutput writes one sample per tick, starting only once
+// every reader of this robot's trial has matched.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "quell/dds/entities.hpp"
+#include "quell/lockstep/session.hpp"
+#include "quell/lockstep/tick_sequence.hpp"
+#include "quell/lockstep/validate.hpp"
+
+namespace quell::lockstep {
+
+using dds::matched_identities;
+
+// Waits (servicing the session) until `satisfied()` or the session's ready timeout, then
+// throws LockstepError with `what_missing()`.
+template <class Satisfied, class Missing>
+void await_condition(Session& session, Satisfied&& satisfied, Missing&& what_missing) {
+  const auto deadline = Session::Clock::now() + session.params().ready_timeout;
+  // Matching is not a DDS event we attach to: poll it at a short period.
+  constexpr auto kPoll = std::chrono::milliseconds(5);
+  while (!satisfied()) {
+    if (Session::Clock::now() >= deadline) throw dds::LockstepError(what_missing());
+    session.wait_until(std::min(deadline, Session::Clock::now() + kPoll));
+  }
+}
+
+template <dds::TickStamped T>
+class TickInput {
+ public:
+  TickInput(Session& session, const dds::Topic<T>& topic)
+      : session_(session),
+        reader_(session.participant(), topic,
+                dds::qos::for_reader(dds::qos::lockstep_stream())
+                    .identity(session.params().component, session.params().robot)),
+        condition_(dds::check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE),
+                              "dds_create_readcondition", topic.name())),
+        sequence_(session.params().robot, std::string(topic.name())) {
+    session_.waitset().attach(condition_.handle(), static_cast<dds_attach_t>(condition_.handle()));
+  }
+  TickInput(const TickInput&) = delete;
+  TickInput& operator=(const TickInput&) = delete;
+  ~TickInput() { session_.waitset().detach(condition_.handle()); }
+
+  // Before READY: a writer for this robot (or an anonymous tool) has matched.
+  void await_matched() {
+    const uint32_t robot = session_.params().robot;
+    await_condition(
+        session_,
+        [&] {
+          for (const auto& id : matched_identities(reader_.handle(), true)) {
+            if (id.robot == robot || id.component.empty()) return true;
+          }
+          return false;
+        },
+        [&] { return "no writer of " + sequence_.stream() + " for robot " + std::to_string(robot) +
+                     " matched within the ready timeout"; });
+  }
+
+  void start_trial(uint32_t trial, uint32_t tick_count) {
+    sequence_.start_trial(trial, tick_count);
+    queue_.clear();
+    consumed_ = 0;
+  }
+
+  // The sample stamped with `tick` (ticks are asked for in order 0, 1, ...). Throws
+  // LockstepError on a gap, on no input within the stall timeout (naming the writers), or
+  // when a peer fails.
+  const T& await(uint32_t tick) {
+    if (tick != consumed_) {
+      throw dds::LockstepError(sequence_.stream() + ": tick " + std::to_string(tick) +
+                               " asked for out of order (next is " + std::to_string(consumed_) + ")");
+    }
+    if (!queue_.empty() && popped_) {
+      queue_.pop_front();
+      popped_ = false;
+    }
+    const auto deadline = Session::Clock::now() + session_.params().stall_timeout;
+    drain();
+    while (queue_.empty()) {
+      session_.service();
+      if (Session::Clock::now() >= deadline) throw dds::LockstepError(timeout_message(tick));
+      session_.wait_until(deadline);
+      drain();
+    }
+    ++consumed_;
+    popped_ = true;  // the returned reference stays valid until the next await()
+    return queue_.front();
+  }
+
+  [[nodiscard]] const quell_DropCounts& dropped() const noexcept { return sequence_.dropped(); }
+  [[nodiscard]] const dds::Reader<T>& reader() const noexcept { return reader_; }
+
+ private:
+  void drain() {
+    reader_.take_each([&](const T& sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      const bool valid = !invalid_reason(sample).has_value();
+      switch (sequence_.classify(sample.robot, sample.trial, sample.tick, valid)) {
+        case Verdict::kAccept: queue_.push_back(sample); break;
+        case Verdict::kGap: throw dds::LockstepError(sequence_.gap_message(sample.tick));
+        default: break;  // dropped and counted
+      }
+    });
+  }
+
+  std::string timeout_message(uint32_t tick) const {
+    std::string writers = join([&] {
+      std::vector<std::string> names;
+      for (const auto& id : matched_identities(reader_.handle(), true)) {
+        if (id.robot == session_.params().robot || id.component.empty())
+          names.push_back(id.component.empty() ? "an unnamed writer" : id.component);
+      }
+      return names;
+    }());
+    return "no " + sequence_.stream() + " for tick " + std::to_string(tick) + " of trial " +
+           std::to_string(sequence_.trial()) + " within " +
+           std::to_string(session_.params().stall_timeout.count()) + " ms from " +
+           (writers.empty() ? std::string("any writer (none matched)") : writers) +
+           ": stalled or died";
+  }
+
+  Session& session_;
+  dds::Reader<T> reader_;
+  dds::Entity condition_;
+  TickSequence sequence_;
+  std::deque<T> queue_;
+  uint32_t consumed_ = 0;
+  bool popped_ = false;
+};
+
+template <dds::TickStamped T>
+class TickOutput {
+ public:
+  TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit)
+      : session_(session),
+        writer_(session.participant(), topic, dds::qos::lockstep_stream(session.params().liveliness_lease)
+                                                  .identity(session.params().component, session.params().robot)),
+        input_bit_(input_bit),
+        stream_(topic.name()) {}
+
+  // After RUNNING(trial): every component of the trial that reads this stream has matched.
+  void await_readers(uint32_t trial) {
+    const uint32_t robot = session_.params().robot;
+    std::vector<std::string> required;
+    auto candidates = session_.trial_components(trial);
+    candidates.push_back(session_.params().coordinator);
+    for (const auto& name : candidates) {
+      const auto* peer = session_.peers().find(name);
+      if (peer != nullptr && (peer->inputs & input_bit_) != 0) required.push_back(name);
+    }
+    auto missing = [&] {
+      std::vector<std::string> absent = required;
+      for (const auto& id : matched_identities(writer_.handle(), false)) {
+        if (id.robot != robot) continue;
+        std::erase(absent, id.component);
+      }
+      return absent;
+    };
+    await_condition(
+        session_, [&] { return missing().empty(); },
+        [&] { return stream_ + " readers of " + join(missing()) + " did not match within the ready timeout"; });
+  }
+
+  // Writes one tick. A reader that stops taking (a keep-all tool that does not keep up) holds
+  // a reliable keep-all writer back; after the maximum blocking time that is an error naming
+  // the readers, not a silent stall.
+  void write(const T& sample) const {
+    try {
+      writer_.write(sample);
+    } catch (const dds::DdsError& e) {
+      if (e.code() != DDS_RETCODE_TIMEOUT) throw;
+      std::vector<std::string> readers;
+      for (const auto& id : matched_identities(writer_.handle(), false)) {
+        readers.push_back(id.component.empty() ? "an unnamed reader" : id.component);
+      }
+      throw dds::LockstepError(stream_ + ": writing tick " + std::to_string(sample.tick) + " blocked for " +
+                               std::to_string(dds::qos::kMaxBlockingTime.count()) +
+                               " s: a reader stopped taking samples (readers: " + join(readers) + ")");
+    }
+  }
+  [[nodiscard]] const dds::Writer<T>& writer() const noexcept { return writer_; }
+
+ private:
+  Session& session_;
+  dds::Writer<T> writer_;
+  uint32_t input_bit_;
+  std::string stream_;
+};
+
+}  // namespace quell::lockstep

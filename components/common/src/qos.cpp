@@ -1,0 +1,75 @@
+#include "quell/dds/qos.hpp"
+
+#include <new>
+#include <utility>
+
+namespace quell::dds {
+
+namespace {
+dds_duration_t to_dds(std::chrono::nanoseconds d) { return static_cast<dds_duration_t>(d.count()); }
+}  // namespace
+
+Qos::Qos() : qos_(dds_create_qos()) {
+  if (qos_ == nullptr) throw std::bad_alloc();
+}
+Qos::Qos(const Qos& other) : Qos() { dds_copy_qos(qos_, other.qos_); }
+Qos& Qos::operator=(const Qos& other) {
+  if (this != &other) dds_copy_qos(qos_, other.qos_);
+  return *this;
+}
+Qos::Qos(Qos&& other) noexcept : qos_(std::exchange(other.qos_, nullptr)) {}
+Qos& Qos::operator=(Qos&& other) noexcept {
+  std::swap(qos_, other.qos_);
+  return *this;
+}
+Qos::~Qos() {
+  if (qos_ != nullptr) dds_delete_qos(qos_);
+}
+
+Qos& Qos::identity(const std::string& component, uint32_t robot) {
+  std::string text = "quell:component=" + component;
+  if (robot != kAnyRobot) text += ";robot=" + std::to_string(robot);
+  dds_qset_userdata(qos_, text.data(), text.size());
+  dds_qset_entity_name(qos_, component.c_str());
+  return *this;
+}
+
+namespace qos {
+
+Qos lockstep_stream(std::chrono::milliseconds lease) {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, to_dds(kMaxBlockingTime));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), kLockstepMaxSamplesPerInstance * kLockstepMaxInstances,
+                           kLockstepMaxInstances, kLockstepMaxSamplesPerInstance);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, to_dds(lease));
+  // In tick order per writer, whatever the instance.
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
+  return q;
+}
+
+Qos latched_state(std::chrono::milliseconds lease) {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, to_dds(kMaxBlockingTime));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, to_dds(lease));
+  return q;
+}
+
+Qos event(int32_t depth) {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, to_dds(kMaxBlockingTime));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  return q;
+}
+
+Qos for_reader(Qos profile) {
+  dds_qset_liveliness(profile.get(), DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
+  return profile;
+}
+
+}  // namespace qos
+}  // namespace quell::dds

@@ -1,0 +1,201 @@
+#include "quell/lockstep/session.hpp"
+
+#include <algorithm>
+
+#include "quell/dds/error.hpp"
+
+namespace quell::lockstep {
+
+namespace {
+constexpr dds_attach_t kStatusToken = 1;
+constexpr dds_attach_t kTrialToken = 2;
+
+std::string seconds_text(std::chrono::milliseconds d) {
+  return std::to_string(static_cast<double>(d.count()) / 1000.0).substr(0, 4) + " s";
+}
+}  // namespace
+
+std::string join(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) {
+    if (!text.empty()) text += ",";
+    text += name;
+  }
+  return text;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> names;
+  std::string::size_type start = 0;
+  while (start <= text.size()) {
+    const auto end = std::min(text.find(',', start), text.size());
+    if (end > start) names.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return names;
+}
+
+Session::Session(dds::Participant& participant, SessionParams params)
+    : participant_(participant),
+      params_(std::move(params)),
+      peers_(params_.component, params_.coordinator, params_.stall_timeout - params_.liveliness_lease),
+      status_topic_(participant),
+      trial_topic_(participant),
+      status_writer_(participant, status_topic_,
+                     dds::qos::latched_state(params_.liveliness_lease).identity(params_.component, params_.robot)),
+      status_reader_(participant, status_topic_,
+                     dds::qos::for_reader(dds::qos::latched_state()).identity(params_.component, params_.robot)),
+      trial_reader_(participant, trial_topic_,
+                    dds::qos::for_reader(dds::qos::latched_state()).identity(params_.component, params_.robot)),
+      trial_condition_(dds::check(dds_create_readcondition(trial_reader_.handle(), DDS_ANY_STATE),
+                                  "dds_create_readcondition", "Trial")),
+      waitset_(participant) {
+  if (params_.stall_timeout <= params_.liveliness_lease) {
+    throw std::invalid_argument("stall timeout (" + std::to_string(params_.stall_timeout.count()) +
+                                " ms) must exceed the liveliness lease (" +
+                                std::to_string(params_.liveliness_lease.count()) + " ms)");
+  }
+  dds::check(dds_set_status_mask(status_reader_.handle(), DDS_DATA_AVAILABLE_STATUS | DDS_LIVELINESS_CHANGED_STATUS |
+                                                              DDS_SUBSCRIPTION_MATCHED_STATUS),
+             "dds_set_status_mask", "Status reader");
+  waitset_.attach(status_reader_.handle(), kStatusToken);
+  waitset_.attach(trial_condition_.handle(), kTrialToken);
+}
+
+Session::~Session() {
+  waitset_.detach(status_reader_.handle());
+  waitset_.detach(trial_condition_.handle());
+}
+
+void Session::report(quell_StatusState state, uint32_t trial, const std::string& text, uint32_t ticks_done,
+                     const quell_DropCounts& dropped) {
+  quell_Status status{};
+  status.robot = params_.robot;
+  copy_text(status.component, params_.component);
+  status.trial = trial;
+  status.state = state;
+  status.inputs = params_.inputs;
+  status.ticks_done = ticks_done;
+  status.dropped = dropped;
+  copy_text(status.text, text);
+  status_writer_.write(status);
+}
+
+void Session::service() {
+  const auto now = Clock::now();
+  status_reader_.take_each([&](const quell_Status& status, const dds_sample_info_t& info) {
+    if (info.valid_data) {
+      if (status.robot == params_.robot) peers_.on_status(status, info.publication_handle);
+    } else if (info.instance_state == DDS_NOT_ALIVE_NO_WRITERS_INSTANCE_STATE) {
+      peers_.on_writer_left(info.publication_handle, now);
+    }
+  });
+  // Cyclone reports the last writer whose liveliness or match changed; we read the status on
+  // every change, so a burst of changes of several writers between two reads can hide all
+  // but the last. The input timeout still catches a peer missed that way.
+  dds_liveliness_changed_status_t liveliness{};
+  dds::check(dds_get_liveliness_changed_status(status_reader_.handle(), &liveliness),
+             "dds_get_liveliness_changed_status", "Status reader");
+  if (liveliness.not_alive_count_change > 0) {
+    peers_.on_liveliness(liveliness.last_publication_handle, false, now);
+  } else if (liveliness.alive_count_change > 0) {
+    peers_.on_liveliness(liveliness.last_publication_handle, true, now);
+  }
+  dds_subscription_matched_status_t matched{};
+  dds::check(dds_get_subscription_matched_status(status_reader_.handle(), &matched),
+             "dds_get_subscription_matched_status", "Status reader");
+  if (matched.current_count_change < 0) peers_.on_writer_left(matched.last_publication_handle, now);
+  if (auto fault = peers_.fault(now)) throw dds::LockstepError(*fault);
+}
+
+void Session::wait_until(Clock::time_point deadline) {
+  if (const auto peer_deadline = peers_.next_deadline()) deadline = std::min(deadline, *peer_deadline);
+  waitset_.wait_until(deadline);
+  service();
+}
+
+void Session::drain_trials() {
+  trial_reader_.take_each([&](const quell_Trial& trial, const dds_sample_info_t& info) {
+    if (!info.valid_data || trial.robot != params_.robot) return;
+    if (last_trial_ && trial.number <= *last_trial_) return;
+    pending_trial_ = trial;
+  });
+}
+
+std::optional<quell_Trial> Session::await_trial() {
+  const auto deadline = Clock::now() + params_.ready_timeout;
+  for (;;) {
+    drain_trials();
+    if (pending_trial_) {
+      auto trial = *pending_trial_;
+      pending_trial_.reset();
+      last_trial_ = trial.number;
+      return trial;
+    }
+    service();
+    if (peers_.coordinator_finished()) return std::nullopt;
+    if (Clock::now() >= deadline) {
+      throw dds::LockstepError("no " + std::string(last_trial_ ? "further " : "") + "Trial for robot " +
+                               std::to_string(params_.robot) + " from " + params_.coordinator + " within " +
+                               seconds_text(params_.ready_timeout));
+    }
+    wait_until(deadline);
+  }
+}
+
+std::vector<std::string> Session::trial_components(uint32_t trial) const {
+  const auto* coordinator = peers_.find(params_.coordinator);
+  if (coordinator == nullptr || coordinator->trial != trial || coordinator->state == quell_STATUS_READY) return {};
+  return split(coordinator->text);
+}
+
+void Session::await_start(uint32_t trial) {
+  const auto deadline = Clock::now() + params_.ready_timeout;
+  for (;;) {
+    service();
+    const auto* coordinator = peers_.find(params_.coordinator);
+    if (coordinator != nullptr && coordinator->trial == trial && coordinator->state == quell_STATUS_RUNNING) {
+      const auto listed = split(coordinator->text);
+      const bool all_reported = std::all_of(listed.begin(), listed.end(), [&](const std::string& name) {
+        if (name == params_.component) return true;
+        const auto* peer = peers_.find(name);
+        return peer != nullptr && peer->trial == trial;
+      });
+      if (all_reported) return;
+    }
+    if (coordinator != nullptr && coordinator->state == quell_STATUS_FINISHED) {
+      throw dds::LockstepError(params_.coordinator + " finished before starting trial " + std::to_string(trial));
+    }
+    if (Clock::now() >= deadline) {
+      throw dds::LockstepError("trial " + std::to_string(trial) + " was not started by " + params_.coordinator +
+                               " within " + seconds_text(params_.ready_timeout));
+    }
+    wait_until(deadline);
+  }
+}
+
+void Session::await_all(quell_StatusState state, uint32_t trial, const std::vector<std::string>& components,
+                        std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  for (;;) {
+    service();
+    std::vector<std::string> missing;
+    for (const auto& name : components) {
+      const auto* peer = peers_.find(name);
+      const bool reached = peer != nullptr && peer->trial == trial &&
+                           (peer->state == state || (state == quell_STATUS_READY && peer->state == quell_STATUS_DONE));
+      if (!reached) missing.push_back(name);
+    }
+    if (missing.empty()) return;
+    if (Clock::now() >= deadline) {
+      throw dds::LockstepError(std::string("no ") + to_string(state) + " for trial " + std::to_string(trial) +
+                               " from " + join(missing) + " within " + seconds_text(timeout));
+    }
+    wait_until(deadline);
+  }
+}
+
+TrialPublisher::TrialPublisher(dds::Participant& participant)
+    : topic_(participant), writer_(participant, topic_, dds::qos::latched_state().identity(participant.component())) {}
+
+}  // namespace quell::lockstep

@@ -1,0 +1,164 @@
+// The cycle handshake between real processes on loopback (each test on its own domain, in the
+// test's private network namespace): determinism, the ready gate, dead and stalled peers,
+// bad samples and gaps.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <regex>
+#include <thread>
+
+#include "pingpong_model.hpp"
+#include "process.hpp"
+
+namespace quell::test {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+class Lockstep : public ::testing::Test {
+ protected:
+  DdsIsolation iso = isolate_dds();
+  std::string dir = test_dir();
+  std::string program = built_program("lockstep_peer");
+
+  Child start(const std::string& role, std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{program, role, "--domain", std::to_string(iso.domain)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return Child(argv, {}, dir + "/" + role + "-" + std::to_string(++started_) + ".log");
+  }
+
+  // Runs coordinator, plant and servo to the end; returns the coordinator's log.
+  std::string run(uint32_t ticks, const std::vector<std::string>& servo_extra = {}, bool injector = false) {
+    auto coordinator = start("coordinator", {"--ticks", std::to_string(ticks)});
+    auto plant = start("plant");
+    auto servo = start("servo", servo_extra);
+    std::optional<Child> inject;
+    if (injector) inject.emplace(start("injector"));
+    const auto timeout = 120s;
+    EXPECT_EQ(coordinator.wait_for(timeout), 0) << coordinator.log();
+    EXPECT_EQ(plant.wait_for(10s), 0) << plant.log();
+    EXPECT_EQ(servo.wait_for(10s), 0) << servo.log();
+    if (inject) {
+      EXPECT_EQ(inject->wait_for(10s), 0) << inject->log();
+    }
+    return coordinator.log();
+  }
+
+  static std::string digest_of(const std::string& log, const std::string& component) {
+    std::smatch m;
+    const std::regex re("trial 0 " + component + " ([0-9a-f]{64})");
+    return std::regex_search(log, m, re) ? m[1].str() : "(no digest in log)";
+  }
+
+  int started_ = 0;
+};
+
+TEST_F(Lockstep, TwoProcessesAreBitIdenticalAcrossRunsAndToOneProcess) {
+  constexpr uint32_t kTicks = 20000;
+  const auto reference = pingpong_reference(1, kTicks);
+  for (int run_number = 0; run_number < 3; ++run_number) {
+    const auto log = run(kTicks);
+    EXPECT_EQ(digest_of(log, "plant"), reference.plant) << "run " << run_number << "\n" << log;
+    EXPECT_EQ(digest_of(log, "servo"), reference.servo) << "run " << run_number << "\n" << log;
+    EXPECT_NE(log.find("plant " + reference.plant + " ticks 20000 dropped none"), std::string::npos) << log;
+  }
+}
+
+TEST_F(Lockstep, SlowedAtRandomStillBitIdentical) {
+  constexpr uint32_t kTicks = 20000;
+  const auto reference = pingpong_reference(1, kTicks);
+  for (const char* seed : {"7", "8"}) {
+    const auto log = run(kTicks, {"--jitter", seed});
+    EXPECT_EQ(digest_of(log, "plant"), reference.plant) << log;
+    EXPECT_EQ(digest_of(log, "servo"), reference.servo) << log;
+  }
+}
+
+TEST_F(Lockstep, ATrialStartsOnlyWhenEveryComponentIsReady) {
+  auto coordinator = start("coordinator", {"--ticks", "2000"});
+  auto plant = start("plant");
+  // Longer than the stall timeout: waiting for a peer to become ready is not a stall.
+  std::this_thread::sleep_for(2500ms);
+  EXPECT_EQ(coordinator.log().find("started"), std::string::npos) << coordinator.log();
+  EXPECT_EQ(plant.log().find("started"), std::string::npos) << plant.log();
+  EXPECT_TRUE(plant.running());
+  auto servo = start("servo");
+  ASSERT_EQ(coordinator.wait_for(60s), 0) << coordinator.log();
+  EXPECT_EQ(plant.wait_for(10s), 0) << plant.log();
+  EXPECT_EQ(servo.wait_for(10s), 0) << servo.log();
+  EXPECT_EQ(digest_of(coordinator.log(), "plant"), pingpong_reference(1, 2000).plant);
+}
+
+TEST_F(Lockstep, AKilledPeerIsNamedByEveryOtherProcessWithinTwoSeconds) {
+  auto coordinator = start("coordinator", {"--ticks", "100000000"});
+  auto plant = start("plant");
+  auto servo = start("servo");
+  ASSERT_TRUE(servo.wait_for_log("servo: trial 0 started", 30s)) << servo.log();
+  std::this_thread::sleep_for(300ms);
+  servo.signal(SIGKILL);
+  const auto killed = Clock::now();
+  const auto plant_code = plant.wait_for(5s);
+  const auto plant_took = Clock::now() - killed;
+  const auto coordinator_code = coordinator.wait_for(5s);
+  const auto coordinator_took = Clock::now() - killed;
+  ASSERT_TRUE(plant_code.has_value()) << "the plant did not end";
+  ASSERT_TRUE(coordinator_code.has_value()) << "the coordinator did not end";
+  EXPECT_NE(*plant_code, 0);
+  EXPECT_NE(*coordinator_code, 0);
+  EXPECT_LT(plant_took, 2s) << plant.log();
+  EXPECT_LT(coordinator_took, 2s) << coordinator.log();
+  EXPECT_NE(plant.log().find("servo"), std::string::npos) << plant.log();
+  EXPECT_NE(coordinator.log().find("servo"), std::string::npos) << coordinator.log();
+  std::cout << "plant ended " << std::chrono::duration_cast<std::chrono::milliseconds>(plant_took).count()
+            << " ms after the kill: " << plant.log() << "coordinator ended "
+            << std::chrono::duration_cast<std::chrono::milliseconds>(coordinator_took).count()
+            << " ms after: " << coordinator.log();
+}
+
+TEST_F(Lockstep, AStoppedPeerIsReportedAsStalled) {
+  auto coordinator = start("coordinator", {"--ticks", "100000000"});
+  auto plant = start("plant");
+  auto servo = start("servo");
+  ASSERT_TRUE(servo.wait_for_log("servo: trial 0 started", 30s)) << servo.log();
+  servo.signal(SIGSTOP);
+  const auto stopped = Clock::now();
+  const auto plant_code = plant.wait_for(5s);
+  const auto took = Clock::now() - stopped;
+  servo.signal(SIGCONT);
+  ASSERT_TRUE(plant_code.has_value());
+  EXPECT_EQ(*plant_code, 1);
+  EXPECT_LT(took, 2s);
+  EXPECT_NE(plant.log().find("servo"), std::string::npos) << plant.log();
+  EXPECT_NE(plant.log().find("stalled"), std::string::npos) << plant.log();
+  EXPECT_TRUE(coordinator.wait_for(5s).has_value());
+  EXPECT_TRUE(servo.wait_for(5s).has_value()) << "the resumed servo must see the failure and end";
+}
+
+TEST_F(Lockstep, BadSamplesAreDroppedCountedAndReported) {
+  constexpr uint32_t kTicks = 20000;
+  const auto log = run(kTicks, {"--duplicate-every", "1000"}, true);
+  EXPECT_EQ(digest_of(log, "plant"), pingpong_reference(1, kTicks).plant) << log;
+  // 20 duplicates from the servo; from the injector 2 stale, 2 of another trial, 2 beyond the
+  // trial's length and 3 NaN; all reported in the plant's DONE Status.
+  EXPECT_NE(log.find("dropped 20 duplicate, 2 stale, 2 wrong trial, 2 out of range, 3 invalid"), std::string::npos)
+      << log;
+}
+
+TEST_F(Lockstep, AGapIsAnErrorNotAGuess) {
+  auto coordinator = start("coordinator", {"--ticks", "2000"});
+  auto plant = start("plant");
+  auto servo = start("servo", {"--misstamp-tick", "500"});
+  const auto code = plant.wait_for(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 1);
+  EXPECT_NE(plant.log().find("JointTorque: expected tick 500 of trial 0, got 501 (1 missing)"), std::string::npos)
+      << plant.log();
+  EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
+  EXPECT_NE(coordinator.log().find("plant failed"), std::string::npos) << coordinator.log();
+  EXPECT_TRUE(servo.wait_for(5s).has_value());
+}
+
+}  // namespace
+}  // namespace quell::test

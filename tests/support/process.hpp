@@ -1,0 +1,55 @@
+// Child processes for integration tests: spawned with a log file, waited for with a timeout,
+// and killed by PID (only the processes the test started).
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace quell::test {
+
+class Child {
+ public:
+  // Starts `argv` with the current environment plus `env`, stdout and stderr into `log_path`.
+  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
+        std::string log_path);
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  Child(Child&& other) noexcept;
+  ~Child();  // SIGKILLs and reaps the child if it still runs
+
+  // Exit code (128 + signal if killed by one), or nullopt if still running after `timeout`.
+  std::optional<int> wait_for(std::chrono::milliseconds timeout);
+  void signal(int signal_number) const;
+  [[nodiscard]] pid_t pid() const noexcept { return pid_; }
+  [[nodiscard]] bool running();
+  [[nodiscard]] std::string log() const;
+  // Waits until the log contains `text`; false after `timeout` or if the child ended first.
+  bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout);
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+  std::string log_path_;
+};
+
+// A unique DDS domain id and discovery tag for the running test, so that tests running in
+// parallel never see each other: sets QUELL_DDS_TAG in this process's environment (children
+// inherit it) and unsets CYCLONEDDS_URI (the built-in loopback configuration applies).
+struct DdsIsolation {
+  uint32_t domain;
+  std::string tag;
+};
+DdsIsolation isolate_dds();
+
+// Directory for the running test's logs and files (under the build tree), created empty.
+std::string test_dir();
+
+// Path of a program built next to the test binary.
+std::string built_program(const std::string& name);
+
+}  // namespace quell::test
