@@ -25,8 +25,10 @@ target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL:
 add_executable(quell_common_test
   test/qos_test.cpp
   test/errors_test.cpp
+  test/entities_test.cpp
   test/tick_sequence_test.cpp
   test/peer_table_test.cpp
   test/digest_test.cpp)
+target_compile_definitions(quell_common_test PRIVATE QUELL_LOOPBACK_XML_PATH="${QUELL_LOOPBACK_XML}")
 target_link_libraries(quell_common_test PRIVATE quell_common quell_test_support quell_warnings)
 gtest_discover_tests(quell_common_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

@@ -5,7 +5,10 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "pingpong_model.hpp"
@@ -23,19 +26,21 @@ class Lockstep : public ::testing::Test {
   std::string dir = test_dir();
   std::string program = built_program("lockstep_peer");
 
-  Child start(const std::string& role, std::vector<std::string> extra = {}) {
+  Child start(const std::string& role, std::vector<std::string> extra = {},
+              const std::map<std::string, std::string>& env = {}) {
     std::vector<std::string> argv{program, role, "--domain", std::to_string(iso.domain)};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    return Child(argv, {}, dir + "/" + role + "-" + std::to_string(++started_) + ".log");
+    return Child(argv, env, dir + "/" + role + "-" + std::to_string(++started_) + ".log");
   }
 
   // Runs coordinator, plant and servo to the end; returns the coordinator's log.
-  std::string run(uint32_t ticks, const std::vector<std::string>& servo_extra = {}, bool injector = false) {
-    auto coordinator = start("coordinator", {"--ticks", std::to_string(ticks)});
-    auto plant = start("plant");
-    auto servo = start("servo", servo_extra);
+  std::string run(uint32_t ticks, const std::vector<std::string>& servo_extra = {}, bool injector = false,
+                  const std::map<std::string, std::string>& env = {}) {
+    auto coordinator = start("coordinator", {"--ticks", std::to_string(ticks)}, env);
+    auto plant = start("plant", {}, env);
+    auto servo = start("servo", servo_extra, env);
     std::optional<Child> inject;
-    if (injector) inject.emplace(start("injector"));
+    if (injector) inject.emplace(start("injector", {}, env));
     const auto timeout = 120s;
     EXPECT_EQ(coordinator.wait_for(timeout), 0) << coordinator.log();
     EXPECT_EQ(plant.wait_for(10s), 0) << plant.log();
@@ -158,6 +163,51 @@ TEST_F(Lockstep, AGapIsAnErrorNotAGuess) {
   EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
   EXPECT_NE(coordinator.log().find("plant failed"), std::string::npos) << coordinator.log();
   EXPECT_TRUE(servo.wait_for(5s).has_value());
+}
+
+// Packets sent on `interface`, from /proc/net/dev (per network namespace, unlike /sys here).
+uint64_t tx_packets(const std::string& interface) {
+  std::ifstream in("/proc/net/dev");
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const auto name_start = line.find_first_not_of(' ');
+    if (line.substr(name_start, colon - name_start) != interface) continue;
+    std::istringstream fields(line.substr(colon + 1));
+    uint64_t value = 0;
+    for (int i = 0; i < 10; ++i) fields >> value;  // 8 receive fields, then tx bytes, tx packets
+    return value;
+  }
+  ADD_FAILURE() << interface << " not in /proc/net/dev";
+  return 0;
+}
+
+// Nothing Quell starts by default sends to any interface but lo: with a second, multicast
+// capable interface up (one end of a veth pair in the test's own namespace), a whole run
+// leaves its transmit counter unchanged; the same run configured onto that interface does not
+// (so the probe can fail).
+TEST_F(Lockstep, NothingLeavesLoopbackByDefault) {
+  if (std::system("ip link add quell-probe type veth peer name quell-sink 2>/dev/null && "
+                  "ip addr add 198.18.0.1/24 dev quell-probe && "
+                  // no IPv6 on the probe: the kernel's own neighbour discovery would count
+                  "sysctl -qw net.ipv6.conf.quell-probe.disable_ipv6=1 && "
+                  "sysctl -qw net.ipv6.conf.quell-sink.disable_ipv6=1 && "
+                  "ip link set quell-sink up && ip link set quell-probe up") != 0) {
+    GTEST_SKIP() << "cannot add a veth pair here (needs root in a private network namespace)";
+  }
+  const uint64_t before = tx_packets("quell-probe");
+  const auto log = run(2000);
+  EXPECT_EQ(digest_of(log, "plant"), pingpong_reference(1, 2000).plant) << log;
+  EXPECT_EQ(tx_packets("quell-probe"), before) << "a default run sent packets to a non-loopback interface";
+
+  const std::map<std::string, std::string> on_probe{
+      {"CYCLONEDDS_URI",
+       "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"quell-probe\"/>"
+       "</Interfaces></General></Domain></CycloneDDS>"}};
+  run(2000, {}, false, on_probe);
+  EXPECT_GT(tx_packets("quell-probe"), before) << "the probe saw nothing even when DDS was told to use it";
+  std::system("ip link del quell-probe 2>/dev/null");
 }
 
 }  // namespace
