@@ -1,0 +1,77 @@
+#include "quell/plant/analysis.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace quell::plant {
+
+Matrix12 state_jacobian(const RobotModel& model, const State& x, const Vector3& tau) {
+  Matrix12 A;
+  for (int j = 0; j < 12; ++j) {
+    const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
+    State xp = x, xm = x, fp, fm;
+    xp[j] += h;
+    xm[j] -= h;
+    model.derivative(xp, tau, fp);
+    model.derivative(xm, tau, fm);
+    A.col(j) = (fp - fm) / (2 * h);
+  }
+  return A;
+}
+
+std::vector<Mode> modes_at(const RobotModel& model, const Vector3& theta, Motors motors) {
+  const State x = model.equilibrium(theta);
+  // The torque that holds the equilibrium: each motor balances its spring.
+  Vector3 tau;
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = model.params().drives[i];
+    tau[i] = d.stiffness.torque(x[i] / d.gear_ratio - theta[i]) / d.gear_ratio;
+  }
+  const Matrix12 A = state_jacobian(model, x, tau);
+  std::vector<Mode> modes;
+  auto collect = [&](const Eigen::MatrixXd& system, const std::vector<int>& states) {
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(system);
+    for (Eigen::Index i = 0; i < system.rows(); ++i) {
+      const auto lambda = solver.eigenvalues()[i];
+      if (lambda.imag() <= 1e-6) continue;  // one of each conjugate pair; no rigid-body modes
+      Mode mode{lambda.imag() / (2 * std::numbers::pi), -lambda.real() / std::abs(lambda),
+                Eigen::Matrix<std::complex<double>, 12, 1>::Zero()};
+      for (std::size_t j = 0; j < states.size(); ++j) mode.shape[states[j]] = solver.eigenvectors()(j, i);
+      modes.push_back(mode);
+    }
+  };
+  if (motors == Motors::kFree) {
+    std::vector<int> all(12);
+    for (int i = 0; i < 12; ++i) all[i] = i;
+    collect(A, all);
+  } else {
+    const std::vector<int> link{3, 4, 5, 9, 10, 11};
+    Eigen::MatrixXd held(6, 6);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) held(r, c) = A(link[r], link[c]);
+    collect(held, link);
+  }
+  std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
+  return modes;
+}
+
+double effective_stiffness(const Stiffness& spring, double a) {
+  if (a <= 0) return spring.stiffness(0.0);
+  // k_eff = (1/(π a)) ∫₀^{2π} τ(a sin φ) sin φ dφ, by the midpoint rule (smooth, periodic).
+  constexpr int kSamples = 512;
+  double sum = 0;
+  for (int n = 0; n < kSamples; ++n) {
+    const double phi = 2 * std::numbers::pi * (n + 0.5) / kSamples;
+    sum += spring.torque(a * std::sin(phi)) * std::sin(phi);
+  }
+  return sum * (2 * std::numbers::pi / kSamples) / (std::numbers::pi * a);
+}
+
+double swing_frequency_motor_held(const RobotModel& model, const Vector3& theta, double amplitude_rad) {
+  const double k = effective_stiffness(model.params().drives[0].stiffness, amplitude_rad);
+  return std::sqrt(k / model.inertia(theta)(0, 0)) / (2 * std::numbers::pi);
+}
+
+}  // namespace quell::plant

@@ -1,0 +1,117 @@
+#include "quell/plant/integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace quell::plant {
+
+namespace {
+void check_flag(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE ") + call + " failed: " + CVodeGetReturnFlagName(flag));
+}
+}  // namespace
+
+// CVODE's objects, owned together. The right-hand side reads the model and the held torque.
+struct Integrator::Cvode {
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  N_Vector abstol = nullptr;
+  SUNMatrix jacobian = nullptr;
+  SUNLinearSolver solver = nullptr;
+  void* mem = nullptr;
+  const RobotModel* model = nullptr;
+  Vector3 tau = Vector3::Zero();
+
+  ~Cvode() {
+    if (mem != nullptr) CVodeFree(&mem);
+    if (solver != nullptr) SUNLinSolFree(solver);
+    if (jacobian != nullptr) SUNMatDestroy(jacobian);
+    if (abstol != nullptr) N_VDestroy(abstol);
+    if (y != nullptr) N_VDestroy(y);
+    if (context != nullptr) SUNContext_Free(&context);
+  }
+
+  static int rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
+    const auto* self = static_cast<const Cvode*>(user);
+    const Eigen::Map<const State> x(N_VGetArrayPointer(y));
+    State dx;
+    self->model->derivative(x, self->tau, dx);
+    Eigen::Map<State>(N_VGetArrayPointer(ydot)) = dx;
+    return dx.allFinite() ? 0 : 1;  // a recoverable error: CVODE retries with a smaller step
+  }
+};
+
+Integrator::Integrator(const RobotModel& model, const State& initial, Tolerances tol)
+    : model_(model), cvode_(std::make_unique<Cvode>()), x_(initial) {
+  auto& c = *cvode_;
+  c.model = &model_;
+  check_flag(SUNContext_Create(nullptr, &c.context), "SUNContext_Create");
+  c.y = N_VNew_Serial(12, c.context);
+  c.abstol = N_VNew_Serial(12, c.context);
+  if (c.y == nullptr || c.abstol == nullptr) throw std::bad_alloc();
+  Eigen::Map<State>(N_VGetArrayPointer(c.y)) = x_;
+  double* a = N_VGetArrayPointer(c.abstol);
+  for (int i = 0; i < 3; ++i) {
+    a[i] = tol.motor_angle_rad;
+    a[3 + i] = tol.link_angle_rad;
+    a[6 + i] = tol.motor_rate_rad_s;
+    a[9 + i] = tol.link_rate_rad_s;
+  }
+  c.mem = CVodeCreate(CV_BDF, c.context);
+  if (c.mem == nullptr) throw std::runtime_error("CVodeCreate failed");
+  check_flag(CVodeInit(c.mem, Cvode::rhs, 0.0, c.y), "CVodeInit");
+  check_flag(CVodeSetUserData(c.mem, &c), "CVodeSetUserData");
+  check_flag(CVodeSVtolerances(c.mem, tol.relative, c.abstol), "CVodeSVtolerances");
+  c.jacobian = SUNDenseMatrix(12, 12, c.context);
+  c.solver = SUNLinSol_Dense(c.y, c.jacobian, c.context);
+  if (c.jacobian == nullptr || c.solver == nullptr) throw std::bad_alloc();
+  check_flag(CVodeSetLinearSolver(c.mem, c.solver, c.jacobian), "CVodeSetLinearSolver");
+  check_flag(CVodeSetMaxNumSteps(c.mem, 100000), "CVodeSetMaxNumSteps");
+}
+
+Integrator::~Integrator() = default;
+
+void Integrator::advance(const Vector3& tau, double dt) {
+  if (!(dt > 0)) throw std::invalid_argument("Integrator::advance: dt must be positive");
+  if (!tau.allFinite()) throw std::invalid_argument("Integrator::advance: torque not finite");
+  auto& c = *cvode_;
+  if (tau != tau_) {
+    // The torque jumps here: restart the multistep history from the current state.
+    if (!std::isnan(tau_[0])) {
+      check_flag(CVodeReInit(c.mem, t_, c.y), "CVodeReInit");
+      ++reinitialisations_;
+    }
+    tau_ = tau;
+    c.tau = tau;
+  }
+  const double t_stop = t_ + dt;
+  check_flag(CVodeSetStopTime(c.mem, t_stop), "CVodeSetStopTime");
+  double t_reached = t_;
+  check_flag(CVode(c.mem, t_stop, c.y, &t_reached, CV_NORMAL), "CVode");
+  t_ = t_stop;  // CV_TSTOP_RETURN: reached exactly
+  x_ = Eigen::Map<const State>(N_VGetArrayPointer(c.y));
+}
+
+State Integrator::derivative() const {
+  State dx;
+  model_.derivative(x_, cvode_->tau, dx);
+  return dx;
+}
+
+IntegratorStats Integrator::stats() const {
+  IntegratorStats s;
+  CVodeGetNumSteps(cvode_->mem, &s.steps);
+  CVodeGetNumRhsEvals(cvode_->mem, &s.rhs_evaluations);
+  CVodeGetNumJacEvals(cvode_->mem, &s.jacobian_evaluations);
+  s.reinitialisations = reinitialisations_;
+  return s;
+}
+
+}  // namespace quell::plant

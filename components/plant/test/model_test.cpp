@@ -1,0 +1,134 @@
+// The equations of motion against the paper's numbers and against themselves: inertia values,
+// derivatives and kinematics by finite differences, and the power balance that ties the
+// Coriolis and gravity terms to the Lagrangian.
+#include "quell/plant/model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+namespace quell::plant {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Vector3 deg(double a, double b, double c) { return {a * kDeg, b * kDeg, c * kDeg}; }
+
+const std::vector<Vector3>& configurations() {
+  static const std::vector<Vector3> qs{deg(0, 90, 0), deg(0, 57, 36), deg(58.6, 26, 0), deg(-45, 132, 14),
+                                       deg(10, 70, -20)};
+  return qs;
+}
+
+TEST(RobotModel, SwingInertiaAtTrajectoryOnesFinalPose) {
+  const RobotModel model(RobotParams::defaults());
+  EXPECT_NEAR(model.inertia(deg(0, 57, 36))(0, 0), 962.0, 2.0) << "eq. 8 with Table 1, uniform links, 120 kg";
+  RobotParams empty = RobotParams::defaults();
+  empty.payload_kg = 0;
+  EXPECT_LT(RobotModel(empty).inertia(deg(0, 57, 36))(0, 0), 700.0) << "the payload is a third of it";
+}
+
+TEST(RobotModel, InertiaIsSymmetricPositiveDefiniteAndItsDerivativeMatches) {
+  const RobotModel model(RobotParams::defaults());
+  for (const auto& q : configurations()) {
+    const Matrix3 M = model.inertia(q);
+    EXPECT_TRUE(M.isApprox(M.transpose()));
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix3>(M).eigenvalues().minCoeff(), 0.0);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-6;
+      Vector3 qp = q, qm = q;
+      qp[k] += h;
+      qm[k] -= h;
+      const Matrix3 fd = (model.inertia(qp) - model.inertia(qm)) / (2 * h);
+      EXPECT_LT((fd - model.inertia_derivative(q, k)).norm(), 1e-6 * M.norm()) << "axis " << k;
+    }
+  }
+}
+
+TEST(RobotModel, GravityIsTheGradientOfThePotential) {
+  const RobotModel model(RobotParams::defaults());
+  for (const auto& q : configurations()) {
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-6;
+      Vector3 qp = q, qm = q;
+      qp[k] += h;
+      qm[k] -= h;
+      EXPECT_NEAR((model.potential(qp) - model.potential(qm)) / (2 * h), model.gravity(q)[k], 1e-5);
+    }
+  }
+}
+
+// With no damping and no torque, dE/dt = ∇E · f(x) = 0 exactly: this holds only if N is the
+// Coriolis/centrifugal term of the same Lagrangian as M, and G the gradient of V.
+TEST(RobotModel, PowerBalanceWithoutDampingOrTorque) {
+  RobotParams p = RobotParams::defaults();
+  for (auto& d : p.drives) d.motor_viscous_Nms = d.link_viscous_Nms = d.spring_damping_Nms = 0;
+  const RobotModel model(p);
+  for (const auto& q : configurations()) {
+    State x = model.equilibrium(q);
+    x.segment<3>(9) << 0.7, -0.4, 0.9;
+    x.segment<3>(6) << 80.0, -50.0, 140.0;
+    x[0] += 0.3;
+    State f;
+    model.derivative(x, Vector3::Zero(), f);
+    const double h = 1e-6;
+    const double dE = (model.energy(x + h * f) - model.energy(x - h * f)) / (2 * h);
+    const double scale = std::abs(model.energy(x));
+    EXPECT_LT(std::abs(dE), 1e-7 * scale) << "dE/dt = " << dE;
+  }
+}
+
+TEST(RobotModel, JacobianAndItsRateMatchFiniteDifferences) {
+  const RobotModel model(RobotParams::defaults());
+  const Vector3 qd(0.3, -0.8, 0.5);
+  for (const auto& q : configurations()) {
+    const Kinematics k = model.kinematics(q, qd);
+    const double h = 1e-6;
+    for (int j = 0; j < 3; ++j) {
+      Vector3 qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      const Vector3 fd = (model.kinematics(qp, qd).p_WTip_W - model.kinematics(qm, qd).p_WTip_W) / (2 * h);
+      EXPECT_LT((fd - k.J.col(j)).norm(), 1e-8) << "column " << j;
+    }
+    // J̇ θ̇ = d/dt (J) θ̇ along q(t) = q + t θ̇.
+    const Matrix3 Jdot = (model.kinematics(q + h * qd, qd).J - model.kinematics(q - h * qd, qd).J) / (2 * h);
+    EXPECT_LT((Jdot * qd - k.Jdot_thetadot).norm(), 1e-7);
+    // The tip acceleration is the second derivative of the position along a path.
+    const Vector3 qdd(1.5, -2.0, 0.7);
+    auto p_at = [&](double t) { return model.kinematics(q + qd * t + 0.5 * qdd * t * t, qd).p_WTip_W; };
+    const double dt = 1e-4;
+    const Vector3 fd_acc = (p_at(dt) - 2 * p_at(0) + p_at(-dt)) / (dt * dt);
+    EXPECT_LT((fd_acc - model.tip_acceleration(q, qd, qdd)).norm(), 1e-5);
+  }
+}
+
+TEST(RobotModel, TipPositionFollowsTheParallelogram) {
+  const RobotModel model(RobotParams::defaults());
+  // Trajectory 1's start: lower arm upright, forearm horizontal: the tip is 1.3 m in front of
+  // the elbow, which is 1.25 m above the shoulder.
+  const Vector3 p = model.kinematics(deg(0, 90, 0), Vector3::Zero()).p_WTip_W;
+  EXPECT_NEAR(p[0], 1.3, 1e-12);
+  EXPECT_NEAR(p[1], 0.0, 1e-12);
+  EXPECT_NEAR(p[2], 1.25, 1e-12);
+  // A swing of 90° turns it onto the y axis.
+  EXPECT_NEAR(model.kinematics(deg(90, 90, 0), Vector3::Zero()).p_WTip_W[1], 1.3, 1e-12);
+}
+
+TEST(RobotModel, TheEquilibriumIsAtRest) {
+  const RobotModel model(RobotParams::defaults());
+  for (const auto& q : configurations()) {
+    const State x = model.equilibrium(q);
+    Vector3 tau;
+    for (int i = 0; i < 3; ++i) {
+      const auto& d = model.params().drives[i];
+      tau[i] = d.stiffness.torque(x[i] / d.gear_ratio - q[i]) / d.gear_ratio;
+    }
+    State f;
+    model.derivative(x, tau, f);
+    EXPECT_LT(f.norm(), 1e-9) << f.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace quell::plant
