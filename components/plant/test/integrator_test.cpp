@@ -147,6 +147,32 @@ TEST(Integrator, FreeVibrationMatchesTheLinearisedModes) {
   }
 }
 
+// The harmonic drive softens at small deflection: the swing axis (no gravity preload) rings
+// slower at a tenth of the amplitude. Measured on free vibration with the motor held.
+TEST(Integrator, ResidualFrequencyDropsAtSmallerAmplitude) {
+  RobotParams p = RobotParams::defaults();
+  for (auto& d : p.drives) d.motor_inertia_kgm2 = 1e12;
+  const RobotModel model(p);
+  const Vector3 theta = deg(0, 57, 36);
+  auto ring = [&](double amplitude_rad) {
+    State x = model.equilibrium(theta);
+    x[3] -= amplitude_rad;  // swing link displaced against its spring
+    Integrator integrator(model, x);
+    const Vector3 hold = holding_torque(model, model.equilibrium(theta));
+    std::vector<double> swing;
+    const double dt = 1e-3;
+    for (int n = 0; n < 1500; ++n) {  // the first 1.5 s, as the residual window
+      integrator.advance(hold, dt);
+      swing.push_back(integrator.state()[3] - theta[0]);
+    }
+    return measured_frequency(swing, dt);
+  };
+  const double full = ring(2e-3), tenth = ring(2e-4);
+  std::printf("swing residual frequency at 2 mrad: %.3f Hz, at 0.2 mrad: %.3f Hz\n", full, tenth);
+  EXPECT_LT(tenth, 0.95 * full);
+  EXPECT_NEAR(tenth, swing_frequency_motor_held(model, theta, 0.0), 0.1 * tenth);
+}
+
 TEST(Integrator, PrintsTheFrequencyMap) {
   std::printf("swing mode with the motor held [Hz] (small amplitude / 2 mrad), and linear modes of the free system\n");
   std::printf("%8s %6s %6s %8s %8s   %s\n", "payload", "th2", "th3", "f_small", "f_2mrad",
