@@ -11,6 +11,7 @@ target_link_libraries(quell_plant PUBLIC Eigen3::Eigen PRIVATE SUNDIALS::cvode_s
 add_executable(quell_plant_test
   test/stiffness_test.cpp
   test/model_test.cpp
-  test/integrator_test.cpp)
+  test/integrator_test.cpp
+  test/tuning_test.cpp)
 target_link_libraries(quell_plant_test PRIVATE quell_plant quell_test_support quell_warnings)
 gtest_discover_tests(quell_plant_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

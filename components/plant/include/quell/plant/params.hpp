@@ -40,9 +40,9 @@ struct RobotParams {
   double payload_kg = 120.0;        // m_P, at the tip
   double gravity_m_s2 = 9.80665;
 
-  // The defaults (see params.cpp): motor-link modes near 25 Hz, damping ratios of a few
-  // percent, a swing mode of 2-4 Hz at trajectory 1's final pose; the target of 3.5 Hz at the
-  // residual amplitude of a 1 s move is still being tuned.
+  // The defaults (see params.cpp): at trajectory 1's final pose with 120 kg, the swing mode
+  // with the motor held rings at 3.5 Hz after a 1 s move; motor-link modes near 25 Hz;
+  // damping ratios of a few percent.
   static RobotParams defaults();
 };
 

@@ -1,0 +1,82 @@
+// The calibration target: at trajectory 1's final pose (θ2 = 57°, θ3 = 36°) with
+// 120 kg, the swing axis's mode with the motor held is 3.5 ± 0.3 Hz at the amplitude a 1 s
+// move leaves. "Motor held": the motor follows the move exactly (an enormous motor inertia
+// driven by the reference acceleration), so only the link and its spring ring.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numbers>
+
+#include "quell/plant/analysis.hpp"
+#include "quell/plant/integrator.hpp"
+
+namespace quell::plant {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Trapezoidal velocity move of `distance` in `duration`, accelerating for `ramp` at each end.
+double trapezoid_acceleration(double t, double distance, double duration, double ramp) {
+  const double a = distance / (ramp * (duration - ramp));
+  if (t < ramp) return a;
+  if (t < duration - ramp) return 0.0;
+  if (t < duration) return -a;
+  return 0.0;
+}
+
+struct Residual {
+  double frequency_hz;
+  double amplitude_rad;
+};
+
+Residual swing_move_residual(const RobotParams& base, double distance_rad) {
+  RobotParams p = base;
+  constexpr double kHeldInertia = 1e9;
+  p.drives[0].motor_inertia_kgm2 = kHeldInertia;
+  const RobotModel model(p);
+  const Eigen::Vector3d start(-distance_rad / 2, 57 * kDeg, 36 * kDeg);
+  State x = model.equilibrium(start);
+  Vector3 hold;
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = p.drives[i];
+    hold[i] = d.stiffness.torque(x[i] / d.gear_ratio - x[3 + i]) / d.gear_ratio;
+  }
+  Integrator integrator(model, x);
+  const double dt = 1e-3, r = p.drives[0].gear_ratio;
+  std::vector<double> deflection;
+  double amplitude = 0;
+  for (int n = 0; n < 2500; ++n) {
+    const double t = n * dt;
+    Vector3 tau = hold;
+    tau[0] = kHeldInertia * r * trapezoid_acceleration(t, distance_rad, 1.0, 0.25);
+    integrator.advance(tau, dt);
+    if (t >= 1.0) {  // the residual window [1.0, 2.5) s
+      const State& s = integrator.state();
+      deflection.push_back(s[0] / r - s[3]);
+      amplitude = std::max(amplitude, std::abs(deflection.back()));
+    }
+  }
+  // Upward zero crossings of the deflection.
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < deflection.size(); ++i) {
+    if (deflection[i - 1] < 0 && deflection[i] >= 0)
+      crossings.push_back((static_cast<double>(i - 1) + deflection[i - 1] / (deflection[i - 1] - deflection[i])) * dt);
+  }
+  const double f = crossings.size() < 2 ? 0.0
+                                        : static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+  return {f, amplitude};
+}
+
+TEST(Tuning, SwingModeAfterAOneSecondMoveIsThreeAndAHalfHertz) {
+  const RobotParams p = RobotParams::defaults();
+  for (double degrees : {30.0, 60.0, 90.0}) {
+    const Residual r = swing_move_residual(p, degrees * kDeg);
+    std::printf("swing move of %.0f deg in 1 s: residual %.3f Hz, peak deflection %.3g rad\n", degrees, r.frequency_hz,
+                r.amplitude_rad);
+  }
+  const Residual r = swing_move_residual(p, 60 * kDeg);
+  EXPECT_NEAR(r.frequency_hz, 3.5, 0.3);
+}
+
+}  // namespace
+}  // namespace quell::plant
