@@ -16,11 +16,12 @@ add_library(quell_common
   src/tick_sequence.cpp
   src/peer_table.cpp
   src/session.cpp
-  src/digest.cpp)
+  src/digest.cpp
+  src/node.cpp)
 target_include_directories(quell_common
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL::Crypto PRIVATE quell_warnings)
+target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL::Crypto CLI11::CLI11 PRIVATE quell_warnings)
 
 add_executable(quell_common_test
   test/qos_test.cpp

@@ -4,7 +4,8 @@ add_library(quell_plant
   src/params.cpp
   src/model.cpp
   src/analysis.cpp
-  src/integrator.cpp)
+  src/integrator.cpp
+  src/simulation.cpp)
 target_include_directories(quell_plant PUBLIC include)
 target_link_libraries(quell_plant PUBLIC Eigen3::Eigen PRIVATE SUNDIALS::cvode_shared quell_warnings)
 
@@ -15,3 +16,14 @@ add_executable(quell_plant_test
   test/tuning_test.cpp)
 target_link_libraries(quell_plant_test PRIVATE quell_plant quell_test_support quell_warnings)
 gtest_discover_tests(quell_plant_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+add_executable(quell-plant node/plant_node.cpp)
+target_link_libraries(quell-plant PRIVATE quell_plant quell_common quell_warnings)
+
+# Integration: the node against a torque source over DDS.
+add_executable(plant_driver test/plant_driver.cpp)
+target_link_libraries(plant_driver PRIVATE quell_plant quell_common quell_warnings)
+add_executable(quell_plant_node_test test/plant_node_test.cpp)
+target_link_libraries(quell_plant_node_test PRIVATE quell_plant quell_common quell_test_support quell_warnings)
+add_dependencies(quell_plant_node_test quell-plant plant_driver)
+gtest_discover_tests(quell_plant_node_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)

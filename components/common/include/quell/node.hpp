@@ -1,0 +1,38 @@
+// What every Quell component process shares: its command line (domain, robot, timeouts) and
+// how it ends (exit codes, the error reported on Status).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "quell/lockstep/session.hpp"
+
+namespace quell {
+
+// Exit codes of every component (ARCHITECTURE.md): 0 success, 1 a failure during the run,
+// 2 bad input (nothing started), 130 stopped by SIGINT/SIGTERM.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitStopped = 130;
+
+struct NodeOptions {
+  uint32_t domain = 0;
+  uint32_t robot = 0;
+  std::string coordinator = "learner";
+  int stall_timeout_ms = 1000;
+  int ready_timeout_ms = 60000;
+};
+
+void add_node_options(CLI::App& app, NodeOptions& options);
+
+lockstep::SessionParams session_params(const NodeOptions& options, const std::string& component, uint32_t inputs);
+
+// Parses the command line and runs `body`, turning what it throws into an exit code and a
+// message on stderr naming the component. `body` reports ERROR on its Session itself (it
+// knows the trial); this catches what escapes.
+int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+}  // namespace quell

@@ -1,0 +1,55 @@
+#include "quell/node.hpp"
+
+#include <iostream>
+
+#include "quell/dds/error.hpp"
+#include "quell/dds/waitset.hpp"
+
+namespace quell {
+
+void add_node_options(CLI::App& app, NodeOptions& o) {
+  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 230));
+  app.add_option("--robot", o.robot, "robot id (the topics' key)");
+  app.add_option("--coordinator", o.coordinator, "component that runs the trials");
+  app.add_option("--stall-timeout-ms", o.stall_timeout_ms, "a peer silent this long has died or stalled [ms]")
+      ->check(CLI::Range(500, 600000));
+  app.add_option("--ready-timeout-ms", o.ready_timeout_ms, "wait for trials, peers and matches [ms]")
+      ->check(CLI::Range(1000, 3600000));
+}
+
+lockstep::SessionParams session_params(const NodeOptions& o, const std::string& component, uint32_t inputs) {
+  lockstep::SessionParams p;
+  p.robot = o.robot;
+  p.component = component;
+  p.coordinator = o.coordinator;
+  p.inputs = inputs;
+  p.stall_timeout = std::chrono::milliseconds(o.stall_timeout_ms);
+  p.ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms);
+  return p;
+}
+
+int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  dds::ShutdownGuard::install();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << component << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  try {
+    return body();
+  } catch (const dds::ShutdownRequested& e) {
+    std::cerr << component << ": " << e.what() << std::endl;
+    return kExitStopped;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << component << ": bad input: " << e.what() << std::endl;
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << component << ": " << e.what() << std::endl;
+    return kExitFailure;
+  }
+}
+
+}  // namespace quell
