@@ -17,6 +17,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(OpenSSL REQUIRED)   # SHA-256 of the determinism witnesses
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
 
 # Bit-identical results across builds and placements: no fused multiply-add contraction.
 add_compile_options(-ffp-contract=off)

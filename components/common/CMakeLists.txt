@@ -17,11 +17,12 @@ add_library(quell_common
   src/peer_table.cpp
   src/session.cpp
   src/digest.cpp
-  src/node.cpp)
+  src/node.cpp
+  src/config.cpp)
 target_include_directories(quell_common
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL::Crypto CLI11::CLI11 PRIVATE quell_warnings)
+target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL::Crypto CLI11::CLI11 PRIVATE tomlplusplus::tomlplusplus quell_warnings)
 
 add_executable(quell_common_test
   test/qos_test.cpp
@@ -29,7 +30,8 @@ add_executable(quell_common_test
   test/entities_test.cpp
   test/tick_sequence_test.cpp
   test/peer_table_test.cpp
-  test/digest_test.cpp)
+  test/digest_test.cpp
+  test/config_test.cpp)
 target_compile_definitions(quell_common_test PRIVATE QUELL_LOOPBACK_XML_PATH="${QUELL_LOOPBACK_XML}")
 target_link_libraries(quell_common_test PRIVATE quell_common quell_test_support quell_warnings)
 gtest_discover_tests(quell_common_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

@@ -5,15 +5,18 @@ add_library(quell_plant
   src/model.cpp
   src/analysis.cpp
   src/integrator.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/config.cpp)
 target_include_directories(quell_plant PUBLIC include)
-target_link_libraries(quell_plant PUBLIC Eigen3::Eigen PRIVATE SUNDIALS::cvode_shared quell_warnings)
+target_link_libraries(quell_plant PUBLIC Eigen3::Eigen quell_common PRIVATE SUNDIALS::cvode_shared quell_warnings)
 
 add_executable(quell_plant_test
   test/stiffness_test.cpp
   test/model_test.cpp
   test/integrator_test.cpp
-  test/tuning_test.cpp)
+  test/tuning_test.cpp
+  test/config_test.cpp)
+target_compile_definitions(quell_plant_test PRIVATE QUELL_PLANT_TOML="${PROJECT_SOURCE_DIR}/deploy/plant.toml")
 target_link_libraries(quell_plant_test PRIVATE quell_plant quell_test_support quell_warnings)
 gtest_discover_tests(quell_plant_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 

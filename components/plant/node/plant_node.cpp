@@ -2,7 +2,7 @@
 // equilibrium of the trajectory's first point with the trial's payload, then per tick n
 // publishes PlantState(n) and integrates over the tick with JointTorque(n) held.
 //
-//   quell-plant [--domain D] [--robot R] [--stall-timeout-ms MS] ...
+//   quell-plant [--config deploy/plant.toml] [--domain D] [--robot R] [--stall-timeout-ms MS] ...
 #include <cmath>
 #include <iostream>
 
@@ -10,6 +10,7 @@
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
+#include "quell/plant/config.hpp"
 #include "quell/plant/simulation.hpp"
 
 namespace {
@@ -57,7 +58,12 @@ int main(int argc, char** argv) {
   CLI::App app{"quell-plant: the simulated 3-axis flexible-joint robot (CVODE) on DDS"};
   quell::NodeOptions options;
   quell::add_node_options(app, options);
+  std::string config_path;
+  app.add_option("--config", config_path, "plant parameters (TOML, deploy/plant.toml); default: built-in");
   return quell::run_node("plant", app, argc, argv, [&] {
+    // Bad configuration: refused before anything starts (exit 2).
+    const quell::plant::PlantConfig config =
+        config_path.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(config_path);
     quell::dds::Participant participant(options.domain, "plant");
     quell::lockstep::Session session(participant, quell::session_params(options, "plant", quell_INPUT_JOINT_TORQUE));
     quell::dds::Topic<quell_JointTorque> torque_topic(participant);
@@ -73,10 +79,10 @@ int main(int argc, char** argv) {
         if (const auto problem = trial_problem(*trial); !problem.empty()) {
           throw quell::dds::LockstepError("invalid Trial " + std::to_string(trial->number) + ": " + problem);
         }
-        auto params = quell::plant::RobotParams::defaults();
+        auto params = config.robot;
         params.payload_kg = trial->payload_kg;
         const Vector3 start(trial->points_rad[0][0], trial->points_rad[0][1], trial->points_rad[0][2]);
-        quell::plant::PlantSimulation simulation(params, start, trial->dt_s);
+        quell::plant::PlantSimulation simulation(params, start, trial->dt_s, config.tolerances);
         torque_in.await_matched();
         torque_in.start_trial(trial->number, trial->tick_count);
         session.report(quell_STATUS_READY, trial->number);

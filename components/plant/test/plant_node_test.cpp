@@ -2,6 +2,7 @@
 // as the library called directly.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <numbers>
 #include <regex>
 
@@ -81,6 +82,25 @@ TEST(PlantNode, AnImpossibleTrialIsRefusedWithItsReason) {
   EXPECT_EQ(coordinator.wait_for(10s), 1) << coordinator.log();
   EXPECT_NE(coordinator.log().find("plant failed"), std::string::npos) << coordinator.log();
   EXPECT_TRUE(servo.wait_for(10s).has_value());
+}
+
+TEST(PlantNode, ABadConfigurationIsRefusedBeforeAnythingStarts) {
+  const auto iso = quell::test::isolate_dds();
+  const std::string dir = quell::test::test_dir();
+  {
+    std::ofstream bad(dir + "/plant.toml");
+    bad << "[drive.swing]\ngear_ratio = 0\n";
+  }
+  quell::test::Child plant({quell::test::built_program("quell-plant"), "--domain", std::to_string(iso.domain),
+                            "--config", dir + "/plant.toml"},
+                           {}, dir + "/plant.log");
+  EXPECT_EQ(plant.wait_for(10s), 2) << plant.log();
+  EXPECT_NE(plant.log().find("plant.toml:2: drive.swing.gear_ratio = 0 is out of range: allowed (0, 10000]"),
+            std::string::npos)
+      << plant.log();
+  quell::test::Child missing({quell::test::built_program("quell-plant"), "--config", dir + "/absent.toml"}, {},
+                             dir + "/missing.log");
+  EXPECT_EQ(missing.wait_for(10s), 2) << missing.log();
 }
 
 }  // namespace

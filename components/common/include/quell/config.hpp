@@ -1,0 +1,58 @@
+// Strict TOML configuration files: every key a component reads is declared with its range and
+// unit; a key nobody reads, a wrong type, a value out of range or not finite is a ConfigError
+// naming the file, line, key and allowed range. (toml++ parses; this adds the schema.)
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace toml {
+inline namespace v3 {
+class table;
+class node;
+}  // namespace v3
+}  // namespace toml
+
+namespace quell {
+
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class ConfigReader {
+ public:
+  // Parses `path`; a missing file or a syntax error is a ConfigError.
+  explicit ConfigReader(const std::string& path);
+  // Parses TOML text (tests; `name` stands for the file in messages).
+  ConfigReader(std::string_view text, std::string name);
+  ~ConfigReader();
+  ConfigReader(const ConfigReader&) = delete;
+  ConfigReader& operator=(const ConfigReader&) = delete;
+
+  // If the dotted `key` is present, checks it and stores it into `value`; otherwise leaves
+  // `value` (the default) alone. Integers are accepted for real numbers.
+  void number(std::string_view key, double& value, double min, double max, std::string_view unit);
+  // As number(), but the value must be above `min`, not equal to it.
+  void positive(std::string_view key, double& value, double max, std::string_view unit);
+  void integer(std::string_view key, int64_t& value, int64_t min, int64_t max);
+
+  // Throws ConfigError for the first key present in the file that no call above asked for.
+  void reject_unknown_keys() const;
+
+  [[nodiscard]] const std::string& name() const noexcept { return name_; }
+
+ private:
+  std::optional<std::pair<double, const toml::node*>> read_number(std::string_view key, const std::string& range);
+
+  std::string name_;
+  std::unique_ptr<toml::table> table_;
+  std::set<std::string> known_;
+};
+
+}  // namespace quell

@@ -1,0 +1,113 @@
+#include "quell/config.hpp"
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace quell {
+
+namespace {
+
+std::string where(const std::string& name, const toml::node& node) {
+  const auto& source = node.source();
+  return name + ":" + std::to_string(source.begin.line);
+}
+
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+void collect_leaves(const toml::table& table, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [key, node] : table) {
+    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    if (const auto* sub = node.as_table()) {
+      collect_leaves(*sub, path, out);
+    } else {
+      out.emplace_back(path, &node);
+    }
+  }
+}
+
+}  // namespace
+
+ConfigReader::ConfigReader(const std::string& path) : name_(path) {
+  try {
+    table_ = std::make_unique<toml::table>(toml::parse_file(path));
+  } catch (const toml::parse_error& e) {
+    const auto& source = e.source();
+    throw ConfigError(path + ":" + std::to_string(source.begin.line) + ": " + std::string(e.description()));
+  }
+}
+
+ConfigReader::ConfigReader(std::string_view text, std::string name) : name_(std::move(name)) {
+  try {
+    table_ = std::make_unique<toml::table>(toml::parse(text, name_));
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(name_ + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+  }
+}
+
+ConfigReader::~ConfigReader() = default;
+
+// The number at `key`, or nullopt when absent; `range` is for the type error's text.
+std::optional<std::pair<double, const toml::node*>> ConfigReader::read_number(std::string_view key,
+                                                                            const std::string& range) {
+  known_.insert(std::string(key));
+  const toml::node* node = table_->at_path(key).node();
+  if (node == nullptr) return std::nullopt;
+  if (const auto* f = node->as_floating_point()) return std::pair{f->get(), node};
+  if (const auto* i = node->as_integer()) return std::pair{static_cast<double>(i->get()), node};
+  throw ConfigError(where(name_, *node) + ": " + std::string(key) + " must be a number in " + range);
+}
+
+void ConfigReader::number(std::string_view key, double& value, double min, double max, std::string_view unit) {
+  const std::string range =
+      "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const auto found = read_number(key, range);
+  if (!found) return;
+  const auto [v, node] = *found;
+  if (!std::isfinite(v) || v < min || v > max) {
+    throw ConfigError(where(name_, *node) + ": " + std::string(key) + " = " + number_text(v) +
+                      " is out of range: allowed " + range);
+  }
+  value = v;
+}
+
+void ConfigReader::positive(std::string_view key, double& value, double max, std::string_view unit) {
+  const std::string range = "(0, " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const auto found = read_number(key, range);
+  if (!found) return;
+  const auto [v, node] = *found;
+  if (!std::isfinite(v) || !(v > 0) || v > max) {
+    throw ConfigError(where(name_, *node) + ": " + std::string(key) + " = " + number_text(v) +
+                      " is out of range: allowed " + range);
+  }
+  value = v;
+}
+
+void ConfigReader::integer(std::string_view key, int64_t& value, int64_t min, int64_t max) {
+  known_.insert(std::string(key));
+  const toml::node* node = table_->at_path(key).node();
+  if (node == nullptr) return;
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const auto* i = node->as_integer();
+  if (i == nullptr) throw ConfigError(where(name_, *node) + ": " + std::string(key) + " must be an integer in " + range);
+  if (i->get() < min || i->get() > max) {
+    throw ConfigError(where(name_, *node) + ": " + std::string(key) + " = " + std::to_string(i->get()) +
+                      " is out of range: allowed " + range);
+  }
+  value = i->get();
+}
+
+void ConfigReader::reject_unknown_keys() const {
+  std::vector<std::pair<std::string, const toml::node*>> leaves;
+  collect_leaves(*table_, "", leaves);
+  for (const auto& [path, node] : leaves) {
+    if (!known_.contains(path)) throw ConfigError(where(name_, *node) + ": unknown key '" + path + "'");
+  }
+}
+
+}  // namespace quell
