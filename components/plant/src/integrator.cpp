@@ -46,6 +46,17 @@ struct Integrator::Cvode {
     Eigen::Map<State>(N_VGetArrayPointer(ydot)) = dx;
     return dx.allFinite() ? 0 : 1;  // a recoverable error: CVODE retries with a smaller step
   }
+
+  // The analytic Jacobian into CVODE's column-major dense matrix.
+  static int jac(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user, N_Vector, N_Vector,
+                 N_Vector) {
+    const auto* self = static_cast<const Cvode*>(user);
+    const Eigen::Map<const State> x(N_VGetArrayPointer(y));
+    Eigen::Matrix<double, 12, 12> jacobian;
+    self->model->jacobian(x, self->tau, jacobian);
+    Eigen::Map<Eigen::Matrix<double, 12, 12>>(SUNDenseMatrix_Data(J)) = jacobian;
+    return jacobian.allFinite() ? 0 : 1;
+  }
 };
 
 Integrator::Integrator(const RobotModel& model, const State& initial, Tolerances tol)
@@ -73,6 +84,7 @@ Integrator::Integrator(const RobotModel& model, const State& initial, Tolerances
   c.solver = SUNLinSol_Dense(c.y, c.jacobian, c.context);
   if (c.jacobian == nullptr || c.solver == nullptr) throw std::bad_alloc();
   check_flag(CVodeSetLinearSolver(c.mem, c.solver, c.jacobian), "CVodeSetLinearSolver");
+  check_flag(CVodeSetJacFn(c.mem, Cvode::jac), "CVodeSetJacFn");
   check_flag(CVodeSetMaxNumSteps(c.mem, 100000), "CVodeSetMaxNumSteps");
 }
 
@@ -85,6 +97,7 @@ void Integrator::advance(const Vector3& tau, double dt) {
   if (tau != tau_) {
     // The torque jumps here: restart the multistep history from the current state.
     if (!std::isnan(tau_[0])) {
+      before_reinit_ = stats();
       check_flag(CVodeReInit(c.mem, t_, c.y), "CVodeReInit");
       ++reinitialisations_;
     }
@@ -106,10 +119,15 @@ State Integrator::derivative() const {
 }
 
 IntegratorStats Integrator::stats() const {
-  IntegratorStats s;
-  CVodeGetNumSteps(cvode_->mem, &s.steps);
-  CVodeGetNumRhsEvals(cvode_->mem, &s.rhs_evaluations);
-  CVodeGetNumJacEvals(cvode_->mem, &s.jacobian_evaluations);
+  long steps = 0, rhs = 0, rhs_jacobian = 0, jacobians = 0;
+  CVodeGetNumSteps(cvode_->mem, &steps);
+  CVodeGetNumRhsEvals(cvode_->mem, &rhs);
+  CVodeGetNumLinRhsEvals(cvode_->mem, &rhs_jacobian);
+  CVodeGetNumJacEvals(cvode_->mem, &jacobians);
+  IntegratorStats s = before_reinit_;
+  s.steps += steps;
+  s.rhs_evaluations += rhs + rhs_jacobian;
+  s.jacobian_evaluations += jacobians;
   s.reinitialisations = reinitialisations_;
   return s;
 }

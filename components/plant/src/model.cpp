@@ -1,5 +1,6 @@
 #include "quell/plant/model.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace quell::plant {
@@ -43,26 +44,56 @@ Matrix3 RobotModel::inertia(const Vector3& q) const {
   return M;
 }
 
+namespace {
+// M22 = A c2² + B c3² + Σ m r², each r = α cos θ2 + β cos θ3 (the horizontal distance of a
+// centre of gravity from the swing axis; eq. 8): the three (m, α, β) of links c, d and the
+// payload.
+struct Radius {
+  double m, alpha, beta;
+};
+std::array<Radius, 3> radii(const RobotParams& p, double L) {
+  const auto& k = p.links;
+  return {{{k.m_c_kg, -k.l_gc_m, k.l_b_m}, {k.m_d_kg, k.l_c_m, k.l_gd_m}, {p.payload_kg, k.l_c_m, L}}};
+}
+}  // namespace
+
 Matrix3 RobotModel::inertia_derivative(const Vector3& q, int k_axis) const {
   Matrix3 dM = Matrix3::Zero();
   if (k_axis == 0) return dM;  // nothing depends on the swing angle
-  const auto& k = params_.links;
   const Terms t = terms(params_);
-  const double c2 = std::cos(q[1]), s2 = std::sin(q[1]), c3 = std::cos(q[2]), s3 = std::sin(q[2]);
-  const double rc = k.l_b_m * c3 - k.l_gc_m * c2;
-  const double rd = k.l_c_m * c2 + k.l_gd_m * c3;
-  const double rp = k.l_c_m * c2 + t.L * c3;
-  const double mP = params_.payload_kg;
-  if (k_axis == 1) {
-    dM(0, 0) = -2 * t.A * c2 * s2 + 2 * k.m_c_kg * rc * (k.l_gc_m * s2) + 2 * k.m_d_kg * rd * (-k.l_c_m * s2) +
-               2 * mP * rp * (-k.l_c_m * s2);
-    dM(1, 2) = dM(2, 1) = -t.C * std::sin(q[1] - q[2]);
-  } else {
-    dM(0, 0) = -2 * t.B * c3 * s3 + 2 * k.m_c_kg * rc * (-k.l_b_m * s3) + 2 * k.m_d_kg * rd * (-k.l_gd_m * s3) +
-               2 * mP * rp * (-t.L * s3);
-    dM(1, 2) = dM(2, 1) = t.C * std::sin(q[1] - q[2]);
+  const double c2 = std::cos(q[1]), c3 = std::cos(q[2]);
+  const double s[3] = {0.0, std::sin(q[1]), std::sin(q[2])};
+  double d22 = k_axis == 1 ? -2 * t.A * c2 * s[1] : -2 * t.B * c3 * s[2];
+  for (const Radius& r : radii(params_, t.L)) {
+    const double value = r.alpha * c2 + r.beta * c3;
+    const double rate = k_axis == 1 ? -r.alpha * s[1] : -r.beta * s[2];
+    d22 += 2 * r.m * value * rate;
   }
+  dM(0, 0) = d22;
+  const double sd = std::sin(q[1] - q[2]);
+  dM(1, 2) = dM(2, 1) = k_axis == 1 ? -t.C * sd : t.C * sd;
   return dM;
+}
+
+Matrix3 RobotModel::inertia_second_derivative(const Vector3& q, int k, int l) const {
+  Matrix3 d2M = Matrix3::Zero();
+  if (k == 0 || l == 0) return d2M;
+  const Terms t = terms(params_);
+  const double c[3] = {0.0, std::cos(q[1]), std::cos(q[2])};
+  const double s[3] = {0.0, std::sin(q[1]), std::sin(q[2])};
+  double d22 = 0;
+  if (k == l) d22 = (k == 1 ? -2 * t.A : -2 * t.B) * std::cos(2 * q[k]);
+  for (const Radius& r : radii(params_, t.L)) {
+    const double coefficient[3] = {0.0, r.alpha, r.beta};
+    const double value = r.alpha * c[1] + r.beta * c[2];
+    const double rate_k = -coefficient[k] * s[k], rate_l = -coefficient[l] * s[l];
+    const double second = k == l ? -coefficient[k] * c[k] : 0.0;
+    d22 += 2 * r.m * (rate_k * rate_l + value * second);
+  }
+  d2M(0, 0) = d22;
+  const double cd = std::cos(q[1] - q[2]);
+  d2M(1, 2) = d2M(2, 1) = k == l ? -t.C * cd : t.C * cd;
+  return d2M;
 }
 
 Vector3 RobotModel::coriolis(const Vector3& q, const Vector3& qd) const {
@@ -123,6 +154,65 @@ void RobotModel::derivative(const State& x, const Vector3& tau, State& dx) const
   dx.segment<3>(3) = theta_dot;
   dx.segment<3>(6) = motor_accel;
   dx.segment<3>(9) = link_accel;
+}
+
+void RobotModel::jacobian(const State& x, const Vector3& tau, Eigen::Matrix<double, 12, 12>& J) const {
+  const Vector3 theta_m = x.segment<3>(0), theta = x.segment<3>(3);
+  const Vector3 theta_dot = x.segment<3>(9);
+  State f;
+  derivative(x, tau, f);
+  const Vector3 qdd = f.segment<3>(9);
+  J.setZero();
+  J.block<3, 3>(0, 6).setIdentity();
+  J.block<3, 3>(3, 9).setIdentity();
+  // ∂h/∂x for h = s - b θ̇ - N - G (columns: θ_m, θ, θ̇_m, θ̇), then q̈ = M⁻¹ h.
+  Eigen::Matrix<double, 3, 12> dh = Eigen::Matrix<double, 3, 12>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = params_.drives[i];
+    const double r = d.gear_ratio, jm = d.motor_inertia_kgm2;
+    const double k = d.stiffness.stiffness(theta_m[i] / r - theta[i]);
+    const double bk = d.spring_damping_Nms;
+    // Motor: J_m θ̈_m = τ - b_m θ̇_m - (τ_s(δ) + b_k δ̇) / r.
+    J(6 + i, 0 + i) = -k / (r * r * jm);
+    J(6 + i, 3 + i) = k / (r * jm);
+    J(6 + i, 6 + i) = (-d.motor_viscous_Nms - bk / (r * r)) / jm;
+    J(6 + i, 9 + i) = bk / (r * jm);
+    dh(i, 0 + i) = k / r;
+    dh(i, 3 + i) = -k;
+    dh(i, 6 + i) = bk / r;
+    dh(i, 9 + i) = -bk - d.link_viscous_Nms;
+  }
+  // Coriolis: N = Ṁ θ̇ - ½ [θ̇ᵀ ∂M/∂θ_i θ̇]_i, Ṁ = Σ_k ∂M/∂θ_k θ̇_k.
+  std::array<Matrix3, 3> dM;
+  Matrix3 Mdot = Matrix3::Zero();
+  for (int k = 0; k < 3; ++k) {
+    dM[k] = inertia_derivative(theta, k);
+    Mdot += dM[k] * theta_dot[k];
+  }
+  for (int j = 0; j < 3; ++j) {
+    // ∂N/∂θ̇_j = ∂M/∂θ_j θ̇ + Ṁ e_j - [(∂M/∂θ_i θ̇)_j]_i
+    Vector3 column = dM[j] * theta_dot + Mdot.col(j);
+    for (int i = 0; i < 3; ++i) column[i] -= (dM[i] * theta_dot)[j];
+    dh.col(9 + j) -= column;
+    // ∂N/∂θ_j = Σ_k ∂²M/∂θ_k∂θ_j θ̇_k θ̇ - ½ [θ̇ᵀ ∂²M/∂θ_i∂θ_j θ̇]_i
+    Matrix3 Mdot_j = Matrix3::Zero();
+    Vector3 half = Vector3::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const Matrix3 d2 = inertia_second_derivative(theta, k, j);
+      Mdot_j += d2 * theta_dot[k];
+      half[k] = 0.5 * theta_dot.dot(d2 * theta_dot);
+    }
+    dh.col(3 + j) -= Mdot_j * theta_dot - half;
+  }
+  // Gravity: G2 = g P2 cos θ2, G3 = g P3 cos θ3.
+  const auto [P2, P3] = gravity_moments(params_);
+  dh(1, 4) += params_.gravity_m_s2 * P2 * std::sin(theta[1]);  // -∂G2/∂θ2
+  dh(2, 5) += params_.gravity_m_s2 * P3 * std::sin(theta[2]);
+  // ∂q̈/∂x = M⁻¹ (∂h/∂x - ∂M/∂x q̈); M depends on θ only.
+  for (int j = 0; j < 3; ++j) dh.col(3 + j) -= dM[j] * qdd;
+  const Matrix3 M = inertia(theta);
+  J.block<1, 12>(9, 0) = dh.row(0) / M(0, 0);
+  J.block<2, 12>(10, 0) = M.bottomRightCorner<2, 2>().llt().solve(dh.bottomRows<2>());
 }
 
 double RobotModel::energy(const State& x) const {

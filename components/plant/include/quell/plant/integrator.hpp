@@ -1,5 +1,5 @@
 // Integrates the robot model with SUNDIALS CVODE (BDF, Newton iteration, dense linear
-// solver) under a zero-order-hold torque: each tick is integrated up to a stop time at the
+// solver, the model's analytic Jacobian) under a zero-order-hold torque: each tick is integrated up to a stop time at the
 // tick boundary, and the integrator is re-initialised when the torque changes (the input is
 // discontinuous there; SUNDIALS 6.4 has no CVodeClearStopTime, so the stop time is set anew).
 #pragma once
@@ -52,6 +52,7 @@ class Integrator {
   State x_;
   double t_ = 0;
   Vector3 tau_ = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  IntegratorStats before_reinit_;  // CVodeReInit restarts CVODE's counters: totals kept here
   long reinitialisations_ = 0;
 };
 

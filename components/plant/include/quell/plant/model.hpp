@@ -42,8 +42,9 @@ class RobotModel {
 
   // Link-side inertia matrix M(θ), eqs. 7-14 (the motor inertias M11, M33, M55 are J_m).
   [[nodiscard]] Matrix3 inertia(const Vector3& theta) const;
-  // ∂M/∂θ_k.
+  // ∂M/∂θ_k and ∂²M/∂θ_k∂θ_l.
   [[nodiscard]] Matrix3 inertia_derivative(const Vector3& theta, int k) const;
+  [[nodiscard]] Matrix3 inertia_second_derivative(const Vector3& theta, int k, int l) const;
   // Coriolis and centrifugal torques N(θ, θ̇).
   [[nodiscard]] Vector3 coriolis(const Vector3& theta, const Vector3& theta_dot) const;
   // Gravity torques G(θ) = ∂V/∂θ, and the potential V [J].
@@ -52,6 +53,9 @@ class RobotModel {
 
   // dx/dt for motor torques τ [N·m]; also returns θ̈ (for PlantState) if asked.
   void derivative(const State& x, const Vector3& tau, State& dx) const;
+
+  // ∂(dx/dt)/∂x, analytic (for CVODE's Newton iteration; checked against finite differences).
+  void jacobian(const State& x, const Vector3& tau, Eigen::Matrix<double, 12, 12>& J) const;
 
   // Total mechanical energy [J]: kinetic (links and motors) + springs + gravity.
   [[nodiscard]] double energy(const State& x) const;
