@@ -195,5 +195,26 @@ TEST(Integrator, PrintsTheFrequencyMap) {
   EXPECT_GT(swing_frequency_motor_held(model, deg(0, 57, 36), 2e-3), swing_frequency_motor_held(model, deg(0, 57, 36), 0));
 }
 
+// The swing mode (motor held, small amplitude) varies with θ2, θ3 and payload exactly as
+// eq. 8's M22 does: f² M22 = k_low / 4π² everywhere.
+TEST(Integrator, SwingFrequencyFollowsEquationEight) {
+  const double k_low = RobotParams::defaults().drives[0].stiffness.k_low_Nm_rad;
+  for (const double payload : {0.0, 60.0, 120.0}) {
+    RobotParams p = RobotParams::defaults();
+    p.payload_kg = payload;
+    const RobotModel model(p);
+    for (const auto& [t2, t3] : std::vector<std::pair<double, double>>{{90, 0}, {57, 36}, {26, 0}, {132, 14}, {70, -20}}) {
+      const Vector3 theta = deg(0, t2, t3);
+      const auto modes = modes_at(model, theta, Motors::kHeld);
+      const auto swing = std::max_element(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
+        return std::abs(a.shape[3]) / a.shape.norm() < std::abs(b.shape[3]) / b.shape.norm();
+      });
+      const double omega_undamped = 2 * std::numbers::pi * swing->frequency_hz / std::sqrt(1 - std::pow(swing->damping_ratio, 2));
+      EXPECT_NEAR(omega_undamped * omega_undamped * model.inertia(theta)(0, 0), k_low, 0.01 * k_low)
+          << "payload " << payload << " at " << t2 << "/" << t3;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace quell::plant
