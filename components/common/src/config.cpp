@@ -102,6 +102,104 @@ void ConfigReader::integer(std::string_view key, int64_t& value, int64_t min, in
   value = i->get();
 }
 
+void ConfigReader::text(std::string_view key, std::string& value, std::size_t max_length) {
+  known_.insert(std::string(key));
+  const toml::node* node = table_->at_path(key).node();
+  if (node == nullptr) return;
+  const auto* str = node->as_string();
+  if (str == nullptr) throw ConfigError(where(name_, *node) + ": " + std::string(key) + " must be a string");
+  if (str->get().size() > max_length) {
+    throw ConfigError(where(name_, *node) + ": " + std::string(key) + " is longer than " + std::to_string(max_length) +
+                      " characters");
+  }
+  value = str->get();
+}
+
+namespace {
+double element(const toml::node& node, const std::string& name, const std::string& what, double min, double max,
+               const std::string& range) {
+  double v = 0;
+  if (const auto* f = node.as_floating_point()) {
+    v = f->get();
+  } else if (const auto* i = node.as_integer()) {
+    v = static_cast<double>(i->get());
+  } else {
+    throw ConfigError(where(name, node) + ": " + what + " must be a number in " + range);
+  }
+  if (!std::isfinite(v) || v < min || v > max) {
+    throw ConfigError(where(name, node) + ": " + what + " = " + number_text(v) + " is out of range: allowed " + range);
+  }
+  return v;
+}
+std::string count_text(std::size_t lo, std::size_t hi) {
+  return lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
+}
+}  // namespace
+
+void ConfigReader::numbers(std::string_view key, std::vector<double>& values, std::size_t min_count,
+                           std::size_t max_count, double min, double max, std::string_view unit) {
+  known_.insert(std::string(key));
+  const toml::node* node = table_->at_path(key).node();
+  if (node == nullptr) return;
+  const std::string range =
+      "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const std::string k(key);
+  std::vector<double> out;
+  if (const auto* array = node->as_array()) {
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      out.push_back(element(*array->get(i), name_, k + "[" + std::to_string(i) + "]", min, max, range));
+    }
+  } else if (min_count == 1) {
+    out.push_back(element(*node, name_, k, min, max, range));
+  } else {
+    throw ConfigError(where(name_, *node) + ": " + k + " must be an array of " + count_text(min_count, max_count) +
+                      " numbers");
+  }
+  if (out.size() < min_count || out.size() > max_count) {
+    throw ConfigError(where(name_, *node) + ": " + k + " must have " + count_text(min_count, max_count) +
+                      " entries, got " + std::to_string(out.size()));
+  }
+  values = std::move(out);
+}
+
+void ConfigReader::number_rows(std::string_view key, std::vector<std::vector<double>>& rows, std::size_t min_rows,
+                               std::size_t max_rows, std::size_t columns, double min, double max,
+                               std::string_view unit) {
+  known_.insert(std::string(key));
+  const toml::node* node = table_->at_path(key).node();
+  if (node == nullptr) return;
+  const std::string range =
+      "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const std::string k(key);
+  const auto* array = node->as_array();
+  if (array == nullptr) {
+    throw ConfigError(where(name_, *node) + ": " + k + " must be an array of rows of " + std::to_string(columns) +
+                      " numbers");
+  }
+  std::vector<std::vector<double>> out;
+  for (std::size_t r = 0; r < array->size(); ++r) {
+    const toml::node& row_node = *array->get(r);
+    const auto* row = row_node.as_array();
+    if (row == nullptr || row->size() != columns) {
+      throw ConfigError(where(name_, row_node) + ": " + k + "[" + std::to_string(r) + "] must be a row of " +
+                        std::to_string(columns) + " numbers");
+    }
+    std::vector<double> values;
+    for (std::size_t c = 0; c < columns; ++c) {
+      values.push_back(element(*row->get(c), name_, k + "[" + std::to_string(r) + "][" + std::to_string(c) + "]", min,
+                               max, range));
+    }
+    out.push_back(std::move(values));
+  }
+  if (out.size() < min_rows || out.size() > max_rows) {
+    throw ConfigError(where(name_, *node) + ": " + k + " must have " + count_text(min_rows, max_rows) +
+                      " rows, got " + std::to_string(out.size()));
+  }
+  rows = std::move(out);
+}
+
+bool ConfigReader::has(std::string_view key) const { return table_->at_path(key).node() != nullptr; }
+
 void ConfigReader::reject_unknown_keys() const {
   std::vector<std::pair<std::string, const toml::node*>> leaves;
   collect_leaves(*table_, "", leaves);

@@ -53,3 +53,46 @@ TEST(Config, AMissingFileIsAConfigError) {
 
 }  // namespace
 }  // namespace quell
+
+namespace quell {
+namespace {
+
+TEST(Config, ArraysAndRowsAreCheckedElementByElement) {
+  ConfigReader r("name = \"swing\"\npoints_deg = [[-30.0, 57, 36], [30.0, 57.0, 36.0]]\ndurations_s = [1.0]\n"
+                 "speed = 90\n",
+                 "t.toml");
+  std::string name;
+  std::vector<std::vector<double>> points;
+  std::vector<double> durations, speed;
+  r.text("name", name, 40);
+  r.number_rows("points_deg", points, 2, 8, 3, -360, 360, "deg");
+  r.numbers("durations_s", durations, 1, 7, 0, 100, "s");
+  r.numbers("speed", speed, 1, 3, 0, 1000, "deg/s");
+  EXPECT_NO_THROW(r.reject_unknown_keys());
+  EXPECT_EQ(name, "swing");
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0][0], -30.0);
+  EXPECT_EQ(points[0][1], 57.0);
+  EXPECT_EQ(durations, std::vector<double>{1.0});
+  EXPECT_EQ(speed, std::vector<double>{90.0}) << "a single number for a list";
+
+  auto error = [](std::string_view text) {
+    try {
+      ConfigReader reader(text, "t.toml");
+      std::vector<std::vector<double>> rows;
+      reader.number_rows("points_deg", rows, 2, 8, 3, -360, 360, "deg");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error("points_deg = [[0, 1, 2], [0, 1]]"), "t.toml:1: points_deg[1] must be a row of 3 numbers");
+  EXPECT_EQ(error("points_deg = [[0, 1, 2]]"), "t.toml:1: points_deg must have 2 to 8 rows, got 1");
+  EXPECT_EQ(error("points_deg = [[0, 1, 2], [0, 1, 999]]"),
+            "t.toml:1: points_deg[1][2] = 999 is out of range: allowed [-360, 360] deg");
+  EXPECT_EQ(error("points_deg = [[0, 1, 2], [0, 1, \"x\"]]"),
+            "t.toml:1: points_deg[1][2] must be a number in [-360, 360] deg");
+}
+
+}  // namespace
+}  // namespace quell

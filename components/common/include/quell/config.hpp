@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace toml {
 inline namespace v3 {
@@ -41,6 +42,15 @@ class ConfigReader {
   // As number(), but the value must be above `min`, not equal to it.
   void positive(std::string_view key, double& value, double max, std::string_view unit);
   void integer(std::string_view key, int64_t& value, int64_t min, int64_t max);
+  void text(std::string_view key, std::string& value, std::size_t max_length);
+  // An array of numbers, each in [min, max], with a count in [min_count, max_count]; a single
+  // number is accepted as an array of one when min_count is 1.
+  void numbers(std::string_view key, std::vector<double>& values, std::size_t min_count, std::size_t max_count,
+               double min, double max, std::string_view unit);
+  // An array of rows of exactly `columns` numbers each.
+  void number_rows(std::string_view key, std::vector<std::vector<double>>& rows, std::size_t min_rows,
+                   std::size_t max_rows, std::size_t columns, double min, double max, std::string_view unit);
+  [[nodiscard]] bool has(std::string_view key) const;
 
   // Throws ConfigError for the first key present in the file that no call above asked for.
   void reject_unknown_keys() const;

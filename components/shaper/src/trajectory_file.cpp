@@ -1,0 +1,45 @@
+#include <numbers>
+
+#include "quell/config.hpp"
+#include "quell/shaper/trajectory.hpp"
+
+namespace quell::shaper {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Vector3 per_axis(const std::vector<double>& values) {
+  return values.size() == 1 ? Vector3::Constant(values[0]) : Vector3(values[0], values[1], values[2]);
+}
+}  // namespace
+
+TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits) {
+  ConfigReader r(path);
+  TrajectorySpec spec;
+  spec.name = "custom";
+  r.text("name", spec.name, 31);
+  if (!r.has("points_deg")) throw ConfigError(path + ": points_deg is missing (a list of [θ1, θ2, θ3] in degrees)");
+  if (!r.has("durations_s")) throw ConfigError(path + ": durations_s is missing (one duration per segment, seconds)");
+  std::vector<std::vector<double>> points;
+  r.number_rows("points_deg", points, 2, 8, 3, -360, 360, "deg");
+  r.numbers("durations_s", spec.durations_s, 1, 7, 0.01, 60, "s");
+  r.number("ramp_fraction", spec.ramp_fraction, 0.01, 0.5, "");
+  std::vector<double> speed{limits.max_speed_rad_s[0] / kDeg};
+  std::vector<double> accel{limits.max_acceleration_rad_s2[0] / kDeg};
+  const bool has_speed = r.has("limits.max_speed_deg_s"), has_accel = r.has("limits.max_acceleration_deg_s2");
+  r.numbers("limits.max_speed_deg_s", speed, 1, 3, 1, 1000, "deg/s");
+  r.numbers("limits.max_acceleration_deg_s2", accel, 1, 3, 1, 100000, "deg/s^2");
+  if (speed.size() == 2 || accel.size() == 2) throw ConfigError(path + ": a limit is one number or one per axis (3)");
+  r.reject_unknown_keys();
+  if (has_speed) limits.max_speed_rad_s = per_axis(speed) * kDeg;
+  if (has_accel) limits.max_acceleration_rad_s2 = per_axis(accel) * kDeg;
+  for (const auto& p : points) spec.points_rad.push_back(Vector3(p[0], p[1], p[2]) * kDeg);
+  try {
+    (void)Trajectory(spec, limits);  // the checks of the profile itself
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+  return spec;
+}
+
+}  // namespace quell::shaper
