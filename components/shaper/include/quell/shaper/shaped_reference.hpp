@@ -1,0 +1,33 @@
+// The shaped reference of each axis (paper eq. 15 and, for TVIST, eq. 21):
+//   u_i(t) = Σ_k A_ik r_i(t − T_ik)          fixed impulses (none, ZV…, IST, LIST)
+//   u_i(t) = A1_i r_i(t) + A2_i r_i(t − T2_i(t))   TVIST, T2 given at each tick
+// r is evaluated exactly (the trajectory is analytic), so impulse times need not be whole
+// ticks; velocity and acceleration feed-forward are the same sums of ṙ and r̈ (for TVIST
+// the small dT2/dt term is left out).
+#pragma once
+
+#include <array>
+
+#include "quell/shaper/impulses.hpp"
+#include "quell/shaper/trajectory.hpp"
+
+namespace quell::shaper {
+
+class ShapedReference {
+ public:
+  ShapedReference(const Trajectory& trajectory, std::array<ImpulseSequence, 3> axes);
+
+  [[nodiscard]] JointSample at(double t) const;
+  // TVIST: the two-impulse form with this tick's A1 and T2 for every axis.
+  [[nodiscard]] JointSample at_time_varying(double t, const Vector3& a1, const Vector3& t2_s) const;
+  // When the shaped reference comes to rest: the trajectory's end plus the longest delay.
+  [[nodiscard]] double end_time() const noexcept { return end_time_; }
+  [[nodiscard]] const std::array<ImpulseSequence, 3>& axes() const noexcept { return axes_; }
+
+ private:
+  const Trajectory& trajectory_;
+  std::array<ImpulseSequence, 3> axes_;
+  double end_time_;
+};
+
+}  // namespace quell::shaper

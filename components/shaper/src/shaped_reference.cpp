@@ -1,0 +1,46 @@
+#include "quell/shaper/shaped_reference.hpp"
+
+#include <stdexcept>
+
+namespace quell::shaper {
+
+ShapedReference::ShapedReference(const Trajectory& trajectory, std::array<ImpulseSequence, 3> axes)
+    : trajectory_(trajectory), axes_(std::move(axes)), end_time_(trajectory.duration()) {
+  for (const auto& seq : axes_) {
+    if (seq.empty()) throw std::invalid_argument("an axis has no impulses");
+    double sum = 0;
+    for (const auto& impulse : seq) {
+      if (!(impulse.time_s >= 0)) throw std::invalid_argument("impulse times must be non-negative");
+      sum += impulse.amplitude;
+      end_time_ = std::max(end_time_, trajectory.duration() + impulse.time_s);
+    }
+    if (std::abs(sum - 1) > 1e-9) throw std::invalid_argument("impulse amplitudes must sum to 1, got " + std::to_string(sum));
+  }
+}
+
+JointSample ShapedReference::at(double t) const {
+  JointSample out;
+  for (int i = 0; i < 3; ++i) {
+    for (const auto& impulse : axes_[i]) {
+      const JointSample r = trajectory_.at(t - impulse.time_s);
+      out.position_rad[i] += impulse.amplitude * r.position_rad[i];
+      out.velocity_rad_s[i] += impulse.amplitude * r.velocity_rad_s[i];
+      out.acceleration_rad_s2[i] += impulse.amplitude * r.acceleration_rad_s2[i];
+    }
+  }
+  return out;
+}
+
+JointSample ShapedReference::at_time_varying(double t, const Vector3& a1, const Vector3& t2_s) const {
+  JointSample out;
+  const JointSample now = trajectory_.at(t);
+  for (int i = 0; i < 3; ++i) {
+    const JointSample late = trajectory_.at(t - t2_s[i]);
+    out.position_rad[i] = a1[i] * now.position_rad[i] + (1 - a1[i]) * late.position_rad[i];
+    out.velocity_rad_s[i] = a1[i] * now.velocity_rad_s[i] + (1 - a1[i]) * late.velocity_rad_s[i];
+    out.acceleration_rad_s2[i] = a1[i] * now.acceleration_rad_s2[i] + (1 - a1[i]) * late.acceleration_rad_s2[i];
+  }
+  return out;
+}
+
+}  // namespace quell::shaper
