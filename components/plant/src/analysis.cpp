@@ -1,6 +1,7 @@
 #include "quell/plant/analysis.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -55,6 +56,44 @@ std::vector<Mode> modes_at(const RobotModel& model, const Vector3& theta, Motors
   }
   std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
   return modes;
+}
+
+DiscreteLinearization discretize_at(const RobotModel& model, const Vector3& theta, double dt_s) {
+  DiscreteLinearization out;
+  out.x_equilibrium = model.equilibrium(theta);
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = model.params().drives[i];
+    out.tau_equilibrium[i] = d.stiffness.torque(out.x_equilibrium[i] / d.gear_ratio - theta[i]) / d.gear_ratio;
+  }
+  Matrix12 A;
+  model.jacobian(out.x_equilibrium, out.tau_equilibrium, A);
+  Eigen::Matrix<double, 15, 15> augmented = Eigen::Matrix<double, 15, 15>::Zero();
+  augmented.topLeftCorner<12, 12>() = A * dt_s;
+  for (int i = 0; i < 3; ++i) augmented(6 + i, 12 + i) = dt_s / model.params().drives[i].motor_inertia_kgm2;  // ∂f/∂τ
+  const Eigen::Matrix<double, 15, 15> e = augmented.exp();
+  out.phi = e.topLeftCorner<12, 12>();
+  out.gamma = e.topRightCorner<12, 3>();
+  return out;
+}
+
+double zero_crossing_frequency(const std::vector<double>& signal, double dt) {
+  double start = 0;
+  for (std::size_t i = 0; i < std::max<std::size_t>(1, signal.size() / 20); ++i) start = std::max(start, std::abs(signal[i]));
+  std::size_t end = signal.size();
+  for (std::size_t i = signal.size(); i-- > 0;) {
+    if (std::abs(signal[i]) > 0.01 * start) {
+      end = i + 1;
+      break;
+    }
+  }
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < end; ++i) {
+    if (signal[i - 1] < 0 && signal[i] >= 0) {
+      crossings.push_back((static_cast<double>(i - 1) + signal[i - 1] / (signal[i - 1] - signal[i])) * dt);
+    }
+  }
+  if (crossings.size() < 3) return 0;
+  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
 }
 
 double effective_stiffness(const Stiffness& spring, double a) {

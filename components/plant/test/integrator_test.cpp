@@ -74,27 +74,7 @@ TEST(Integrator, DefaultTolerancesAgainstATightReference) {
   EXPECT_LT(worst_accel, 1e-3 * peak_accel);
 }
 
-// Upward zero crossings of a sampled signal give its frequency; only while the vibration is
-// above 1 % of its start, so that a decayed one's numerical noise does not count.
-double measured_frequency(const std::vector<double>& signal, double dt) {
-  double start = 0;
-  for (std::size_t i = 0; i < signal.size() / 20; ++i) start = std::max(start, std::abs(signal[i]));
-  std::size_t end = signal.size();
-  for (std::size_t i = signal.size(); i-- > 0;) {
-    if (std::abs(signal[i]) > 0.01 * start) {
-      end = i + 1;
-      break;
-    }
-  }
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < end; ++i) {
-    if (signal[i - 1] < 0 && signal[i] >= 0) {
-      crossings.push_back((static_cast<double>(i - 1) + signal[i - 1] / (signal[i - 1] - signal[i])) * dt);
-    }
-  }
-  if (crossings.size() < 3) return 0;
-  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
-}
+double measured_frequency(const std::vector<double>& signal, double dt) { return zero_crossing_frequency(signal, dt); }
 
 // Excites one linear mode (its shape, small enough to stay linear) and measures the
 // frequency of the free vibration.

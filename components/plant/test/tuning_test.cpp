@@ -56,14 +56,7 @@ Residual swing_move_residual(const RobotParams& base, double distance_rad) {
       amplitude = std::max(amplitude, std::abs(deflection.back()));
     }
   }
-  // Upward zero crossings of the deflection.
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < deflection.size(); ++i) {
-    if (deflection[i - 1] < 0 && deflection[i] >= 0)
-      crossings.push_back((static_cast<double>(i - 1) + deflection[i - 1] / (deflection[i - 1] - deflection[i])) * dt);
-  }
-  const double f = crossings.size() < 2 ? 0.0
-                                        : static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+  const double f = zero_crossing_frequency(deflection, dt);
   return {f, amplitude};
 }
 

@@ -33,6 +33,21 @@ std::vector<Mode> modes_at(const RobotModel& model, const Vector3& theta, Motors
 // (0: the small-amplitude stiffness k_low). [Hz]
 double swing_frequency_motor_held(const RobotModel& model, const Vector3& theta, double amplitude_rad);
 
+// The plant linearised at the static equilibrium of θ and discretised with a zero-order hold
+// over dt: Δx_{n+1} = Φ Δx_n + Γ Δτ_n (exact for the linear model: exp of the augmented matrix).
+struct DiscreteLinearization {
+  Matrix12 phi;
+  Eigen::Matrix<double, 12, 3> gamma;
+  State x_equilibrium;
+  Vector3 tau_equilibrium;
+};
+DiscreteLinearization discretize_at(const RobotModel& model, const Vector3& theta, double dt_s);
+
+// Frequency of a sampled oscillation from its upward zero crossings, counted only while it is
+// above 1 % of its initial peak (a decayed vibration's numerical noise does not count); 0 if
+// there are fewer than 3 crossings. [Hz]
+double zero_crossing_frequency(const std::vector<double>& signal, double dt_s);
+
 // Effective stiffness of a spring vibrating as δ = a sin(ωt): the first harmonic of τ(δ)
 // divided by a (harmonic balance); k(0) at a = 0.
 double effective_stiffness(const Stiffness& spring, double amplitude_rad);

@@ -1,0 +1,8 @@
+# The servo: P position / PI velocity cascade per axis (pure library), its analysis, its node.
+add_library(quell_servo src/servo.cpp src/params.cpp src/analysis.cpp src/closed_loop.cpp)
+target_include_directories(quell_servo PUBLIC include)
+target_link_libraries(quell_servo PUBLIC quell_plant quell_shaper PRIVATE quell_warnings)
+
+add_executable(quell_servo_test test/servo_test.cpp)
+target_link_libraries(quell_servo_test PRIVATE quell_servo quell_test_support quell_warnings)
+gtest_discover_tests(quell_servo_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

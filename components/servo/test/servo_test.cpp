@@ -1,0 +1,214 @@
+// The servo's closed loop with the flexible-joint plant: stable with margin everywhere, a
+// residual mode that stays the structure's, the link on target when the command ends, and the
+// step response's bandwidth and steady-state error.
+#include "quell/servo/servo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numbers>
+
+#include "quell/servo/analysis.hpp"
+#include "quell/servo/closed_loop.hpp"
+#include "quell/shaper/shaped_reference.hpp"
+
+namespace quell::servo {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+plant::RobotParams with_payload(double kg) {
+  auto p = plant::RobotParams::defaults();
+  p.payload_kg = kg;
+  return p;
+}
+
+TEST(Servo, TorqueLimitAndAntiWindup) {
+  const plant::RobotModel model(with_payload(0));
+  Servo servo(ServoParams::defaults(), model, 1e-3);
+  shaper::JointSample far;
+  far.position_rad = Vector3(0.5, 57 * kDeg, 36 * kDeg);  // 0.5 rad away on the swing axis
+  const Vector3 motor = servo.motor_reference(Vector3(0, 57 * kDeg, 36 * kDeg));
+  ServoOutput out{};
+  for (int n = 0; n < 200; ++n) out = servo.update(far, motor, Vector3::Zero());
+  EXPECT_DOUBLE_EQ(out.torque_Nm[0], ServoParams::defaults().axes[0].torque_limit_Nm);
+  EXPECT_EQ(out.saturated[0], 1.0);
+  EXPECT_EQ(servo.integrator()[0], 0.0) << "no wind-up while saturated";
+  // Once the error reverses, the torque leaves the limit at once.
+  shaper::JointSample back;
+  back.position_rad = Vector3(-0.5, 57 * kDeg, 36 * kDeg);
+  out = servo.update(back, motor, Vector3::Zero());
+  EXPECT_DOUBLE_EQ(out.torque_Nm[0], -ServoParams::defaults().axes[0].torque_limit_Nm);
+}
+
+TEST(Servo, HoldsTheEquilibriumWithGravityFeedforwardAlone) {
+  const plant::RobotModel model(with_payload(120));
+  Servo servo(ServoParams::defaults(), model, 1e-3);
+  const Vector3 theta(0.1, 57 * kDeg, 36 * kDeg);
+  shaper::JointSample ref;
+  ref.position_rad = theta;
+  const plant::State rest = model.equilibrium(theta);
+  const ServoOutput out = servo.update(ref, rest.segment<3>(0), Vector3::Zero());
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = model.params().drives[i];
+    const double hold = d.stiffness.torque(rest[i] / d.gear_ratio - theta[i]) / d.gear_ratio;
+    EXPECT_NEAR(out.torque_Nm[i], hold, 1e-9) << "axis " << i;
+  }
+}
+
+// Every configuration of a grid over the joint ranges (the parallelogram's limits kept), at
+// 0, 60 and 120 kg: stable, every oscillatory pole damped ≥ 1 %, and still stable with every
+// loop gain ×1.5 and ×0.67 (gain margin).
+TEST(ServoClosedLoop, StableWithMarginEverywhere) {
+  const auto params = ServoParams::defaults();
+  const auto limits = shaper::JointLimits::defaults();
+  int checked = 0;
+  double worst_zeta = 1, worst_radius = 0;
+  for (double payload : {0.0, 60.0, 120.0}) {
+    const plant::RobotModel model(with_payload(payload));
+    for (double t2 = 0; t2 <= 150; t2 += 15) {
+      for (double t3 = -60; t3 <= 75; t3 += 15) {
+        const double fold = (t2 - t3) * kDeg;
+        if (fold < limits.min_parallelogram_rad || fold > limits.max_parallelogram_rad) continue;
+        const Vector3 theta(0, t2 * kDeg, t3 * kDeg);
+        const auto poles = closed_loop_poles(params, model, theta, 1e-3);
+        worst_radius = std::max(worst_radius, spectral_radius(poles));
+        for (const auto& p : poles) {
+          if (p.frequency_hz > 0.1) worst_zeta = std::min(worst_zeta, p.damping_ratio);
+        }
+        EXPECT_LT(spectral_radius(poles), 1.0) << payload << " kg at " << t2 << "/" << t3;
+        EXPECT_LT(spectral_radius(closed_loop_poles(params, model, theta, 1e-3, 1.5)), 1.0) << "gain x1.5";
+        EXPECT_LT(spectral_radius(closed_loop_poles(params, model, theta, 1e-3, 0.67)), 1.0) << "gain x0.67";
+        ++checked;
+      }
+    }
+  }
+  std::printf("closed loop over %d configurations: spectral radius <= %.5f, oscillatory poles damped >= %.3f\n",
+              checked, worst_radius, worst_zeta);
+  EXPECT_GE(worst_zeta, 0.01);
+  EXPECT_GT(checked, 150);
+}
+
+// The motor-held swing link, released at 57°/36° with 120 kg from `deflection`, ringing for
+// 1.5 s: its frequency by zero crossings.
+double motor_held_ring(double deflection_rad) {
+  auto p = with_payload(120);
+  p.drives[0].motor_inertia_kgm2 = 1e9;  // a motor that does not move
+  const plant::RobotModel model(p);
+  const Vector3 theta(0, 57 * kDeg, 36 * kDeg);
+  const plant::State rest = model.equilibrium(theta);
+  plant::State x = rest;
+  x[3] -= deflection_rad;
+  plant::Integrator integrator(model, x);
+  Vector3 hold;
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = p.drives[i];
+    hold[i] = d.stiffness.torque(rest[i] / d.gear_ratio - rest[3 + i]) / d.gear_ratio;
+  }
+  std::vector<double> swing;
+  for (int n = 0; n < 1500; ++n) {
+    integrator.advance(hold, 1e-3);
+    swing.push_back(integrator.state()[3] - theta[0]);
+  }
+  return plant::zero_crossing_frequency(swing, 1e-3);
+}
+
+// The swing axis's residual vibration after a 60° move in 1 s under the servo rings within
+// 10 % of the motor-held mode at the same amplitude: the servo holds the motor stiffly enough
+// that what is left is the structure's vibration. (The spring is nonlinear, so frequencies
+// are compared at equal amplitude; the servo's smoother motor leaves less deflection than a
+// perfectly held motor does, README "Servo".)
+TEST(ServoClosedLoop, SwingResidualStaysTheMotorHeldMode) {
+  const shaper::Trajectory move({"swing-60", {Vector3(-30, 57, 36) * kDeg, Vector3(30, 57, 36) * kDeg}, {1.0}, 0.25});
+  const auto run = run_closed_loop(with_payload(120), ServoParams::defaults(), [&](double t) { return move.at(t); }, 2500);
+  std::vector<double> deflection;
+  double peak = 0;
+  for (std::size_t n = 1000; n < run.samples.size(); ++n) {
+    const auto& s = run.samples[n];
+    deflection.push_back(s.motor_angle_rad[0] / 120.0 - s.link_angle_rad[0]);
+    peak = std::max(peak, std::abs(deflection.back()));
+  }
+  const double closed = plant::zero_crossing_frequency(deflection, 1e-3);
+  const double held = motor_held_ring(peak);
+  std::printf("swing residual under the servo: %.3f Hz from %.2f mrad; motor held from the same deflection: %.3f Hz\n",
+              closed, peak * 1e3, held);
+  EXPECT_NEAR(closed, held, 0.1 * held);
+  EXPECT_EQ(run.saturated_ticks, 0);
+}
+
+// Linearised, at every pose and payload: the closed loop's swing mode within 10 % of the
+// motor-held swing mode.
+TEST(ServoClosedLoop, LinearSwingModeWithinTenPercentOfMotorHeld) {
+  for (double payload : {0.0, 60.0, 120.0}) {
+    const plant::RobotModel model(with_payload(payload));
+    for (auto [t2, t3] : std::vector<std::pair<double, double>>{{90, 0}, {57, 36}, {26, 0}, {132, 14}, {70, -20}}) {
+      const Vector3 theta(0, t2 * kDeg, t3 * kDeg);
+      const double held = plant::swing_frequency_motor_held(model, theta, 0.0);
+      double closed = 0;
+      for (const auto& p : closed_loop_poles(ServoParams::defaults(), model, theta, 1e-3)) {
+        if (p.swing_share > 0.9 && p.frequency_hz > 0.5) {
+          closed = p.frequency_hz;
+          break;
+        }
+      }
+      EXPECT_NEAR(closed, held, 0.1 * held) << payload << " kg at " << t2 << "/" << t3;
+    }
+  }
+}
+
+// When the commanded move ends the link is within 0.2° of its target on every axis: the
+// servo's own transient is done and what remains is structural vibration, whose mean over
+// the following second (when it has decayed a little) is what we compare.
+TEST(ServoClosedLoop, LinkOnTargetWhenTheCommandEnds) {
+  for (int number : {1, 2}) {
+    const shaper::Trajectory traj(shaper::table3_trajectory(number));
+    for (double payload : {0.0, 60.0, 120.0}) {
+      const auto end = static_cast<uint32_t>(std::lround(traj.duration() / 1e-3));
+      const auto run = run_closed_loop(with_payload(payload), ServoParams::defaults(), [&](double t) { return traj.at(t); }, end + 1000);
+      Vector3 mean = Vector3::Zero();
+      for (uint32_t n = end; n < end + 1000; ++n) mean += run.samples[n].link_angle_rad / 1000.0;
+      const Vector3 at_end = run.samples[end].link_angle_rad - traj.spec().points_rad.back();
+      const Vector3 error = mean - traj.spec().points_rad.back();
+      std::printf("trajectory %d, %3.0f kg: link error at the end %+.3f %+.3f %+.3f deg, its mean over 1 s %+.4f %+.4f %+.4f deg\n",
+                  number, payload, at_end[0] / kDeg, at_end[1] / kDeg, at_end[2] / kDeg, error[0] / kDeg, error[1] / kDeg,
+                  error[2] / kDeg);
+      EXPECT_LT(error.cwiseAbs().maxCoeff(), 0.2 * kDeg) << "trajectory " << number << ", " << payload << " kg";
+      EXPECT_EQ(run.saturated_ticks, 0) << "torque limits reached";
+    }
+  }
+}
+
+// A small step on each axis at a time (the link reference steps by 0.2°): rise time 10-90 %
+// of the link, bandwidth ≈ 0.35 / t_r, and the steady-state error: the mean error over the
+// last second of 6 s (the structure's own vibration averages out).
+TEST(ServoClosedLoop, StepResponseBandwidthAndSteadyStateError) {
+  const Vector3 start(0, 57 * kDeg, 36 * kDeg);
+  for (int axis = 0; axis < 3; ++axis) {
+    Vector3 target = start;
+    target[axis] += 0.2 * kDeg;
+    const auto run = run_closed_loop(with_payload(120), ServoParams::defaults(),
+                                     [&](double t) {
+                                       shaper::JointSample s;
+                                       s.position_rad = t < 0.05 ? start : target;
+                                       return s;
+                                     },
+                                     6050);
+    double t10 = 0, t90 = 0;
+    for (std::size_t n = 50; n < run.samples.size(); ++n) {
+      const double progress = (run.samples[n].link_angle_rad[axis] - start[axis]) / (0.2 * kDeg);
+      if (t10 == 0 && progress >= 0.1) t10 = static_cast<double>(n) * 1e-3;
+      if (t90 == 0 && progress >= 0.9) t90 = static_cast<double>(n) * 1e-3;
+    }
+    double error = 0;
+    for (std::size_t n = run.samples.size() - 1000; n < run.samples.size(); ++n) {
+      error += (run.samples[n].link_angle_rad[axis] - target[axis]) / 1000.0;
+    }
+    std::printf("axis %d step: rise %.1f ms, bandwidth %.1f Hz, steady-state error %.2e deg\n", axis + 1,
+                (t90 - t10) * 1e3, 0.35 / (t90 - t10), error / kDeg);
+    EXPECT_GT(t90, t10);
+    EXPECT_LT(std::abs(error), 0.01 * 0.2 * kDeg) << "under 1 % of the step";
+  }
+}
+
+}  // namespace
+}  // namespace quell::servo
