@@ -1,0 +1,8 @@
+# The tip accelerometer emulator (pure library) and its node.
+add_library(quell_accel src/accelerometer.cpp)
+target_include_directories(quell_accel PUBLIC include)
+target_link_libraries(quell_accel PUBLIC Eigen3::Eigen PRIVATE quell_warnings)
+
+add_executable(quell_accel_test test/accelerometer_test.cpp)
+target_link_libraries(quell_accel_test PRIVATE quell_accel quell_test_support quell_warnings)
+gtest_discover_tests(quell_accel_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
