@@ -1,0 +1,30 @@
+// Identification of a residual vibration's mode from the unshaped run (what eqs. 16-17 need):
+// the frequency from the spectrum's peak (Hann window, zero-padded FFT with FFTW, parabolic
+// interpolation of the log magnitude), then frequency and damping together from a least-squares
+// fit of a damped sine to the window (Levenberg-Marquardt), started from that peak and the decay
+// of the extrema.
+#pragma once
+
+#include <vector>
+
+#include "quell/learner/measures.hpp"
+
+namespace quell::learner {
+
+struct IdentifiedMode {
+  double frequency_hz = 0;   // damped frequency f_d
+  double natural_hz = 0;     // f_n = f_d / √(1 − ζ²)
+  double damping_ratio = 0;
+  double amplitude = 0;      // first extremum's magnitude in the window
+  int extrema = 0;           // how many the decay fit used
+};
+
+// Throws std::runtime_error naming the problem when the window holds no clear vibration.
+IdentifiedMode identify_mode(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
+                             double min_hz = 1.5, double max_hz = 30.0);
+
+// |X(f)| of the window's samples (Hann), on a grid of `bins` frequencies from 0 to fs/2.
+std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
+                                       std::size_t padded_length);
+
+}  // namespace quell::learner

@@ -1,0 +1,89 @@
+#include "quell/learner/measures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "quell/learner/identify.hpp"
+
+namespace quell::learner {
+namespace {
+
+constexpr double kDt = 1e-3;
+
+std::vector<double> damped(double f, double zeta, double start, int samples, double amplitude = 1.0, double phase = 0) {
+  std::vector<double> x(samples, 0.0);
+  const double wn = 2 * std::numbers::pi * f / std::sqrt(1 - zeta * zeta);
+  for (int n = 0; n < samples; ++n) {
+    const double t = n * kDt - start;
+    if (t >= 0) x[n] = amplitude * std::exp(-zeta * wn * t) * std::sin(2 * std::numbers::pi * f * t + phase);
+  }
+  return x;
+}
+
+TEST(Measures, MIsTheTrapezoidalIntegralOfTheNormOverTheWindow) {
+  Signals nu;
+  for (auto& s : nu) s.assign(3000, 0.0);
+  for (int n = 0; n < 3000; ++n) nu[2][n] = 2.0;  // constant 2 m/s² on one axis
+  const ResidualWindow w{1.0, 1.5};
+  EXPECT_NEAR(integrate_window(norm_of(nu), kDt, w), 3.0, 1e-12);
+  for (int n = 0; n < 3000; ++n) nu[0][n] = n * kDt;  // a ramp on another
+  std::vector<double> ramp(3000);
+  for (int n = 0; n < 3000; ++n) ramp[n] = n * kDt;
+  EXPECT_NEAR(integrate_window(ramp, kDt, w), 0.5 * (2.5 * 2.5 - 1.0), 1e-9);
+  EXPECT_THROW(integrate_window(ramp, kDt, {2.0, 1.5}), std::invalid_argument) << "window beyond the record";
+}
+
+TEST(Measures, SplitByAxisRecoversTheJointAccelerations) {
+  Matrix3 J;
+  J << 0.0, -1.05, -1.05, 1.73, 0.0, 0.0, 0.0, 0.68, 1.05;
+  const double theta1 = 0.4;
+  Signals nu;
+  for (auto& s : nu) s.resize(10);
+  for (int n = 0; n < 10; ++n) {
+    const Vector3 qdd(0.1 * n, -0.2, 0.05 * n * n);
+    const Vector3 a_W = J * qdd;
+    const double c = std::cos(theta1), s = std::sin(theta1);
+    nu[0][n] = c * a_W[0] + s * a_W[1];  // into the sensor frame
+    nu[1][n] = -s * a_W[0] + c * a_W[1];
+    nu[2][n] = a_W[2];
+  }
+  const AxisVibration split = split_by_axis(nu, J, theta1);
+  for (int n = 0; n < 10; ++n) {
+    EXPECT_NEAR(split.joint_accel[0][n], 0.1 * n, 1e-12);
+    EXPECT_NEAR(split.joint_accel[1][n], -0.2, 1e-12);
+    EXPECT_NEAR(split.tip_share[1][n], 0.2 * J.col(1).norm(), 1e-12);
+  }
+}
+
+TEST(Measures, PhaseOfAShiftedVibration) {
+  const auto base = damped(3.5, 0.03, 1.0, 3000);
+  const auto lead = damped(3.5, 0.03, 1.0, 3000, 0.3, 0.8);
+  const double phi = phase_against(lead, base, 2 * std::numbers::pi * 3.5, kDt, {1.0, 1.5});
+  EXPECT_NEAR(phi, 0.8, 0.02);
+  EXPECT_NEAR(phase_against(damped(3.5, 0.03, 1.0, 3000, 1, -2.5), base, 2 * std::numbers::pi * 3.5, kDt, {1.0, 1.5}), -2.5,
+              0.02);
+}
+
+TEST(Identify, RecoversFrequencyAndDampingFromANoisyDecay) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (const auto& [f, zeta] : std::vector<std::pair<double, double>>{{3.5, 0.03}, {5.7, 0.05}, {2.4, 0.02}}) {
+    auto x = damped(f, zeta, 1.0, 3000);
+    for (double& v : x) v += noise(rng);
+    const IdentifiedMode mode = identify_mode(x, kDt, {1.0, 1.5});
+    EXPECT_NEAR(mode.frequency_hz, f, 0.01 * f) << f;
+    EXPECT_NEAR(mode.damping_ratio, zeta, 0.15 * zeta) << f;
+    EXPECT_GT(mode.extrema, 5);
+  }
+}
+
+TEST(Identify, NoVibrationIsAClearError) {
+  std::vector<double> flat(3000, 0.0);
+  EXPECT_THROW(identify_mode(flat, kDt, {1.0, 1.5}), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace quell::learner
