@@ -38,4 +38,5 @@ include(GoogleTest)
 
 add_subdirectory(idl)
 add_subdirectory(components)
+add_subdirectory(deploy)
 add_subdirectory(tests)

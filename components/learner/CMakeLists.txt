@@ -1,9 +1,10 @@
 # The learner: residual-vibration measures, identification and LIST (pure library), its node.
+find_package(nlohmann_json 3 REQUIRED)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
-add_library(quell_learner src/filter.cpp src/measures.cpp src/identify.cpp)
+add_library(quell_learner src/filter.cpp src/measures.cpp src/identify.cpp src/campaign.cpp src/output.cpp src/launch_config.cpp)
 target_include_directories(quell_learner PUBLIC include PRIVATE ${FFTW3_INCLUDE_DIR})
-target_link_libraries(quell_learner PUBLIC Eigen3::Eigen PRIVATE ${FFTW3_LIBRARY} quell_warnings)
+target_link_libraries(quell_learner PUBLIC Eigen3::Eigen quell_common quell_shaper quell_servo quell_plant PRIVATE ${FFTW3_LIBRARY} nlohmann_json::nlohmann_json quell_warnings)
 
 add_executable(quell_learner_test test/filter_test.cpp test/measures_test.cpp)
 target_link_libraries(quell_learner_test PRIVATE quell_learner quell_test_support quell_warnings)

@@ -1,7 +1,7 @@
 # The servo: P position / PI velocity cascade per axis (pure library), its analysis, its node.
 add_library(quell_servo src/servo.cpp src/params.cpp src/analysis.cpp src/closed_loop.cpp)
 target_include_directories(quell_servo PUBLIC include)
-target_link_libraries(quell_servo PUBLIC quell_plant quell_shaper PRIVATE quell_warnings)
+target_link_libraries(quell_servo PUBLIC quell_plant quell_motion PRIVATE quell_warnings)
 
 add_executable(quell_servo_test test/servo_test.cpp)
 target_link_libraries(quell_servo_test PRIVATE quell_servo quell_test_support quell_warnings)

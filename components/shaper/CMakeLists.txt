@@ -1,15 +1,24 @@
-# The shaper: reference trajectories and input shapers (pure library), and its node.
-add_library(quell_shaper
+# The shaper. quell_motion: reference trajectories and input shapers (pure, no robot model);
+# quell_shaper: what the shaper process computes per Trial (with TVIST's frequency map from
+# the closed-loop model); and the node.
+add_library(quell_motion
   src/trajectory.cpp
   src/trajectory_file.cpp
   src/impulses.cpp
   src/shaped_reference.cpp)
+target_include_directories(quell_motion PUBLIC include)
+target_link_libraries(quell_motion PUBLIC Eigen3::Eigen quell_common PRIVATE quell_warnings)
+
+add_library(quell_shaper
+  src/frequency_map.cpp
+  src/trial_shaper.cpp)
 target_include_directories(quell_shaper PUBLIC include)
-target_link_libraries(quell_shaper PUBLIC Eigen3::Eigen quell_common PRIVATE quell_warnings)
+target_link_libraries(quell_shaper PUBLIC quell_motion quell_servo quell_plant PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test
   test/trajectory_test.cpp
   test/impulses_test.cpp
-  test/shaped_reference_test.cpp)
+  test/shaped_reference_test.cpp
+  test/map_debug_test.cpp)
 target_link_libraries(quell_shaper_test PRIVATE quell_shaper quell_test_support quell_warnings)
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

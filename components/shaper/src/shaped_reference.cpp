@@ -31,14 +31,16 @@ JointSample ShapedReference::at(double t) const {
   return out;
 }
 
-JointSample ShapedReference::at_time_varying(double t, const Vector3& a1, const Vector3& t2_s) const {
+JointSample ShapedReference::at_time_varying(double t, const Vector3& a1, const Vector3& t2_s, const Vector3& t2_rate) const {
   JointSample out;
   const JointSample now = trajectory_.at(t);
   for (int i = 0; i < 3; ++i) {
     const JointSample late = trajectory_.at(t - t2_s[i]);
     out.position_rad[i] = a1[i] * now.position_rad[i] + (1 - a1[i]) * late.position_rad[i];
-    out.velocity_rad_s[i] = a1[i] * now.velocity_rad_s[i] + (1 - a1[i]) * late.velocity_rad_s[i];
-    out.acceleration_rad_s2[i] = a1[i] * now.acceleration_rad_s2[i] + (1 - a1[i]) * late.acceleration_rad_s2[i];
+    const double chain = 1 - t2_rate[i];  // d(t − T2(t))/dt
+    out.velocity_rad_s[i] = a1[i] * now.velocity_rad_s[i] + (1 - a1[i]) * late.velocity_rad_s[i] * chain;
+    out.acceleration_rad_s2[i] =
+        a1[i] * now.acceleration_rad_s2[i] + (1 - a1[i]) * late.acceleration_rad_s2[i] * chain * chain;
   }
   return out;
 }

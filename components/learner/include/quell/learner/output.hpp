@@ -1,0 +1,24 @@
+// The output files of a launch (ARCHITECTURE.md "Output contract"): summary.json and
+// runs/NNN-MODE.csv.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "quell/learner/campaign.hpp"
+
+namespace quell::learner {
+
+struct CampaignResult {
+  std::optional<double> M_none, M_ist, M_tvist, M_list;
+  uint32_t list_trials = 0;
+};
+CampaignResult result_of(const std::vector<RunRecord>& runs);
+
+// Writes DIR/summary.json (atomically: a temporary file renamed into place).
+void write_summary(const std::string& dir, const CampaignConfig& config, const Campaign& campaign,
+                   const std::vector<RunRecord>& runs);
+// Writes DIR/runs/NNN-MODE.csv: header t,ax,ay,az, one row per raw sample [m/s²].
+void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s);
+
+}  // namespace quell::learner

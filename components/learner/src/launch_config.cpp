@@ -1,0 +1,82 @@
+#include "quell/learner/launch_config.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "quell/config.hpp"
+
+namespace quell::learner {
+
+LaunchConfig load_launch_config(const std::string& path) {
+  LaunchConfig c;
+  ConfigReader r(path);
+  std::string trajectory = c.campaign.trajectory_label;
+  r.text("run.trajectory", trajectory, 4096);
+  r.number("run.payload_kg", c.campaign.payload_kg, 0, 200, "kg");
+  int64_t seed = static_cast<int64_t>(c.campaign.seed);
+  r.integer("run.seed", seed, 0, INT64_MAX);
+  r.text("run.mode", c.mode, 256);
+  r.text("run.deployment", c.campaign.deployment, 16);
+  r.integer("run.trials", c.list_trials, 1, 1000);
+  r.number("run.dt_s", c.campaign.dt_s, 1e-4, 0.01, "s");
+  r.number("run.residual_window_s", c.campaign.residual_window_s, 0.2, 10, "s");
+  r.text("run.out", c.out_dir, 4096);
+  int64_t domain = c.domain, robot = c.campaign.robot;
+  r.integer("dds.domain", domain, 0, 230);
+  r.integer("dds.robot", robot, 0, 1000000);
+  std::string plant = "plant.toml";
+  r.text("files.plant", plant, 4096);
+  r.reject_unknown_keys();
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  auto relative = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (base / p).string(); };
+  c.campaign.trajectory_label = (trajectory == "1" || trajectory == "2") ? trajectory : relative(trajectory);
+  c.campaign.seed = static_cast<uint64_t>(seed);
+  c.domain = static_cast<uint32_t>(domain);
+  c.campaign.robot = static_cast<uint32_t>(robot);
+  c.plant_config = plant.empty() ? "" : relative(plant);
+  c.out_dir = relative(c.out_dir);
+  return c;
+}
+
+std::vector<std::string> expand_modes(const std::string& mode) {
+  std::vector<std::string> out{"none"};
+  if (mode == "all") {
+    out.insert(out.end(), {"ist", "tvist"});  // and LIST, with issue #5
+    return out;
+  }
+  std::string::size_type start = 0;
+  while (start <= mode.size()) {
+    const auto end = std::min(mode.find(',', start), mode.size());
+    const std::string name = mode.substr(start, end - start);
+    start = end + 1;
+    if (name.empty()) continue;
+    if (!is_mode(name)) {
+      throw ConfigError("--mode: unknown mode '" + name +
+                        "' (all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
+    }
+    if (name == "list") throw ConfigError("--mode: 'list' (the LIST learner) arrives with issue #5");
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+  }
+  return out;
+}
+
+shaper::TrajectorySpec resolve_trajectory(const std::string& which) {
+  if (which == "1") return shaper::table3_trajectory(1);
+  if (which == "2") return shaper::table3_trajectory(2);
+  if (!std::filesystem::exists(which)) {
+    throw ConfigError("--trajectory: '" + which + "' is neither 1, 2 nor an existing trajectory file");
+  }
+  shaper::JointLimits limits = shaper::JointLimits::defaults();
+  return shaper::load_trajectory_file(which, limits);
+}
+
+void finalise(LaunchConfig& c) {
+  if (c.campaign.deployment != "processes" && c.campaign.deployment != "single" && c.campaign.deployment != "netns") {
+    throw ConfigError("--deployment: '" + c.campaign.deployment + "' is not one of processes, single, netns");
+  }
+  c.campaign.trajectory = resolve_trajectory(c.campaign.trajectory_label);
+  c.campaign.modes = expand_modes(c.mode);
+  c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
+}
+
+}  // namespace quell::learner

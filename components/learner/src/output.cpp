@@ -1,0 +1,104 @@
+#include "quell/learner/output.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace quell::learner {
+
+namespace {
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+nlohmann::json vec(const Vector3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+}  // namespace
+
+CampaignResult result_of(const std::vector<RunRecord>& runs) {
+  CampaignResult r;
+  for (const auto& run : runs) {
+    if (run.mode == "none" && !r.M_none) r.M_none = run.M;
+    if (run.mode == "ist") r.M_ist = run.M;
+    if (run.mode == "tvist") r.M_tvist = run.M;
+    if (run.mode == "list") {
+      r.M_list = run.M;
+      ++r.list_trials;
+    }
+  }
+  return r;
+}
+
+void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign, const std::vector<RunRecord>& runs) {
+  using nlohmann::json;
+  json config = {{"trajectory", c.trajectory_label},
+                 {"trajectory_name", c.trajectory.name},
+                 {"payload_kg", c.payload_kg},
+                 {"seed", c.seed},
+                 {"deployment", c.deployment},
+                 {"robot", c.robot},
+                 {"dt_s", c.dt_s},
+                 {"tick_count", campaign.tick_count()},
+                 {"modes", c.modes}};
+  json identified = json::array();
+  for (int i = 0; i < 3; ++i) {
+    const auto& m = campaign.identified()[i];
+    identified.push_back(m ? json{{"frequency_hz", m->frequency_hz}, {"natural_hz", m->natural_hz},
+                                  {"damping_ratio", m->damping_ratio}}
+                           : json(nullptr));
+  }
+  json out_runs = json::array();
+  for (const auto& r : runs) {
+    json shaper = json::object();
+    const char* axes[3] = {"theta1", "theta2", "theta3"};
+    for (int i = 0; i < 3; ++i) shaper[axes[i]] = {{"type", r.shaper[i].type}, {"A", r.shaper[i].A}, {"T", r.shaper[i].T}};
+    out_runs.push_back({{"index", r.index},
+                        {"mode", r.mode},
+                        {"trial", r.trial},
+                        {"shaper", shaper},
+                        {"residual_start_s", r.residual_start_s},
+                        {"residual_window_s", r.residual_window_s},
+                        {"M", r.M},
+                        {"M_axis", vec(r.M_axis)},
+                        {"phi", r.phi ? vec(*r.phi) : json(nullptr)},
+                        {"rule", nullptr},
+                        {"accel_sha256", r.accel_sha256}});
+  }
+  const CampaignResult res = result_of(runs);
+  auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  json summary = {{"config", config},
+                  {"identified", identified},
+                  {"runs", out_runs},
+                  {"result",
+                   {{"M_none", opt(res.M_none)},
+                    {"M_ist", opt(res.M_ist)},
+                    {"M_tvist", opt(res.M_tvist)},
+                    {"M_list", opt(res.M_list)},
+                    {"list_trials", res.list_trials}}}};
+  std::filesystem::create_directories(dir);
+  write_atomically(std::filesystem::path(dir) / "summary.json", summary.dump(2) + "\n");
+}
+
+void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
+  const std::filesystem::path runs = std::filesystem::path(dir) / "runs";
+  std::filesystem::create_directories(runs);
+  char name[64];
+  std::snprintf(name, sizeof name, "%03u-%s.csv", run.index, run.mode.c_str());
+  std::string text = "t,ax,ay,az\n";
+  char line[160];
+  for (std::size_t n = 0; n < run.samples.size(); ++n) {
+    const auto& s = run.samples[n];
+    std::snprintf(line, sizeof line, "%.6f,%.17g,%.17g,%.17g\n", static_cast<double>(n) * dt_s, s[0], s[1], s[2]);
+    text += line;
+  }
+  write_atomically(runs / name, text);
+}
+
+}  // namespace quell::learner

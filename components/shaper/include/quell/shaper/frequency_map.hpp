@@ -1,0 +1,40 @@
+// The configuration-dependent frequency map TVIST and conventional IST use: the residual
+// mode frequency of each axis as a function of the arm's pose, anchored at the frequency
+// identified at the final pose (the model supplies only how it varies, as Rappole's look-up
+// table does):
+//   f_i(θ) = f_i,id · f_k(θ) / f_k(θ_final)
+// with f_k the closed-loop mode (plant and servo linearised at θ, servo/analysis.hpp) that
+// axis i follows: the swing mode for θ1; for θ2 and θ3 the arm mode (of the two, lower first)
+// nearest to the identified frequency at the final pose. Tabulated on a 2° grid over the
+// trajectory's range of θ2, θ3 and interpolated bilinearly.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "quell/plant/model.hpp"
+#include "quell/servo/servo.hpp"
+
+namespace quell::shaper {
+
+class FrequencyMap {
+ public:
+  // `anchor_hz[i]` ≤ 0: axis i has no identified mode; its frequency is reported as 0.
+  FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+               const Eigen::Vector3d& final_pose_rad, const Eigen::Vector3d& anchor_hz, double theta2_min,
+               double theta2_max, double theta3_min, double theta3_max);
+
+  [[nodiscard]] Eigen::Vector3d frequency_hz(const Eigen::Vector3d& theta) const;
+
+ private:
+  [[nodiscard]] Eigen::Vector3d lookup(double theta2, double theta3) const;  // swing, arm low, arm high
+
+  Eigen::Vector3d anchor_hz_;
+  Eigen::Vector3d final_;
+  std::array<int, 3> follows_{0, 1, 1};  // which of (swing, arm low, arm high) each axis follows
+  double t2_min_, t3_min_, step_;
+  int n2_, n3_;
+  std::vector<Eigen::Vector3d> grid_;  // [i2 * n3 + i3]
+};
+
+}  // namespace quell::shaper

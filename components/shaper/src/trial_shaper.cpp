@@ -1,0 +1,111 @@
+#include "quell/shaper/trial_shaper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace quell::shaper {
+
+TrajectorySpec trajectory_of(const quell_Trial& trial) {
+  if (trial.point_count < 2 || trial.point_count > quell_MAX_POINTS) {
+    throw std::invalid_argument("Trial " + std::to_string(trial.number) + ": point_count must be in [2, 8], got " +
+                                std::to_string(trial.point_count));
+  }
+  TrajectorySpec spec;
+  spec.name = "trial";
+  for (int k = 0; k < trial.point_count; ++k) {
+    spec.points_rad.emplace_back(trial.points_rad[k][0], trial.points_rad[k][1], trial.points_rad[k][2]);
+  }
+  for (int k = 0; k + 1 < trial.point_count; ++k) spec.durations_s.push_back(trial.durations_s[k]);
+  spec.ramp_fraction = trial.ramp_fraction;
+  return spec;
+}
+
+namespace {
+ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
+  if (axis.type == quell_SHAPER_NONE) return {{1.0, 0.0}};
+  if (axis.impulse_count < 1 || axis.impulse_count > quell_MAX_IMPULSES) {
+    throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse_count must be in [1, 5]");
+  }
+  ImpulseSequence seq;
+  for (int k = 0; k < axis.impulse_count; ++k) {
+    if (!std::isfinite(axis.amplitude[k]) || !std::isfinite(axis.time_s[k]) || axis.time_s[k] < 0 || axis.time_s[k] > 10) {
+      throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse " + std::to_string(k) +
+                                  " has an impossible amplitude or time");
+    }
+    seq.push_back({axis.amplitude[k], axis.time_s[k]});
+  }
+  return seq;
+}
+}  // namespace
+
+TrialShaper::TrialShaper(const quell_Trial& trial, const plant::RobotParams& robot, const servo::ServoParams& servo)
+    : trajectory_(trajectory_of(trial)), dt_(trial.dt_s) {
+  std::array<ImpulseSequence, 3> axes;
+  Vector3 anchor = Vector3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const quell_AxisShaper& axis = trial.shaper[i];
+    if (axis.type == quell_SHAPER_TVIST) {
+      // A1 from eq. 16 (in amplitude[0]); T2(t) from the map anchored at the identified frequency.
+      if (!(axis.frequency_hz > 0) || !(axis.damping_ratio >= 0 && axis.damping_ratio < 1) ||
+          !(axis.amplitude[0] > 0.4 && axis.amplitude[0] <= 1)) {
+        throw std::invalid_argument("axis " + std::to_string(i + 1) + ": TVIST needs frequency > 0, 0 <= zeta < 1, A1 in (0.4, 1]");
+      }
+      tvist_[i] = true;
+      a1_[i] = axis.amplitude[0];
+      zeta_[i] = axis.damping_ratio;
+      anchor[i] = axis.frequency_hz;
+      axes[i] = {{1.0, 0.0}};
+    } else {
+      axes[i] = impulses_of(axis, i);
+    }
+  }
+  shaped_ = std::make_unique<ShapedReference>(trajectory_, axes);
+  if (tvist_.any()) {
+    double t2_lo = 10, t2_hi = -10, t3_lo = 10, t3_hi = -10;
+    for (const auto& p : trajectory_.spec().points_rad) {
+      t2_lo = std::min(t2_lo, p[1]);
+      t2_hi = std::max(t2_hi, p[1]);
+      t3_lo = std::min(t3_lo, p[2]);
+      t3_hi = std::max(t3_hi, p[2]);
+    }
+    auto with_payload = robot;
+    with_payload.payload_kg = trial.payload_kg;
+    map_ = std::make_unique<FrequencyMap>(with_payload, servo, trial.dt_s, trajectory_.spec().points_rad.back(), anchor, t2_lo,
+                                          t2_hi, t3_lo, t3_hi);
+    const Vector3 f0 = map_->frequency_hz(trajectory_.spec().points_rad.front());
+    for (int i = 0; i < 3; ++i) {
+      if (tvist_[i]) t2_[i] = 0.5 / (f0[i] * std::sqrt(1 - zeta_[i] * zeta_[i]));  // eq. 17 at the start
+    }
+  }
+}
+
+JointSample TrialShaper::command(uint32_t tick, const std::optional<Vector3>& previous_link_angles) {
+  const double t = tick * dt_;
+  if (!tvist_.any()) return shaped_->at(t);
+  if (previous_link_angles) {
+    // Eq. 21: T2(t) = π / (ω(θ(t)) √(1 − ζ²)) = 1 / (2 f_d(θ)), from the measured pose.
+    // T2 may change by at most half a tick per tick: the delayed reference r(t − T2(t)) then
+    // always moves forward in time (d(t − T2)/dt ≥ 1/2), however fast the pose changes.
+    const Vector3 f = map_->frequency_hz(*previous_link_angles);
+    for (int i = 0; i < 3; ++i) {
+      if (!tvist_[i] || !(f[i] > 0)) continue;
+      const double target = 0.5 / (f[i] * std::sqrt(1 - zeta_[i] * zeta_[i]));
+      const double next = std::clamp(target, t2_[i] - 0.5 * dt_, t2_[i] + 0.5 * dt_);
+      t2_rate_[i] = (next - t2_[i]) / dt_;
+      t2_[i] = next;
+    }
+  }
+  JointSample fixed = shaped_->at(t);
+  const JointSample varying = shaped_->at_time_varying(t, a1_, t2_, t2_rate_);
+  for (int i = 0; i < 3; ++i) {
+    if (!tvist_[i]) continue;
+    fixed.position_rad[i] = varying.position_rad[i];
+    fixed.velocity_rad_s[i] = varying.velocity_rad_s[i];
+    fixed.acceleration_rad_s2[i] = varying.acceleration_rad_s2[i];
+  }
+  return fixed;
+}
+
+}  // namespace quell::shaper

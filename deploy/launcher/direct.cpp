@@ -1,0 +1,30 @@
+#include "direct.hpp"
+
+#include "quell/plant/simulation.hpp"
+#include "quell/shaper/trial_shaper.hpp"
+
+namespace quell::launch {
+
+std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config) {
+  auto robot = config.plant.robot;
+  robot.payload_kg = trial.payload_kg;
+  const Eigen::Vector3d start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
+  plant::PlantSimulation plant(robot, start, trial.dt_s, config.plant.tolerances);
+  shaper::TrialShaper shaper(trial, config.plant.robot, config.servo);
+  servo::Servo servo(config.servo, plant.model(), trial.dt_s);
+  accel::Accelerometer sensor(config.accel, accel::Accelerometer::trial_seed(trial.seed, trial.robot), trial.dt_s);
+  std::vector<Eigen::Vector3d> samples;
+  samples.reserve(trial.tick_count);
+  std::optional<Eigen::Vector3d> previous_link;
+  for (uint32_t n = 0; n < trial.tick_count; ++n) {
+    const plant::PlantSample s = plant.sample();
+    const shaper::JointSample command = shaper.command(n, previous_link);
+    const servo::ServoOutput torque = servo.update(command, s.motor_angle_rad, s.motor_rate_rad_s);
+    samples.push_back(sensor.measure(s.a_WTip_W_m_s2, s.link_angle_rad[0]));
+    previous_link = s.link_angle_rad;
+    plant.step(torque.torque_Nm);
+  }
+  return samples;
+}
+
+}  // namespace quell::launch
