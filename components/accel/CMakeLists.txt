@@ -6,3 +6,6 @@ target_link_libraries(quell_accel PUBLIC Eigen3::Eigen PRIVATE quell_warnings)
 add_executable(quell_accel_test test/accelerometer_test.cpp)
 target_link_libraries(quell_accel_test PRIVATE quell_accel quell_test_support quell_warnings)
 gtest_discover_tests(quell_accel_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+add_executable(quell-accel node/accel_node.cpp)
+target_link_libraries(quell-accel PRIVATE quell_accel quell_common quell_warnings)

@@ -4,8 +4,12 @@ find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 add_library(quell_learner src/filter.cpp src/measures.cpp src/identify.cpp src/campaign.cpp src/output.cpp src/launch_config.cpp)
 target_include_directories(quell_learner PUBLIC include PRIVATE ${FFTW3_INCLUDE_DIR})
-target_link_libraries(quell_learner PUBLIC Eigen3::Eigen quell_common quell_shaper quell_servo quell_plant PRIVATE ${FFTW3_LIBRARY} nlohmann_json::nlohmann_json quell_warnings)
+target_link_libraries(quell_learner PUBLIC Eigen3::Eigen CLI11::CLI11 quell_common quell_shaper quell_servo quell_plant PRIVATE ${FFTW3_LIBRARY} nlohmann_json::nlohmann_json quell_warnings)
 
 add_executable(quell_learner_test test/filter_test.cpp test/measures_test.cpp)
 target_link_libraries(quell_learner_test PRIVATE quell_learner quell_test_support quell_warnings)
 gtest_discover_tests(quell_learner_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+add_executable(quell-learner node/learner_node.cpp)
+target_compile_definitions(quell-learner PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+target_link_libraries(quell-learner PRIVATE quell_learner quell_common quell_warnings)

@@ -6,3 +6,6 @@ target_link_libraries(quell_servo PUBLIC quell_plant quell_motion PRIVATE quell_
 add_executable(quell_servo_test test/servo_test.cpp)
 target_link_libraries(quell_servo_test PRIVATE quell_servo quell_test_support quell_warnings)
 gtest_discover_tests(quell_servo_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+add_executable(quell-servo node/servo_node.cpp)
+target_link_libraries(quell-servo PRIVATE quell_servo quell_plant quell_common quell_warnings)

@@ -22,3 +22,6 @@ add_executable(quell_shaper_test
   test/map_debug_test.cpp)
 target_link_libraries(quell_shaper_test PRIVATE quell_shaper quell_test_support quell_warnings)
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+add_executable(quell-shaper node/shaper_node.cpp)
+target_link_libraries(quell-shaper PRIVATE quell_shaper quell_plant quell_common quell_warnings)

@@ -1,14 +1,187 @@
 #include "processes.hpp"
 
-#include <iostream>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+#include <optional>
+#include <vector>
+#include <algorithm>
+
+#include "quell/dds/waitset.hpp"
 #include "quell/node.hpp"
+
+extern char** environ;
 
 namespace quell::launch {
 
-int run_processes(const learner::LaunchConfig&, const char*) {
-  std::cerr << "quell-launch: the five-process deployment is being built (issue #4); use --deployment single\n";
-  return kExitBadInput;
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Component {
+  Component(std::string n, std::vector<std::string> a, std::string l) : name(std::move(n)), argv(std::move(a)), log(std::move(l)) {}
+  std::string name;
+  std::vector<std::string> argv;
+  std::string log;  // empty: stdout and stderr are the launcher's
+  pid_t pid = -1;
+  std::optional<int> exit_code;
+};
+
+void spawn(Component& c) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!c.log.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, c.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  }
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  // The children take SIGINT/SIGTERM themselves: unblock what the launcher blocked.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+  std::vector<char*> args;
+  for (auto& a : c.argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  const int rc = posix_spawn(&c.pid, args[0], &actions, &attr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("cannot start " + c.name + " (" + c.argv[0] + "): " + std::strerror(rc));
+}
+
+bool reap(Component& c) {
+  if (c.exit_code || c.pid <= 0) return c.exit_code.has_value();
+  int status = 0;
+  if (waitpid(c.pid, &status, WNOHANG) == c.pid) c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return c.exit_code.has_value();
+}
+
+std::string tail(const std::string& path, int lines) {
+  std::ifstream in(path);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(in, line);) all.push_back(line);
+  std::string out;
+  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - lines : 0; i < all.size(); ++i) {
+    out += "    " + all[i] + "\n";
+  }
+  return out;
+}
+
+// Stops every component still running: SIGTERM, then SIGKILL after `grace`.
+void stop_all(std::vector<Component>& components, std::chrono::milliseconds grace) {
+  for (auto& c : components) {
+    if (!reap(c)) kill(c.pid, SIGTERM);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  for (;;) {
+    bool all = true;
+    for (auto& c : components) all = reap(c) && all;
+    if (all) return;
+    if (std::chrono::steady_clock::now() >= deadline) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  for (auto& c : components) {
+    if (!reap(c)) {
+      kill(c.pid, SIGKILL);
+      int status = 0;
+      waitpid(c.pid, &status, 0);
+      c.exit_code = 137;
+    }
+  }
+}
+
+}  // namespace
+
+int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlags& flags, const char*) {
+  dds::ShutdownGuard::install();
+  const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
+  std::filesystem::create_directories(logs);
+  // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
+  if (std::getenv("QUELL_DDS_TAG") == nullptr) setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
+  const std::vector<std::string> node{"--domain", std::to_string(config.domain), "--robot", std::to_string(config.campaign.robot)};
+  auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
+    a.insert(a.end(), node.begin(), node.end());
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  const std::vector<std::string> plant_config = config.plant_config.empty() ? std::vector<std::string>{}
+                                                                             : std::vector<std::string>{config.plant_config};
+  std::vector<std::string> learner_flags;
+  auto flag = [&](const char* name, const std::string& value) {
+    if (!value.empty()) learner_flags.insert(learner_flags.end(), {name, value});
+  };
+  flag("--config", flags.config_file);
+  flag("--out", config.out_dir);
+  flag("--mode", config.mode);
+  flag("--trajectory", config.campaign.trajectory_label);
+  learner_flags.insert(learner_flags.end(), {"--payload", std::to_string(config.campaign.payload_kg), "--seed",
+                                             std::to_string(config.campaign.seed), "--deployment", "processes"});
+  auto config_flag = [&](const char* name) {
+    return config.plant_config.empty() ? std::vector<std::string>{} : std::vector<std::string>{name, config.plant_config};
+  };
+  std::vector<Component> components{
+      {"plant", with({QUELL_PLANT_BIN}, config_flag("--config")), (logs / "plant.log").string()},
+      {"servo", with({QUELL_SERVO_BIN}, config_flag("--plant-config")), (logs / "servo.log").string()},
+      {"shaper", with({QUELL_SHAPER_BIN}, config_flag("--plant-config")), (logs / "shaper.log").string()},
+      {"accel", with({QUELL_ACCEL_BIN}, {}), (logs / "accel.log").string()},
+      {"learner", with({QUELL_LEARNER_BIN}, learner_flags), ""},
+  };
+  try {
+    for (auto& c : components) spawn(c);
+  } catch (const std::exception& e) {
+    std::cerr << "quell-launch: " << e.what() << "\n";
+    stop_all(components, 2000ms);
+    return kExitFailure;
+  }
+  Component& learner = components.back();
+  for (;;) {
+    if (const int signal_number = dds::ShutdownGuard::requested(); signal_number != 0) {
+      std::cerr << "quell-launch: stopping every process (" << strsignal(signal_number) << ")\n";
+      stop_all(components, 3000ms);
+      return kExitStopped;
+    }
+    for (auto& c : components) {
+      if (!reap(c) || *c.exit_code == 0) continue;
+      std::cerr << "quell-launch: " << c.name << " failed (exit " << *c.exit_code << ")"
+                << (c.log.empty() ? "\n" : ":\n" + tail(c.log, 6));
+      stop_all(components, 3000ms);
+      return kExitFailure;
+    }
+    if (learner.exit_code && *learner.exit_code == 0) {
+      // The learner finished and said so on Status: the others end by themselves.
+      const auto deadline = std::chrono::steady_clock::now() + 5s;
+      bool all = false;
+      while (!(all = std::all_of(components.begin(), components.end(), [](Component& c) { return reap(c); })) &&
+             std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(10ms);
+      }
+      for (auto& c : components) {
+        if (c.exit_code && *c.exit_code != 0) {
+          std::cerr << "quell-launch: " << c.name << " failed at the end (exit " << *c.exit_code << "):\n" << tail(c.log, 6);
+          return kExitFailure;
+        }
+      }
+      if (!all) {
+        std::cerr << "quell-launch: components did not end after the learner finished; stopped them\n";
+        stop_all(components, 2000ms);
+        return kExitFailure;
+      }
+      return kExitOk;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
 }
 
 }  // namespace quell::launch

@@ -1,11 +1,12 @@
-// --deployment processes: the five component processes on loopback, supervised.
+// --deployment processes: the five component processes on loopback, supervised. The
+// learner's output is the launch's; the others log to DIR/logs/. When any process fails, the
+// others are stopped, the failing one is named with the end of its log, and the launch exits 1.
 #pragma once
 
 #include "quell/learner/launch_config.hpp"
 
 namespace quell::launch {
 
-// Starts plant, servo, shaper, accel and learner; returns the exit code of the launch.
-int run_processes(const learner::LaunchConfig& config, const char* argv0);
+int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlags& flags, const char* argv0);
 
 }  // namespace quell::launch

@@ -80,3 +80,43 @@ void finalise(LaunchConfig& c) {
 }
 
 }  // namespace quell::learner
+
+namespace quell::learner {
+
+void add_launch_flags(CLI::App& app, LaunchFlags& f) {
+  app.add_option("--config", f.config_file, "launch configuration (TOML); default deploy/default.toml");
+  app.add_option("--out", f.out, "output folder (summary.json, runs/, ...)");
+  app.add_option("--mode", f.mode, "all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
+  app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
+  app.add_option("--payload", f.payload, "payload [kg], 0-200");
+  app.add_option("--trials", f.trials, "LIST trial budget");
+  app.add_option("--seed", f.seed, "seed of every random source");
+  app.add_option("--deployment", f.deployment, "processes, single or netns");
+  app.add_flag("--secure", f.secure, "DDS Security (issue #7)");
+}
+
+LaunchConfig resolve_launch(const LaunchFlags& f, const std::string& default_config) {
+  LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file);
+  if (!f.out.empty()) config.out_dir = f.out;
+  if (!f.mode.empty()) config.mode = f.mode;
+  if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
+  if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
+  if (f.payload != -1) {
+    if (!(f.payload >= 0 && f.payload <= 200)) throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(f.payload));
+    config.campaign.payload_kg = f.payload;
+  }
+  if (f.seed != -1) {
+    if (f.seed < 0) throw ConfigError("--seed must be >= 0");
+    config.campaign.seed = static_cast<uint64_t>(f.seed);
+  }
+  if (f.trials != -1) {
+    if (f.trials < 1 || f.trials > 1000) throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(f.trials));
+    config.list_trials = f.trials;
+  }
+  if (f.secure) throw ConfigError("--secure: DDS Security arrives with issue #7");
+  finalise(config);
+  if (config.campaign.deployment == "netns") throw ConfigError("--deployment netns arrives with issue #6");
+  return config;
+}
+
+}  // namespace quell::learner

@@ -86,6 +86,24 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
   write_atomically(std::filesystem::path(dir) / "summary.json", summary.dump(2) + "\n");
 }
 
+void print_run(const RunRecord& r) {
+  std::printf("run %3u %-9s M %.4f m/s   M_axis [%.4f %.4f %.4f]   %s\n", r.index, r.mode.c_str(), r.M, r.M_axis[0],
+              r.M_axis[1], r.M_axis[2], r.accel_sha256.substr(0, 16).c_str());
+  std::fflush(stdout);
+}
+
+void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
+  std::printf("\nidentified from the baseline:");
+  const char* axes[3] = {"theta1", "theta2", "theta3"};
+  for (int i = 0; i < 3; ++i) {
+    const auto& m = campaign.identified()[i];
+    if (m) std::printf("  %s %.3f Hz, zeta %.3f", axes[i], m->natural_hz, m->damping_ratio);
+  }
+  std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
+  for (const auto& r : runs) std::printf("%-10s %10.4f %10.3f\n", r.mode.c_str(), r.M, r.M / runs.front().M);
+  std::fflush(stdout);
+}
+
 void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
   const std::filesystem::path runs = std::filesystem::path(dir) / "runs";
   std::filesystem::create_directories(runs);

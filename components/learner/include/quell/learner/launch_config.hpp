@@ -2,6 +2,8 @@
 // each overridden by its command-line flag. Shared by quell-launch and quell-learner.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 #include <vector>
 
@@ -32,5 +34,17 @@ shaper::TrajectorySpec resolve_trajectory(const std::string& which);
 
 // Fills campaign.trajectory and campaign.modes from the other fields; call after overrides.
 void finalise(LaunchConfig& config);
+
+// The command-line flags of a launch (ARCHITECTURE.md), each overriding a key of the file.
+struct LaunchFlags {
+  std::string config_file, out, mode, trajectory, deployment;
+  double payload = -1;
+  int64_t seed = -1, trials = -1;
+  bool secure = false;
+};
+void add_launch_flags(CLI::App& app, LaunchFlags& flags);
+// Loads the file (flags.config_file, or `default_config`), applies the flags, finalises.
+// Throws ConfigError (or std::invalid_argument) on bad input.
+LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default_config);
 
 }  // namespace quell::learner

@@ -18,6 +18,10 @@ CampaignResult result_of(const std::vector<RunRecord>& runs);
 // Writes DIR/summary.json (atomically: a temporary file renamed into place).
 void write_summary(const std::string& dir, const CampaignConfig& config, const Campaign& campaign,
                    const std::vector<RunRecord>& runs);
+// The line printed per run, and the final table (stdout).
+void print_run(const RunRecord& run);
+void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign);
+
 // Writes DIR/runs/NNN-MODE.csv: header t,ax,ay,az, one row per raw sample [m/s²].
 void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s);
 

@@ -1,0 +1,71 @@
+// quell-servo: the joint servo as a DDS process. Tick n: JointCommand(n) and PlantState(n) in,
+// JointTorque(n) out.
+#include "quell/dds/error.hpp"
+#include "quell/lockstep/tick_io.hpp"
+#include "quell/node.hpp"
+#include "quell/plant/config.hpp"
+#include "quell/servo/servo.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"quell-servo: P position / PI velocity cascade per axis, on DDS"};
+  quell::NodeOptions options;
+  quell::add_node_options(app, options);
+  std::string plant_config;
+  app.add_option("--plant-config", plant_config, "the robot model the feed-forward uses (deploy/plant.toml)");
+  return quell::run_node("servo", app, argc, argv, [&] {
+    const quell::plant::PlantConfig plant =
+        plant_config.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(plant_config);
+    quell::dds::Participant participant(options.domain, "servo");
+    quell::lockstep::Session session(
+        participant, quell::session_params(options, "servo", quell_INPUT_JOINT_COMMAND | quell_INPUT_PLANT_STATE));
+    quell::dds::Topic<quell_JointCommand> command_topic(participant);
+    quell::dds::Topic<quell_PlantState> state_topic(participant);
+    quell::dds::Topic<quell_JointTorque> torque_topic(participant);
+    quell::lockstep::TickInput<quell_JointCommand> command_in(session, command_topic);
+    quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
+    quell::lockstep::TickOutput<quell_JointTorque> torque_out(session, torque_topic, quell_INPUT_JOINT_TORQUE);
+    uint32_t trial_number = 0, tick = 0;
+    try {
+      while (auto trial = session.await_trial()) {
+        trial_number = trial->number;
+        tick = 0;
+        auto robot = plant.robot;
+        robot.payload_kg = trial->payload_kg;
+        const quell::plant::RobotModel model(robot);
+        quell::servo::Servo servo(quell::servo::ServoParams::defaults(), model, trial->dt_s);
+        command_in.await_matched();
+        state_in.await_matched();
+        command_in.start_trial(trial->number, trial->tick_count);
+        state_in.start_trial(trial->number, trial->tick_count);
+        session.report(quell_STATUS_READY, trial->number);
+        session.await_start(trial->number);
+        torque_out.await_readers(trial->number);
+        for (; tick < trial->tick_count; ++tick) {
+          const auto& c = command_in.await(tick);
+          const auto& s = state_in.await(tick);
+          quell::shaper::JointSample reference;
+          for (int i = 0; i < 3; ++i) {
+            reference.position_rad[i] = c.position_rad[i];
+            reference.velocity_rad_s[i] = c.velocity_rad_s[i];
+            reference.acceleration_rad_s2[i] = c.acceleration_rad_s2[i];
+          }
+          const auto out = servo.update(reference, Eigen::Vector3d(s.motor_angle_rad[0], s.motor_angle_rad[1], s.motor_angle_rad[2]),
+                                        Eigen::Vector3d(s.motor_rate_rad_s[0], s.motor_rate_rad_s[1], s.motor_rate_rad_s[2]));
+          quell_JointTorque t{};
+          t.robot = options.robot;
+          t.trial = trial->number;
+          t.tick = tick;
+          for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
+          torque_out.write(t);
+        }
+        quell_DropCounts dropped = command_in.dropped();
+        quell::lockstep::accumulate(dropped, state_in.dropped());
+        session.report(quell_STATUS_DONE, trial->number, {}, tick, dropped);
+      }
+      return quell::kExitOk;
+    } catch (const std::exception& e) {
+      session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());
+      throw;
+    }
+  });
+}
