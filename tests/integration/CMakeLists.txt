@@ -6,3 +6,14 @@ add_executable(lockstep_test lockstep_test.cpp)
 target_link_libraries(lockstep_test PRIVATE quell_common quell_test_support quell_warnings)
 add_dependencies(lockstep_test lockstep_peer)
 gtest_discover_tests(lockstep_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+
+# End to end: the launcher with the real components.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(launch_test launch_test.cpp)
+target_link_libraries(launch_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(launch_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_PLANT_TOML="${PROJECT_SOURCE_DIR}/deploy/plant.toml"
+  QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py")
+add_dependencies(launch_test quell-launch)
+gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
