@@ -83,14 +83,15 @@ TEST_F(Launch, TheSeedFixesTheDigests) {
 }
 
 TEST_F(Launch, EveryShaperLowersTheResidualVibration) {
-  for (const char* trajectory : {"1", "2"}) {
-    const auto r = launch({"--deployment", "single", "--trajectory", trajectory, "--mode",
+  for (const auto& [trajectory, payload] : std::vector<std::pair<std::string, std::string>>{
+           {"1", "0"}, {"1", "60"}, {"1", "120"}, {"2", "0"}, {"2", "60"}, {"2", "120"}}) {
+    const auto r = launch({"--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--mode",
                            "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"});
     ASSERT_EQ(r.exit_code, 0) << r.log;
     const auto m = measures(r.summary);
     for (const auto& [mode, value] : m) {
       if (mode != "none") {
-        EXPECT_LT(value, m.at("none")) << mode << " on trajectory " << trajectory << "\n" << r.log;
+        EXPECT_LT(value, m.at("none")) << mode << " on trajectory " << trajectory << " at " << payload << " kg\n" << r.log;
       }
     }
     EXPECT_EQ(r.summary["result"]["M_none"], m.at("none"));

@@ -126,8 +126,12 @@ IdentifiedMode identify_mode(const std::vector<double>& signal, double dt, const
   Eigen::LevenbergMarquardt<DampedSine> solver(model);
   solver.minimize(p);
   double sigma = p[1], wd = std::abs(p[2]);
-  if (!std::isfinite(sigma) || !std::isfinite(wd) || std::abs(wd - wd0) > 0.2 * wd0 || sigma < 0) {
-    sigma = sigma0;  // the fit wandered off (several modes, noise): keep the extrema estimate
+  // The fit can wander off where two modes share the window (it then trades frequency for
+  // decay): keep the spectral peak and the extrema's decay unless the fit stays close to them.
+  const bool plausible = std::isfinite(sigma) && std::isfinite(wd) && sigma >= 0 && std::abs(wd - wd0) <= 0.1 * wd0 &&
+                         sigma <= 2 * sigma0 + 0.02 * wd0 && sigma >= 0.5 * sigma0 - 0.02 * wd0;
+  if (!plausible) {
+    sigma = sigma0;
     wd = wd0;
   }
   mode.frequency_hz = wd / (2 * std::numbers::pi);
