@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   quell::NodeOptions options;
   quell::add_node_options(app, options);
   quell::accel::AccelParams params;
-  app.add_option("--noise-density-ug", params.noise_density_ug_rtHz, "white noise density [µg/√Hz]")->check(CLI::Range(0.0, 1e5));
+  app.add_option("--noise-density-ug", params.noise_density_ug_rtHz, "white noise density [µg/√Hz]")
+      ->check(CLI::Range(0.0, 1e5));
   return quell::run_node("accel", app, argc, argv, [&] {
     quell::dds::Participant participant(options.domain, "accel");
     quell::lockstep::Session session(participant, quell::session_params(options, "accel", quell_INPUT_PLANT_STATE));
@@ -18,35 +19,27 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_Acceleration> accel_topic(participant);
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
     quell::lockstep::TickOutput<quell_Acceleration> accel_out(session, accel_topic, quell_INPUT_ACCELERATION);
-    uint32_t trial_number = 0, tick = 0;
-    try {
-      while (auto trial = session.await_trial()) {
-        trial_number = trial->number;
-        tick = 0;
-        quell::accel::Accelerometer sensor(params, quell::accel::Accelerometer::trial_seed(trial->seed, trial->robot), trial->dt_s);
-        state_in.await_matched();
-        state_in.start_trial(trial->number, trial->tick_count);
-        session.report(quell_STATUS_READY, trial->number);
-        session.await_start(trial->number);
-        accel_out.await_readers(trial->number);
-        for (; tick < trial->tick_count; ++tick) {
-          const auto& s = state_in.await(tick);
-          const auto y = sensor.measure(Eigen::Vector3d(s.a_WTip_W_m_s2[0], s.a_WTip_W_m_s2[1], s.a_WTip_W_m_s2[2]),
-                                        s.link_angle_rad[0]);
-          quell_Acceleration a{};
-          a.robot = options.robot;
-          a.trial = trial->number;
-          a.tick = tick;
-          a.time_s = s.time_s;
-          for (int i = 0; i < 3; ++i) a.specific_force_S_m_s2[i] = y[i];
-          accel_out.write(a);
-        }
-        session.report(quell_STATUS_DONE, trial->number, {}, tick, state_in.dropped());
+    return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
+      quell::accel::Accelerometer sensor(params, quell::accel::Accelerometer::trial_seed(trial.seed, trial.robot),
+                                         trial.dt_s);
+      state_in.await_matched();
+      state_in.start_trial(trial.number, trial.tick_count);
+      session.report(quell_STATUS_READY, trial.number);
+      session.await_start(trial.number);
+      accel_out.await_readers(trial.number);
+      for (; tick < trial.tick_count; ++tick) {
+        const auto& s = state_in.await(tick);
+        const auto y = sensor.measure(Eigen::Vector3d(s.a_WTip_W_m_s2[0], s.a_WTip_W_m_s2[1], s.a_WTip_W_m_s2[2]),
+                                      s.link_angle_rad[0]);
+        quell_Acceleration a{};
+        a.robot = options.robot;
+        a.trial = trial.number;
+        a.tick = tick;
+        a.time_s = s.time_s;
+        for (int i = 0; i < 3; ++i) a.specific_force_S_m_s2[i] = y[i];
+        accel_out.write(a);
       }
-      return quell::kExitOk;
-    } catch (const std::exception& e) {
-      session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());
-      throw;
-    }
+      session.report(quell_STATUS_DONE, trial.number, {}, tick, state_in.dropped());
+    });
   });
 }

@@ -44,8 +44,10 @@ quell_PlantState to_message(const quell::plant::PlantSample& s, uint32_t robot, 
 std::string trial_problem(const quell_Trial& t) {
   if (!(t.dt_s > 0 && t.dt_s <= 0.1)) return "dt_s must be in (0, 0.1] s, got " + std::to_string(t.dt_s);
   if (t.tick_count == 0) return "tick_count must be positive";
-  if (!(t.payload_kg >= 0 && t.payload_kg <= 500)) return "payload_kg must be in [0, 500] kg, got " + std::to_string(t.payload_kg);
-  if (t.point_count < 1 || t.point_count > quell_MAX_POINTS) return "point_count must be in [1, 8], got " + std::to_string(t.point_count);
+  if (!(t.payload_kg >= 0 && t.payload_kg <= 500))
+    return "payload_kg must be in [0, 500] kg, got " + std::to_string(t.payload_kg);
+  if (t.point_count < 1 || t.point_count > quell_MAX_POINTS)
+    return "point_count must be in [1, 8], got " + std::to_string(t.point_count);
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(t.points_rad[0][i])) return "points_rad[0][" + std::to_string(i) + "] is not finite";
   }
@@ -70,35 +72,25 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::lockstep::TickInput<quell_JointTorque> torque_in(session, torque_topic);
     quell::lockstep::TickOutput<quell_PlantState> state_out(session, state_topic, quell_INPUT_PLANT_STATE);
-    uint32_t trial_number = 0;
-    uint32_t tick = 0;
-    try {
-      while (auto trial = session.await_trial()) {
-        trial_number = trial->number;
-        tick = 0;
-        if (const auto problem = trial_problem(*trial); !problem.empty()) {
-          throw quell::dds::LockstepError("invalid Trial " + std::to_string(trial->number) + ": " + problem);
-        }
-        auto params = config.robot;
-        params.payload_kg = trial->payload_kg;
-        const Vector3 start(trial->points_rad[0][0], trial->points_rad[0][1], trial->points_rad[0][2]);
-        quell::plant::PlantSimulation simulation(params, start, trial->dt_s, config.tolerances);
-        torque_in.await_matched();
-        torque_in.start_trial(trial->number, trial->tick_count);
-        session.report(quell_STATUS_READY, trial->number);
-        session.await_start(trial->number);
-        state_out.await_readers(trial->number);
-        for (; tick < trial->tick_count; ++tick) {
-          state_out.write(to_message(simulation.sample(), options.robot, trial->number));
-          const auto& torque = torque_in.await(tick);
-          simulation.step(Vector3(torque.motor_torque_Nm[0], torque.motor_torque_Nm[1], torque.motor_torque_Nm[2]));
-        }
-        session.report(quell_STATUS_DONE, trial->number, {}, tick, torque_in.dropped());
+    return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
+      if (const auto problem = trial_problem(trial); !problem.empty()) {
+        throw quell::dds::LockstepError("invalid Trial " + std::to_string(trial.number) + ": " + problem);
       }
-      return quell::kExitOk;
-    } catch (const std::exception& e) {  // lockstep, CVODE, a signal: every peer learns why
-      session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());
-      throw;
-    }
+      auto params = config.robot;
+      params.payload_kg = trial.payload_kg;
+      const Vector3 start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
+      quell::plant::PlantSimulation simulation(params, start, trial.dt_s, config.tolerances);
+      torque_in.await_matched();
+      torque_in.start_trial(trial.number, trial.tick_count);
+      session.report(quell_STATUS_READY, trial.number);
+      session.await_start(trial.number);
+      state_out.await_readers(trial.number);
+      for (; tick < trial.tick_count; ++tick) {
+        state_out.write(to_message(simulation.sample(), options.robot, trial.number));
+        const auto& torque = torque_in.await(tick);
+        simulation.step(Vector3(torque.motor_torque_Nm[0], torque.motor_torque_Nm[1], torque.motor_torque_Nm[2]));
+      }
+      session.report(quell_STATUS_DONE, trial.number, {}, tick, torque_in.dropped());
+    });
   });
 }

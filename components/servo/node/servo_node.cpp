@@ -24,48 +24,40 @@ int main(int argc, char** argv) {
     quell::lockstep::TickInput<quell_JointCommand> command_in(session, command_topic);
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
     quell::lockstep::TickOutput<quell_JointTorque> torque_out(session, torque_topic, quell_INPUT_JOINT_TORQUE);
-    uint32_t trial_number = 0, tick = 0;
-    try {
-      while (auto trial = session.await_trial()) {
-        trial_number = trial->number;
-        tick = 0;
-        auto robot = plant.robot;
-        robot.payload_kg = trial->payload_kg;
-        const quell::plant::RobotModel model(robot);
-        quell::servo::Servo servo(quell::servo::ServoParams::defaults(), model, trial->dt_s);
-        command_in.await_matched();
-        state_in.await_matched();
-        command_in.start_trial(trial->number, trial->tick_count);
-        state_in.start_trial(trial->number, trial->tick_count);
-        session.report(quell_STATUS_READY, trial->number);
-        session.await_start(trial->number);
-        torque_out.await_readers(trial->number);
-        for (; tick < trial->tick_count; ++tick) {
-          const auto& c = command_in.await(tick);
-          const auto& s = state_in.await(tick);
-          quell::shaper::JointSample reference;
-          for (int i = 0; i < 3; ++i) {
-            reference.position_rad[i] = c.position_rad[i];
-            reference.velocity_rad_s[i] = c.velocity_rad_s[i];
-            reference.acceleration_rad_s2[i] = c.acceleration_rad_s2[i];
-          }
-          const auto out = servo.update(reference, Eigen::Vector3d(s.motor_angle_rad[0], s.motor_angle_rad[1], s.motor_angle_rad[2]),
-                                        Eigen::Vector3d(s.motor_rate_rad_s[0], s.motor_rate_rad_s[1], s.motor_rate_rad_s[2]));
-          quell_JointTorque t{};
-          t.robot = options.robot;
-          t.trial = trial->number;
-          t.tick = tick;
-          for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
-          torque_out.write(t);
+    return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
+      auto robot = plant.robot;
+      robot.payload_kg = trial.payload_kg;
+      const quell::plant::RobotModel model(robot);
+      quell::servo::Servo servo(quell::servo::ServoParams::defaults(), model, trial.dt_s);
+      command_in.await_matched();
+      state_in.await_matched();
+      command_in.start_trial(trial.number, trial.tick_count);
+      state_in.start_trial(trial.number, trial.tick_count);
+      session.report(quell_STATUS_READY, trial.number);
+      session.await_start(trial.number);
+      torque_out.await_readers(trial.number);
+      for (; tick < trial.tick_count; ++tick) {
+        const auto& c = command_in.await(tick);
+        const auto& s = state_in.await(tick);
+        quell::shaper::JointSample reference;
+        for (int i = 0; i < 3; ++i) {
+          reference.position_rad[i] = c.position_rad[i];
+          reference.velocity_rad_s[i] = c.velocity_rad_s[i];
+          reference.acceleration_rad_s2[i] = c.acceleration_rad_s2[i];
         }
-        quell_DropCounts dropped = command_in.dropped();
-        quell::lockstep::accumulate(dropped, state_in.dropped());
-        session.report(quell_STATUS_DONE, trial->number, {}, tick, dropped);
+        const auto out =
+            servo.update(reference, Eigen::Vector3d(s.motor_angle_rad[0], s.motor_angle_rad[1], s.motor_angle_rad[2]),
+                         Eigen::Vector3d(s.motor_rate_rad_s[0], s.motor_rate_rad_s[1], s.motor_rate_rad_s[2]));
+        quell_JointTorque t{};
+        t.robot = options.robot;
+        t.trial = trial.number;
+        t.tick = tick;
+        for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
+        torque_out.write(t);
       }
-      return quell::kExitOk;
-    } catch (const std::exception& e) {
-      session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());
-      throw;
-    }
+      quell_DropCounts dropped = command_in.dropped();
+      quell::lockstep::accumulate(dropped, state_in.dropped());
+      session.report(quell_STATUS_DONE, trial.number, {}, tick, dropped);
+    });
   });
 }

@@ -24,42 +24,33 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_JointCommand> command_topic(participant);
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
     quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND);
-    uint32_t trial_number = 0, tick = 0;
-    try {
-      while (auto trial = session.await_trial()) {
-        trial_number = trial->number;
-        tick = 0;
-        quell::shaper::TrialShaper shaper(*trial, plant.robot, quell::servo::ServoParams::defaults());
-        state_in.await_matched();
-        state_in.start_trial(trial->number, trial->tick_count);
-        session.report(quell_STATUS_READY, trial->number);
-        session.await_start(trial->number);
-        command_out.await_readers(trial->number);
-        std::optional<Eigen::Vector3d> previous;
-        for (; tick < trial->tick_count; ++tick) {
-          if (tick > 0) {
-            const auto& s = state_in.await(tick - 1);
-            previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
-          }
-          const quell::shaper::JointSample r = shaper.command(tick, previous);
-          quell_JointCommand c{};
-          c.robot = options.robot;
-          c.trial = trial->number;
-          c.tick = tick;
-          for (int i = 0; i < 3; ++i) {
-            c.position_rad[i] = r.position_rad[i];
-            c.velocity_rad_s[i] = r.velocity_rad_s[i];
-            c.acceleration_rad_s2[i] = r.acceleration_rad_s2[i];
-          }
-          command_out.write(c);
+    return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
+      quell::shaper::TrialShaper shaper(trial, plant.robot, quell::servo::ServoParams::defaults());
+      state_in.await_matched();
+      state_in.start_trial(trial.number, trial.tick_count);
+      session.report(quell_STATUS_READY, trial.number);
+      session.await_start(trial.number);
+      command_out.await_readers(trial.number);
+      std::optional<Eigen::Vector3d> previous;
+      for (; tick < trial.tick_count; ++tick) {
+        if (tick > 0) {
+          const auto& s = state_in.await(tick - 1);
+          previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
         }
-        state_in.await(trial->tick_count - 1);  // the last state too, so nothing is left over
-        session.report(quell_STATUS_DONE, trial->number, {}, tick, state_in.dropped());
+        const quell::shaper::JointSample r = shaper.command(tick, previous);
+        quell_JointCommand c{};
+        c.robot = options.robot;
+        c.trial = trial.number;
+        c.tick = tick;
+        for (int i = 0; i < 3; ++i) {
+          c.position_rad[i] = r.position_rad[i];
+          c.velocity_rad_s[i] = r.velocity_rad_s[i];
+          c.acceleration_rad_s2[i] = r.acceleration_rad_s2[i];
+        }
+        command_out.write(c);
       }
-      return quell::kExitOk;
-    } catch (const std::exception& e) {
-      session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());
-      throw;
-    }
+      state_in.await(trial.tick_count - 1);  // the last state too, so nothing is left over
+      session.report(quell_STATUS_DONE, trial.number, {}, tick, state_in.dropped());
+    });
   });
 }

@@ -30,6 +30,27 @@ void add_node_options(CLI::App& app, NodeOptions& options);
 
 lockstep::SessionParams session_params(const NodeOptions& options, const std::string& component, uint32_t inputs);
 
+// A component's life: for every Trial the coordinator publishes, `run_trial(trial, tick)`
+// (which reports READY and DONE itself and counts `tick` as it goes), until the coordinator
+// FINISHES. Whatever ends a trial early is reported as ERROR on Status, naming the tick, so
+// that every peer learns why, and then rethrown.
+template <class RunTrial>
+int serve_trials(lockstep::Session& session, RunTrial&& run_trial) {
+  uint32_t trial_number = 0;
+  uint32_t tick = 0;
+  try {
+    while (auto trial = session.await_trial()) {
+      trial_number = trial->number;
+      tick = 0;
+      run_trial(*trial, tick);
+    }
+    return kExitOk;
+  } catch (const std::exception& e) {
+    session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());
+    throw;
+  }
+}
+
 // Parses the command line and runs `body`, turning what it throws into an exit code and a
 // message on stderr naming the component. `body` reports ERROR on its Session itself (it
 // knows the trial); this catches what escapes.
