@@ -68,6 +68,14 @@ bool reap(Component& c) {
   return c.exit_code.has_value();
 }
 
+std::string how_it_ended(int code) {
+  if (code > 128) {
+    const char* name = sigabbrev_np(code - 128);
+    return "was killed by " + (name != nullptr ? "SIG" + std::string(name) : "signal " + std::to_string(code - 128));
+  }
+  return "failed (exit " + std::to_string(code) + ")";
+}
+
 std::string tail(const std::string& path, int lines) {
   std::ifstream in(path);
   std::vector<std::string> all;
@@ -154,8 +162,9 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
     }
     for (auto& c : components) {
       if (!reap(c) || *c.exit_code == 0) continue;
-      std::cerr << "quell-launch: " << c.name << " failed (exit " << *c.exit_code << ")"
-                << (c.log.empty() ? "\n" : ":\n" + tail(c.log, 6));
+      const std::string last = c.log.empty() ? "" : tail(c.log, 6);
+      std::cerr << "quell-launch: " << c.name << " " << how_it_ended(*c.exit_code)
+                << (last.empty() ? "\n" : "; the end of its log:\n" + last);
       stop_all(components, 3000ms);
       return kExitFailure;
     }
@@ -169,7 +178,7 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
       }
       for (auto& c : components) {
         if (c.exit_code && *c.exit_code != 0) {
-          std::cerr << "quell-launch: " << c.name << " failed at the end (exit " << *c.exit_code << "):\n" << tail(c.log, 6);
+          std::cerr << "quell-launch: " << c.name << " " << how_it_ended(*c.exit_code) << " at the end:\n" << tail(c.log, 6);
           return kExitFailure;
         }
       }

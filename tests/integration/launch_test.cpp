@@ -2,6 +2,8 @@
 // test's private network namespace) and one process; short residual windows to stay fast.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -118,6 +120,42 @@ TEST_F(Launch, MEqualsAnIndependentComputationFromTheCsv) {
   Child check({"/usr/bin/python3", QUELL_CHECK_M_PY, r.out}, {}, dir + "/check.log");
   EXPECT_EQ(check.wait_for(120s), 0) << check.log();
   std::cout << check.log();
+}
+
+std::vector<pid_t> children_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t child; in >> child;) out.push_back(child);
+  return out;
+}
+
+std::string name_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/comm");
+  std::string name;
+  std::getline(in, name);
+  return name;
+}
+
+// kill -9 of a component in the middle of a launch: the launcher names it, exits 1, and
+// leaves none of its processes behind.
+TEST_F(Launch, AKilledComponentIsNamedAndNothingIsLeftBehind) {
+  const std::string out = dir + "/out-killed";
+  Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--mode", "none,ist,tvist,zv,zvd,mzv,ei"}, {},
+                 dir + "/killed.log");
+  ASSERT_TRUE(launcher.wait_for_log("run   0 none", 120s)) << launcher.log();
+  const auto children = children_of(launcher.pid());
+  ASSERT_EQ(children.size(), 5u) << launcher.log();
+  pid_t servo = -1;
+  for (pid_t c : children) {
+    if (name_of(c) == "quell-servo") servo = c;
+  }
+  ASSERT_GT(servo, 0);
+  ::kill(servo, SIGKILL);
+  const auto code = launcher.wait_for(20s);
+  ASSERT_TRUE(code.has_value()) << "the launcher did not end";
+  EXPECT_EQ(*code, 1) << launcher.log();
+  EXPECT_NE(launcher.log().find("quell-launch: servo was killed by SIGKILL"), std::string::npos) << launcher.log();
+  for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
 }
 
 TEST_F(Launch, BadInputExitsTwoAndStartsNothing) {

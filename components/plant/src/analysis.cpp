@@ -34,12 +34,13 @@ std::vector<Mode> modes_at(const RobotModel& model, const Vector3& theta, Motors
   std::vector<Mode> modes;
   auto collect = [&](const Eigen::MatrixXd& system, const std::vector<int>& states) {
     Eigen::EigenSolver<Eigen::MatrixXd> solver(system);
+    const Eigen::MatrixXcd vectors = solver.eigenvectors();  // built anew on every call: once
     for (Eigen::Index i = 0; i < system.rows(); ++i) {
       const auto lambda = solver.eigenvalues()[i];
       if (lambda.imag() <= 1e-6) continue;  // one of each conjugate pair; no rigid-body modes
       Mode mode{lambda.imag() / (2 * std::numbers::pi), -lambda.real() / std::abs(lambda),
                 Eigen::Matrix<std::complex<double>, 12, 1>::Zero()};
-      for (std::size_t j = 0; j < states.size(); ++j) mode.shape[states[j]] = solver.eigenvectors()(j, i);
+      for (std::size_t j = 0; j < states.size(); ++j) mode.shape[states[j]] = vectors(static_cast<Eigen::Index>(j), i);
       modes.push_back(mode);
     }
   };

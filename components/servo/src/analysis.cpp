@@ -28,12 +28,14 @@ std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const p
   F.bottomLeftCorner<3, 12>() = -(ki.asDiagonal() * C);
   F.bottomRightCorner<3, 3>().setIdentity();
   Eigen::EigenSolver<Eigen::Matrix<double, 15, 15>> solver(F);
+  // eigenvectors() builds a new matrix on every call: take it once, and keep it alive.
+  const Eigen::Matrix<std::complex<double>, 15, 15> vectors = solver.eigenvectors();
   std::vector<ClosedLoopPole> poles;
   for (int k = 0; k < 15; ++k) {
     const std::complex<double> z = solver.eigenvalues()[k];
     if (z.imag() < 0) continue;  // one of each conjugate pair
     const std::complex<double> s = std::log(z) / dt_s;
-    const auto v = solver.eigenvectors().col(k);
+    const auto v = vectors.col(k);
     const double link = std::abs(v[3]) + std::abs(v[4]) + std::abs(v[5]);
     poles.push_back({z, std::abs(s.imag()) / (2 * std::numbers::pi),
                      std::abs(s) > 0 ? -s.real() / std::abs(s) : 1.0, link > 0 ? std::abs(v[3]) / link : 0.0});
