@@ -1,9 +1,10 @@
 # The tip accelerometer emulator (pure library) and its node.
-add_library(quell_accel src/accelerometer.cpp)
+add_library(quell_accel src/accelerometer.cpp src/config.cpp)
 target_include_directories(quell_accel PUBLIC include)
-target_link_libraries(quell_accel PUBLIC Eigen3::Eigen PRIVATE quell_warnings)
+target_link_libraries(quell_accel PUBLIC Eigen3::Eigen quell_common PRIVATE quell_warnings)
 
-add_executable(quell_accel_test test/accelerometer_test.cpp)
+add_executable(quell_accel_test test/accelerometer_test.cpp test/config_test.cpp)
+target_compile_definitions(quell_accel_test PRIVATE QUELL_ACCEL_TOML="${PROJECT_SOURCE_DIR}/deploy/accel.toml")
 target_link_libraries(quell_accel_test PRIVATE quell_accel quell_test_support quell_warnings)
 gtest_discover_tests(quell_accel_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "direct.hpp"
+#include "quell/accel/config.hpp"
 #include "processes.hpp"
 #include "quell/config.hpp"
 #include "quell/learner/launch_config.hpp"
@@ -46,6 +47,8 @@ int main(int argc, char** argv) {
     if (config.campaign.deployment == "processes") return quell::launch::run_processes(config, flags, argv[0]);
     quell::launch::ChainConfig chain;
     if (!config.plant_config.empty()) chain.plant = quell::plant::load_plant_config(config.plant_config);
+    chain.servo = config.campaign.servo;
+    if (!config.accel_config.empty()) chain.accel = quell::accel::load_accel_config(config.accel_config);
     quell::learner::Campaign campaign(config.campaign);
     const auto runs = campaign.run([&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); },
                                    [&](const RunRecord& r) {

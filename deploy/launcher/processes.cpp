@@ -124,8 +124,6 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
     a.insert(a.end(), more.begin(), more.end());
     return a;
   };
-  const std::vector<std::string> plant_config = config.plant_config.empty() ? std::vector<std::string>{}
-                                                                             : std::vector<std::string>{config.plant_config};
   std::vector<std::string> learner_flags;
   auto flag = [&](const char* name, const std::string& value) {
     if (!value.empty()) learner_flags.insert(learner_flags.end(), {name, value});
@@ -136,14 +134,21 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
   flag("--trajectory", config.campaign.trajectory_label);
   learner_flags.insert(learner_flags.end(), {"--payload", std::to_string(config.campaign.payload_kg), "--seed",
                                              std::to_string(config.campaign.seed), "--deployment", "processes"});
-  auto config_flag = [&](const char* name) {
-    return config.plant_config.empty() ? std::vector<std::string>{} : std::vector<std::string>{name, config.plant_config};
+  auto file_flags = [](std::initializer_list<std::pair<const char*, std::string>> files) {
+    std::vector<std::string> out;
+    for (const auto& [name, path] : files) {
+      if (!path.empty()) out.insert(out.end(), {name, path});
+    }
+    return out;
   };
   std::vector<Component> components{
-      {"plant", with({QUELL_PLANT_BIN}, config_flag("--config")), (logs / "plant.log").string()},
-      {"servo", with({QUELL_SERVO_BIN}, config_flag("--plant-config")), (logs / "servo.log").string()},
-      {"shaper", with({QUELL_SHAPER_BIN}, config_flag("--plant-config")), (logs / "shaper.log").string()},
-      {"accel", with({QUELL_ACCEL_BIN}, {}), (logs / "accel.log").string()},
+      {"plant", with({QUELL_PLANT_BIN}, file_flags({{"--config", config.plant_config}})), (logs / "plant.log").string()},
+      {"servo", with({QUELL_SERVO_BIN}, file_flags({{"--plant-config", config.plant_config}, {"--config", config.servo_config}})),
+       (logs / "servo.log").string()},
+      {"shaper",
+       with({QUELL_SHAPER_BIN}, file_flags({{"--plant-config", config.plant_config}, {"--servo-config", config.servo_config}})),
+       (logs / "shaper.log").string()},
+      {"accel", with({QUELL_ACCEL_BIN}, file_flags({{"--config", config.accel_config}})), (logs / "accel.log").string()},
       {"learner", with({QUELL_LEARNER_BIN}, learner_flags), ""},
   };
   try {

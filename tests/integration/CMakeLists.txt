@@ -13,7 +13,7 @@ add_executable(launch_test launch_test.cpp)
 target_link_libraries(launch_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
 target_compile_definitions(launch_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
-  QUELL_PLANT_TOML="${PROJECT_SOURCE_DIR}/deploy/plant.toml"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py")
 add_dependencies(launch_test quell-launch)
 gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)

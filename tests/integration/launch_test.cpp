@@ -26,7 +26,8 @@ class Launch : public ::testing::Test {
   std::string config() {
     const std::string path = dir + "/launch.toml";
     std::ofstream(path) << "[run]\nresidual_window_s = 0.8\n[dds]\ndomain = " << iso.domain << "\n[files]\nplant = \""
-                        << QUELL_PLANT_TOML << "\"\n";
+                        << QUELL_DEPLOY_DIR << "/plant.toml\"\nservo = \"" << QUELL_DEPLOY_DIR << "/servo.toml\"\naccel = \""
+                        << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
     return path;
   }
 

@@ -1,6 +1,6 @@
 // quell-accel: the tip accelerometer emulator as a DDS process. PlantState(n) in,
 // Acceleration(n) out; the noise seeded from the Trial's seed and the robot.
-#include "quell/accel/accelerometer.hpp"
+#include "quell/accel/config.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
@@ -9,10 +9,12 @@ int main(int argc, char** argv) {
   CLI::App app{"quell-accel: tip accelerometer emulator (noise, bias, quantisation), on DDS"};
   quell::NodeOptions options;
   quell::add_node_options(app, options);
-  quell::accel::AccelParams params;
-  app.add_option("--noise-density-ug", params.noise_density_ug_rtHz, "white noise density [µg/√Hz]")
-      ->check(CLI::Range(0.0, 1e5));
+  std::string config_path;
+  app.add_option("--config", config_path, "the sensor's parameters (deploy/accel.toml); default: built-in");
   return quell::run_node("accel", app, argc, argv, [&] {
+    // Bad configuration: refused before anything starts (exit 2).
+    const quell::accel::AccelParams params =
+        config_path.empty() ? quell::accel::AccelParams{} : quell::accel::load_accel_config(config_path);
     quell::dds::Participant participant(options.domain, "accel");
     quell::lockstep::Session session(participant, quell::session_params(options, "accel", quell_INPUT_PLANT_STATE));
     quell::dds::Topic<quell_PlantState> state_topic(participant);

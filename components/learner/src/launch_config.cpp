@@ -4,6 +4,8 @@
 #include <filesystem>
 
 #include "quell/config.hpp"
+#include "quell/plant/config.hpp"
+#include "quell/servo/config.hpp"
 
 namespace quell::learner {
 
@@ -24,16 +26,22 @@ LaunchConfig load_launch_config(const std::string& path) {
   int64_t domain = c.domain, robot = c.campaign.robot;
   r.integer("dds.domain", domain, 0, 230);
   r.integer("dds.robot", robot, 0, 1000000);
-  std::string plant = "plant.toml";
+  std::string plant = "plant.toml", servo = "servo.toml", accel = "accel.toml";
   r.text("files.plant", plant, 4096);
+  r.text("files.servo", servo, 4096);
+  r.text("files.accel", accel, 4096);
   r.reject_unknown_keys();
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
-  auto relative = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (base / p).string(); };
+  auto relative = [&](const std::string& p) {
+    return std::filesystem::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
+  };
   c.campaign.trajectory_label = (trajectory == "1" || trajectory == "2") ? trajectory : relative(trajectory);
   c.campaign.seed = static_cast<uint64_t>(seed);
   c.domain = static_cast<uint32_t>(domain);
   c.campaign.robot = static_cast<uint32_t>(robot);
   c.plant_config = plant.empty() ? "" : relative(plant);
+  c.servo_config = servo.empty() ? "" : relative(servo);
+  c.accel_config = accel.empty() ? "" : relative(accel);
   c.out_dir = relative(c.out_dir);
   return c;
 }
@@ -115,6 +123,8 @@ LaunchConfig resolve_launch(const LaunchFlags& f, const std::string& default_con
   }
   if (f.secure) throw ConfigError("--secure: DDS Security arrives with issue #7");
   finalise(config);
+  if (!config.servo_config.empty()) config.campaign.servo = servo::load_servo_config(config.servo_config);
+  if (!config.plant_config.empty()) config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
   if (config.campaign.deployment == "netns") throw ConfigError("--deployment netns arrives with issue #6");
   return config;
 }

@@ -4,7 +4,7 @@
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
-#include "quell/servo/servo.hpp"
+#include "quell/servo/config.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"quell-servo: P position / PI velocity cascade per axis, on DDS"};
@@ -12,9 +12,13 @@ int main(int argc, char** argv) {
   quell::add_node_options(app, options);
   std::string plant_config;
   app.add_option("--plant-config", plant_config, "the robot model the feed-forward uses (deploy/plant.toml)");
+  std::string servo_config;
+  app.add_option("--config", servo_config, "the servo's gains (deploy/servo.toml); default: built-in");
   return quell::run_node("servo", app, argc, argv, [&] {
     const quell::plant::PlantConfig plant =
         plant_config.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(plant_config);
+    const quell::servo::ServoParams gains =
+        servo_config.empty() ? quell::servo::ServoParams::defaults() : quell::servo::load_servo_config(servo_config);
     quell::dds::Participant participant(options.domain, "servo");
     quell::lockstep::Session session(
         participant, quell::session_params(options, "servo", quell_INPUT_JOINT_COMMAND | quell_INPUT_PLANT_STATE));
@@ -28,7 +32,7 @@ int main(int argc, char** argv) {
       auto robot = plant.robot;
       robot.payload_kg = trial.payload_kg;
       const quell::plant::RobotModel model(robot);
-      quell::servo::Servo servo(quell::servo::ServoParams::defaults(), model, trial.dt_s);
+      quell::servo::Servo servo(gains, model, trial.dt_s);
       command_in.await_matched();
       state_in.await_matched();
       command_in.start_trial(trial.number, trial.tick_count);

@@ -7,6 +7,7 @@
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
+#include "quell/servo/config.hpp"
 #include "quell/shaper/trial_shaper.hpp"
 
 int main(int argc, char** argv) {
@@ -15,9 +16,13 @@ int main(int argc, char** argv) {
   quell::add_node_options(app, options);
   std::string plant_config;
   app.add_option("--plant-config", plant_config, "the robot model of TVIST's frequency map (deploy/plant.toml)");
+  std::string servo_config;
+  app.add_option("--servo-config", servo_config, "the servo gains of TVIST's frequency map (deploy/servo.toml)");
   return quell::run_node("shaper", app, argc, argv, [&] {
     const quell::plant::PlantConfig plant =
         plant_config.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(plant_config);
+    const quell::servo::ServoParams gains =
+        servo_config.empty() ? quell::servo::ServoParams::defaults() : quell::servo::load_servo_config(servo_config);
     quell::dds::Participant participant(options.domain, "shaper");
     quell::lockstep::Session session(participant, quell::session_params(options, "shaper", quell_INPUT_PLANT_STATE));
     quell::dds::Topic<quell_PlantState> state_topic(participant);
@@ -25,7 +30,7 @@ int main(int argc, char** argv) {
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
     quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
-      quell::shaper::TrialShaper shaper(trial, plant.robot, quell::servo::ServoParams::defaults());
+      quell::shaper::TrialShaper shaper(trial, plant.robot, gains);
       state_in.await_matched();
       state_in.start_trial(trial.number, trial.tick_count);
       session.report(quell_STATUS_READY, trial.number);

@@ -19,6 +19,8 @@ struct LaunchConfig {
   int64_t list_trials = 10;
   bool secure = false;
   std::string plant_config;  // path of plant.toml ("" = built-in defaults)
+  std::string servo_config;  // servo.toml
+  std::string accel_config;  // accel.toml
 };
 
 // Reads `path` (strict: unknown keys, types and ranges are ConfigErrors). Relative file paths
