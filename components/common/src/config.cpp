@@ -20,6 +20,11 @@ std::string number_text(double v) {
   return out.str();
 }
 
+// "[min, max] unit": the allowed range, as every message states it.
+std::string closed_range(double min, double max, std::string_view unit) {
+  return "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+}
+
 void collect_leaves(const toml::table& table, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (const auto& [key, node] : table) {
     const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
@@ -64,8 +69,7 @@ std::optional<std::pair<double, const toml::node*>> ConfigReader::read_number(st
 }
 
 void ConfigReader::number(std::string_view key, double& value, double min, double max, std::string_view unit) {
-  const std::string range =
-      "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const std::string range = closed_range(min, max, unit);
   const auto found = read_number(key, range);
   if (!found) return;
   const auto [v, node] = *found;
@@ -141,8 +145,7 @@ void ConfigReader::numbers(std::string_view key, std::vector<double>& values, st
   known_.insert(std::string(key));
   const toml::node* node = table_->at_path(key).node();
   if (node == nullptr) return;
-  const std::string range =
-      "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const std::string range = closed_range(min, max, unit);
   const std::string k(key);
   std::vector<double> out;
   if (const auto* array = node->as_array()) {
@@ -168,8 +171,7 @@ void ConfigReader::number_rows(std::string_view key, std::vector<std::vector<dou
   known_.insert(std::string(key));
   const toml::node* node = table_->at_path(key).node();
   if (node == nullptr) return;
-  const std::string range =
-      "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  const std::string range = closed_range(min, max, unit);
   const std::string k(key);
   const auto* array = node->as_array();
   if (array == nullptr) {

@@ -132,17 +132,9 @@ std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode
   std::optional<Vector3> mean_f;
   if (mode == "ist") {
     // Conventional IST: ZV at the mean of the frequencies each axis sees over the move.
-    double t2_lo = 10, t2_hi = -10, t3_lo = 10, t3_hi = -10;
-    for (const auto& p : config_.trajectory.points_rad) {
-      t2_lo = std::min(t2_lo, p[1]);
-      t2_hi = std::max(t2_hi, p[1]);
-      t3_lo = std::min(t3_lo, p[2]);
-      t3_hi = std::max(t3_hi, p[2]);
-    }
     auto robot = config_.robot_params;
     robot.payload_kg = config_.payload_kg;
-    const shaper::FrequencyMap map(robot, config_.servo, config_.dt_s, config_.trajectory.points_rad.back(), anchor, t2_lo,
-                                   t2_hi, t3_lo, t3_hi);
+    const shaper::FrequencyMap map(robot, config_.servo, config_.dt_s, config_.trajectory.points_rad, anchor);
     Vector3 sum = Vector3::Zero();
     int n = 0;
     for (double t = 0; t <= trajectory_.duration() + 1e-12; t += config_.dt_s, ++n) sum += map.frequency_hz(trajectory_.at(t).position_rad);

@@ -24,12 +24,7 @@ Matrix12 state_jacobian(const RobotModel& model, const State& x, const Vector3& 
 
 std::vector<Mode> modes_at(const RobotModel& model, const Vector3& theta, Motors motors) {
   const State x = model.equilibrium(theta);
-  // The torque that holds the equilibrium: each motor balances its spring.
-  Vector3 tau;
-  for (int i = 0; i < 3; ++i) {
-    const auto& d = model.params().drives[i];
-    tau[i] = d.stiffness.torque(x[i] / d.gear_ratio - theta[i]) / d.gear_ratio;
-  }
+  const Vector3 tau = model.holding_torque(x);
   const Matrix12 A = state_jacobian(model, x, tau);
   std::vector<Mode> modes;
   auto collect = [&](const Eigen::MatrixXd& system, const std::vector<int>& states) {
@@ -62,10 +57,7 @@ std::vector<Mode> modes_at(const RobotModel& model, const Vector3& theta, Motors
 DiscreteLinearization discretize_at(const RobotModel& model, const Vector3& theta, double dt_s) {
   DiscreteLinearization out;
   out.x_equilibrium = model.equilibrium(theta);
-  for (int i = 0; i < 3; ++i) {
-    const auto& d = model.params().drives[i];
-    out.tau_equilibrium[i] = d.stiffness.torque(out.x_equilibrium[i] / d.gear_ratio - theta[i]) / d.gear_ratio;
-  }
+  out.tau_equilibrium = model.holding_torque(out.x_equilibrium);
   Matrix12 A;
   model.jacobian(out.x_equilibrium, out.tau_equilibrium, A);
   Eigen::Matrix<double, 15, 15> augmented = Eigen::Matrix<double, 15, 15>::Zero();

@@ -253,6 +253,15 @@ Vector3 RobotModel::tip_acceleration(const Vector3& q, const Vector3& qd, const 
   return k.J * qdd + k.Jdot_thetadot;
 }
 
+Vector3 RobotModel::holding_torque(const State& x) const {
+  Vector3 tau;
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = params_.drives[i];
+    tau[i] = d.stiffness.torque(x[i] / d.gear_ratio - x[3 + i]) / d.gear_ratio;
+  }
+  return tau;
+}
+
 State RobotModel::equilibrium(const Vector3& theta) const {
   const Vector3 g = gravity(theta);
   State x = State::Zero();

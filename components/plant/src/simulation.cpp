@@ -9,10 +9,7 @@ PlantSimulation::PlantSimulation(RobotParams params, const Vector3& initial_link
     : model_(std::move(params)), dt_(dt_s) {
   if (!(dt_s > 0)) throw std::invalid_argument("PlantSimulation: dt must be positive");
   const State x0 = model_.equilibrium(initial_link_angles);
-  for (int i = 0; i < 3; ++i) {
-    const auto& d = model_.params().drives[i];
-    holding_torque_[i] = d.stiffness.torque(x0[i] / d.gear_ratio - x0[3 + i]) / d.gear_ratio;
-  }
+  holding_torque_ = model_.holding_torque(x0);
   last_torque_ = holding_torque_;
   integrator_.emplace(model_, x0, tolerances);
 }

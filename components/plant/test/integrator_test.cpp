@@ -21,14 +21,7 @@ RobotParams undamped() {
   return p;
 }
 
-Vector3 holding_torque(const RobotModel& model, const State& x) {
-  Vector3 tau;
-  for (int i = 0; i < 3; ++i) {
-    const auto& d = model.params().drives[i];
-    tau[i] = d.stiffness.torque(x[i] / d.gear_ratio - x[3 + i]) / d.gear_ratio;
-  }
-  return tau;
-}
+Vector3 holding_torque(const RobotModel& model, const State& x) { return model.holding_torque(x); }
 
 TEST(Integrator, ConservesEnergyWithoutDampingOrTorque) {
   const RobotModel model(undamped());

@@ -158,11 +158,7 @@ TEST(RobotModel, TheEquilibriumIsAtRest) {
   const RobotModel model(RobotParams::defaults());
   for (const auto& q : configurations()) {
     const State x = model.equilibrium(q);
-    Vector3 tau;
-    for (int i = 0; i < 3; ++i) {
-      const auto& d = model.params().drives[i];
-      tau[i] = d.stiffness.torque(x[i] / d.gear_ratio - q[i]) / d.gear_ratio;
-    }
+    const Vector3 tau = model.holding_torque(x);
     State f;
     model.derivative(x, tau, f);
     EXPECT_LT(f.norm(), 1e-9) << f.transpose();

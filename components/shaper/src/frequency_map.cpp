@@ -62,6 +62,25 @@ FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoPa
   }
 }
 
+FrequencyMap::JointRange FrequencyMap::range_of(const std::vector<Eigen::Vector3d>& points) {
+  JointRange r;
+  for (const auto& p : points) {
+    r.t2_lo = std::min(r.t2_lo, p[1]);
+    r.t2_hi = std::max(r.t2_hi, p[1]);
+    r.t3_lo = std::min(r.t3_lo, p[2]);
+    r.t3_hi = std::max(r.t3_hi, p[2]);
+  }
+  return r;
+}
+
+FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+                           const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& anchor_hz)
+    : FrequencyMap(robot, servo, dt_s, points.back(), anchor_hz, range_of(points)) {}
+
+FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+                           const Eigen::Vector3d& final_pose, const Eigen::Vector3d& anchor_hz, const JointRange& r)
+    : FrequencyMap(robot, servo, dt_s, final_pose, anchor_hz, r.t2_lo, r.t2_hi, r.t3_lo, r.t3_hi) {}
+
 Eigen::Vector3d FrequencyMap::lookup(double theta2, double theta3) const {
   const double u = std::clamp((theta2 - t2_min_) / step_, 0.0, n2_ - 1.000001);
   const double v = std::clamp((theta3 - t3_min_) / step_, 0.0, n3_ - 1.000001);

@@ -63,17 +63,9 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const plant::RobotParams& rob
   }
   shaped_ = std::make_unique<ShapedReference>(trajectory_, axes);
   if (tvist_.any()) {
-    double t2_lo = 10, t2_hi = -10, t3_lo = 10, t3_hi = -10;
-    for (const auto& p : trajectory_.spec().points_rad) {
-      t2_lo = std::min(t2_lo, p[1]);
-      t2_hi = std::max(t2_hi, p[1]);
-      t3_lo = std::min(t3_lo, p[2]);
-      t3_hi = std::max(t3_hi, p[2]);
-    }
     auto with_payload = robot;
     with_payload.payload_kg = trial.payload_kg;
-    map_ = std::make_unique<FrequencyMap>(with_payload, servo, trial.dt_s, trajectory_.spec().points_rad.back(), anchor, t2_lo,
-                                          t2_hi, t3_lo, t3_hi);
+    map_ = std::make_unique<FrequencyMap>(with_payload, servo, trial.dt_s, trajectory_.spec().points_rad, anchor);
     const Vector3 f0 = map_->frequency_hz(trajectory_.spec().points_rad.front());
     for (int i = 0; i < 3; ++i) {
       if (tvist_[i]) t2_[i] = 0.5 / (f0[i] * std::sqrt(1 - zeta_[i] * zeta_[i]));  // eq. 17 at the start

@@ -65,6 +65,10 @@ class RobotModel {
   [[nodiscard]] Vector3 tip_acceleration(const Vector3& theta, const Vector3& theta_dot,
                                          const Vector3& theta_ddot) const;
 
+  // The motor torques at which each motor balances its spring at state x (at a static
+  // equilibrium: the torques that hold it).
+  [[nodiscard]] Vector3 holding_torque(const State& x) const;
+
   // The static equilibrium at link angles θ with the motors holding it: motor angles such that
   // every spring carries its gravity torque.
   [[nodiscard]] State equilibrium(const Vector3& theta) const;
