@@ -8,11 +8,11 @@
 #include <iostream>
 
 #include "direct.hpp"
-#include "quell/accel/config.hpp"
 #include "processes.hpp"
+#include "quell/accel/config.hpp"
 #include "quell/config.hpp"
 #include "quell/learner/launch_config.hpp"
-#include "quell/learner/output.hpp"
+#include "quell/learner/launch_run.hpp"
 #include "quell/node.hpp"
 
 using quell::learner::RunRecord;
@@ -32,14 +32,15 @@ int main(int argc, char** argv) {
   quell::learner::LaunchConfig config;
   try {
     config = quell::learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    quell::learner::check_output_folder(config);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
     std::cerr << "quell-launch: " << e.what() << "\n";
     return quell::kExitBadInput;
   }
 
-  std::printf("quell: trajectory %s, %.0f kg, seed %llu, deployment %s, modes none", config.campaign.trajectory_label.c_str(),
-              config.campaign.payload_kg, static_cast<unsigned long long>(config.campaign.seed),
-              config.campaign.deployment.c_str());
+  std::printf("quell: trajectory %s, %.0f kg, seed %llu, deployment %s, modes none",
+              config.campaign.trajectory_label.c_str(), config.campaign.payload_kg,
+              static_cast<unsigned long long>(config.campaign.seed), config.campaign.deployment.c_str());
   for (const auto& m : config.campaign.modes) std::printf(",%s", m.c_str());
   std::printf(" -> %s\n", config.out_dir.c_str());
   std::fflush(stdout);
@@ -50,13 +51,8 @@ int main(int argc, char** argv) {
     chain.servo = config.campaign.servo;
     if (!config.accel_config.empty()) chain.accel = quell::accel::load_accel_config(config.accel_config);
     quell::learner::Campaign campaign(config.campaign);
-    const auto runs = campaign.run([&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); },
-                                   [&](const RunRecord& r) {
-                                     quell::learner::write_run_csv(config.out_dir, r, config.campaign.dt_s);
-                                     quell::learner::print_run(r);
-                                   });
-    quell::learner::write_summary(config.out_dir, config.campaign, campaign, runs);
-    quell::learner::print_table(runs, campaign);
+    quell::learner::run_launch(config, campaign,
+                               [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
     return quell::kExitOk;
   } catch (const quell::ConfigError& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";

@@ -6,16 +6,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
-#include <optional>
 #include <vector>
-#include <algorithm>
 
 #include "quell/dds/waitset.hpp"
 #include "quell/node.hpp"
@@ -29,7 +30,8 @@ namespace {
 using namespace std::chrono_literals;
 
 struct Component {
-  Component(std::string n, std::vector<std::string> a, std::string l) : name(std::move(n)), argv(std::move(a)), log(std::move(l)) {}
+  Component(std::string n, std::vector<std::string> a, std::string l)
+      : name(std::move(n)), argv(std::move(a)), log(std::move(l)) {}
   std::string name;
   std::vector<std::string> argv;
   std::string log;  // empty: stdout and stderr are the launcher's
@@ -64,7 +66,8 @@ void spawn(Component& c) {
 bool reap(Component& c) {
   if (c.exit_code || c.pid <= 0) return c.exit_code.has_value();
   int status = 0;
-  if (waitpid(c.pid, &status, WNOHANG) == c.pid) c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (waitpid(c.pid, &status, WNOHANG) == c.pid)
+    c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return c.exit_code.has_value();
 }
 
@@ -117,8 +120,10 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
   const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
   std::filesystem::create_directories(logs);
   // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
-  if (std::getenv("QUELL_DDS_TAG") == nullptr) setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
-  const std::vector<std::string> node{"--domain", std::to_string(config.domain), "--robot", std::to_string(config.campaign.robot)};
+  if (std::getenv("QUELL_DDS_TAG") == nullptr)
+    setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
+  const std::vector<std::string> node{"--domain", std::to_string(config.domain), "--robot",
+                                      std::to_string(config.campaign.robot)};
   auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
     a.insert(a.end(), node.begin(), node.end());
     a.insert(a.end(), more.begin(), more.end());
@@ -128,12 +133,20 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
   auto flag = [&](const char* name, const std::string& value) {
     if (!value.empty()) learner_flags.insert(learner_flags.end(), {name, value});
   };
-  flag("--config", flags.config_file);
-  flag("--out", config.out_dir);
-  flag("--mode", config.mode);
-  flag("--trajectory", config.campaign.trajectory_label);
-  learner_flags.insert(learner_flags.end(), {"--payload", std::to_string(config.campaign.payload_kg), "--seed",
-                                             std::to_string(config.campaign.seed), "--deployment", "processes"});
+  if (config.resume) {
+    // The learner resolves the stored launch again and checks its fingerprint itself.
+    learner_flags.insert(learner_flags.end(), {"--resume", config.out_dir, "--deployment", "processes"});
+  } else {
+    flag("--config", flags.config_file);
+    flag("--out", config.out_dir);
+    flag("--mode", config.mode);
+    flag("--trajectory", config.campaign.trajectory_label);
+    char payload[40];
+    std::snprintf(payload, sizeof payload, "%.17g", config.campaign.payload_kg);
+    learner_flags.insert(learner_flags.end(),
+                         {"--payload", payload, "--seed", std::to_string(config.campaign.seed), "--trials",
+                          std::to_string(config.list_trials), "--deployment", "processes"});
+  }
   auto file_flags = [](std::initializer_list<std::pair<const char*, std::string>> files) {
     std::vector<std::string> out;
     for (const auto& [name, path] : files) {
@@ -142,13 +155,18 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
     return out;
   };
   std::vector<Component> components{
-      {"plant", with({QUELL_PLANT_BIN}, file_flags({{"--config", config.plant_config}})), (logs / "plant.log").string()},
-      {"servo", with({QUELL_SERVO_BIN}, file_flags({{"--plant-config", config.plant_config}, {"--config", config.servo_config}})),
+      {"plant", with({QUELL_PLANT_BIN}, file_flags({{"--config", config.plant_config}})),
+       (logs / "plant.log").string()},
+      {"servo",
+       with({QUELL_SERVO_BIN},
+            file_flags({{"--plant-config", config.plant_config}, {"--config", config.servo_config}})),
        (logs / "servo.log").string()},
       {"shaper",
-       with({QUELL_SHAPER_BIN}, file_flags({{"--plant-config", config.plant_config}, {"--servo-config", config.servo_config}})),
+       with({QUELL_SHAPER_BIN},
+            file_flags({{"--plant-config", config.plant_config}, {"--servo-config", config.servo_config}})),
        (logs / "shaper.log").string()},
-      {"accel", with({QUELL_ACCEL_BIN}, file_flags({{"--config", config.accel_config}})), (logs / "accel.log").string()},
+      {"accel", with({QUELL_ACCEL_BIN}, file_flags({{"--config", config.accel_config}})),
+       (logs / "accel.log").string()},
       {"learner", with({QUELL_LEARNER_BIN}, learner_flags), ""},
   };
   try {
@@ -183,7 +201,8 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
       }
       for (auto& c : components) {
         if (c.exit_code && *c.exit_code != 0) {
-          std::cerr << "quell-launch: " << c.name << " " << how_it_ended(*c.exit_code) << " at the end:\n" << tail(c.log, 6);
+          std::cerr << "quell-launch: " << c.name << " " << how_it_ended(*c.exit_code) << " at the end:\n"
+                    << tail(c.log, 6);
           return kExitFailure;
         }
       }

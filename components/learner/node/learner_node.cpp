@@ -6,10 +6,61 @@
 #include <iostream>
 
 #include "quell/dds/error.hpp"
+#include "quell/dds/qos.hpp"
 #include "quell/learner/launch_config.hpp"
-#include "quell/learner/output.hpp"
+#include "quell/learner/launch_run.hpp"
+#include "quell/learner/list.hpp"
+#include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
+
+namespace {
+
+constexpr int32_t kResultHistory = 64;
+
+using quell::learner::UpdateRule;
+static_assert(static_cast<int>(UpdateRule::kBest) == quell_RULE_BEST &&
+                  static_cast<int>(UpdateRule::kRetrySecant) == quell_RULE_RETRY_SECANT &&
+                  static_cast<int>(UpdateRule::kRetryAverage) == quell_RULE_RETRY_AVERAGE,
+              "UpdateRule follows idl/Common.idl's order");
+
+quell_ShaperType shaper_type(const std::string& name) {
+  static const std::pair<const char*, quell_ShaperType> kTypes[] = {
+      {"none", quell_SHAPER_NONE},         {"zv", quell_SHAPER_ZV},   {"zvd", quell_SHAPER_ZVD},
+      {"mzv", quell_SHAPER_MZV},           {"ei", quell_SHAPER_EI},   {"2hump_ei", quell_SHAPER_EI_2HUMP},
+      {"3hump_ei", quell_SHAPER_EI_3HUMP}, {"ist", quell_SHAPER_IST}, {"tvist", quell_SHAPER_TVIST},
+      {"list", quell_SHAPER_LIST}};
+  for (const auto& [n, t] : kTypes) {
+    if (name == n) return t;
+  }
+  return quell_SHAPER_NONE;
+}
+
+// What external tools see of a run (idl/TrialResult.idl).
+quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& r) {
+  quell_TrialResult out{};
+  out.robot = robot;
+  out.trial = r.trial;
+  out.run_index = r.index;
+  quell::lockstep::copy_text(out.mode, r.mode);
+  out.M = r.M;
+  for (int i = 0; i < 3; ++i) {
+    auto& a = out.axis[i];
+    const auto& sh = r.shaper[i];
+    a.type = shaper_type(sh.type);
+    a.A1 = sh.A.empty() ? 1.0 : sh.A[0];
+    a.T2_s = sh.T.size() >= 2 ? sh.T[1] : 0.0;
+    a.M_axis = r.M_axis[i];
+    a.phi_rad = r.phi ? (*r.phi)[i] : 0.0;
+    a.phi_valid = r.phi && r.phi_valid[i];
+    a.rule = r.rule ? static_cast<quell_UpdateRule>((*r.rule)[i]) : quell_RULE_NONE;
+    a.clipped = r.clipped[i];
+  }
+  quell::lockstep::copy_text(out.accel_sha256, r.accel_sha256);
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"quell-learner: runs the trials of a launch and measures their residual vibration, on DDS"};
@@ -24,6 +75,9 @@ int main(int argc, char** argv) {
     quell::lockstep::Session session(participant, quell::session_params(options, "learner", quell_INPUT_ACCELERATION));
     quell::lockstep::TrialPublisher trials(participant);
     quell::dds::Topic<quell_Acceleration> accel_topic(participant);
+    quell::dds::Topic<quell_TrialResult> result_topic(participant);
+    // External tools that join late see the last results of this launch (keep-last depth).
+    quell::dds::Writer<quell_TrialResult> results(participant, result_topic, quell::dds::qos::event(kResultHistory));
     quell::lockstep::TickInput<quell_Acceleration> accel_in(session, accel_topic);
     const std::vector<std::string> components{"plant", "servo", "shaper", "accel"};
     uint32_t trial_number = 0;
@@ -45,12 +99,10 @@ int main(int argc, char** argv) {
         session.await_all(quell_STATUS_DONE, trial.number, components, session.params().ready_timeout);
         return samples;
       };
-      const auto runs = campaign.run(execute, [&](const quell::learner::RunRecord& r) {
-        quell::learner::write_run_csv(config.out_dir, r, config.campaign.dt_s);
-        quell::learner::print_run(r);
+      quell::learner::check_output_folder(config);
+      quell::learner::run_launch(config, campaign, execute, [&](const quell::learner::RunRecord& r) {
+        results.write(trial_result(config.campaign.robot, r));
       });
-      quell::learner::write_summary(config.out_dir, config.campaign, campaign, runs);
-      quell::learner::print_table(runs, campaign);
       session.report(quell_STATUS_FINISHED, trial_number);
       return quell::kExitOk;
     } catch (const std::exception& e) {

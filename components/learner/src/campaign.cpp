@@ -12,6 +12,11 @@
 
 namespace quell::learner {
 
+namespace {
+constexpr double kPhaseFrequencyTolerance = 0.15;
+constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
+}  // namespace
+
 bool is_mode(const std::string& name) {
   if (name == "none" || name == "ist" || name == "tvist" || name == "list") return true;
   try {
@@ -33,8 +38,11 @@ std::string accel_digest(const std::vector<Vector3>& samples) {
 }
 
 Campaign::Campaign(CampaignConfig config)
-    : config_(std::move(config)), trajectory_(config_.trajectory), window_{trajectory_.duration(), config_.residual_window_s} {
-  if (!(config_.dt_s > 0) || !(config_.residual_window_s > 0)) throw std::invalid_argument("dt and the residual window must be positive");
+    : config_(std::move(config)),
+      trajectory_(config_.trajectory),
+      window_{trajectory_.duration(), config_.residual_window_s} {
+  if (!(config_.dt_s > 0) || !(config_.residual_window_s > 0))
+    throw std::invalid_argument("dt and the residual window must be positive");
   for (const auto& mode : config_.modes) {
     if (!is_mode(mode)) throw std::invalid_argument("unknown mode '" + mode + "'");
   }
@@ -53,7 +61,8 @@ Campaign::Campaign(CampaignConfig config)
   }
 }
 
-quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode, const std::array<quell_AxisShaper, 3>& shapers) const {
+quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
+                                 const std::array<quell_AxisShaper, 3>& shapers) const {
   quell_Trial t{};
   t.robot = config_.robot;
   t.number = index;
@@ -68,7 +77,8 @@ quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode, const 
   for (std::size_t k = 0; k < points.size(); ++k) {
     for (int i = 0; i < 3; ++i) t.points_rad[k][i] = points[k][i];
   }
-  for (std::size_t k = 0; k < config_.trajectory.durations_s.size(); ++k) t.durations_s[k] = config_.trajectory.durations_s[k];
+  for (std::size_t k = 0; k < config_.trajectory.durations_s.size(); ++k)
+    t.durations_s[k] = config_.trajectory.durations_s[k];
   t.ramp_fraction = config_.trajectory.ramp_fraction;
   for (int i = 0; i < 3; ++i) t.shaper[i] = shapers[i];
   t.residual_start_s = window_.start_s;
@@ -92,75 +102,52 @@ quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSeque
 
 quell_ShaperType idl_type(shaper::ShaperKind kind) {
   switch (kind) {
-    case shaper::ShaperKind::kNone: return quell_SHAPER_NONE;
-    case shaper::ShaperKind::kZv: return quell_SHAPER_ZV;
-    case shaper::ShaperKind::kZvd: return quell_SHAPER_ZVD;
-    case shaper::ShaperKind::kMzv: return quell_SHAPER_MZV;
-    case shaper::ShaperKind::kEi: return quell_SHAPER_EI;
-    case shaper::ShaperKind::kEi2Hump: return quell_SHAPER_EI_2HUMP;
-    case shaper::ShaperKind::kEi3Hump: return quell_SHAPER_EI_3HUMP;
+    case shaper::ShaperKind::kNone:
+      return quell_SHAPER_NONE;
+    case shaper::ShaperKind::kZv:
+      return quell_SHAPER_ZV;
+    case shaper::ShaperKind::kZvd:
+      return quell_SHAPER_ZVD;
+    case shaper::ShaperKind::kMzv:
+      return quell_SHAPER_MZV;
+    case shaper::ShaperKind::kEi:
+      return quell_SHAPER_EI;
+    case shaper::ShaperKind::kEi2Hump:
+      return quell_SHAPER_EI_2HUMP;
+    case shaper::ShaperKind::kEi3Hump:
+      return quell_SHAPER_EI_3HUMP;
   }
   return quell_SHAPER_NONE;
 }
 
 const char* type_name(quell_ShaperType t) {
   switch (t) {
-    case quell_SHAPER_NONE: return "none";
-    case quell_SHAPER_ZV: return "zv";
-    case quell_SHAPER_ZVD: return "zvd";
-    case quell_SHAPER_MZV: return "mzv";
-    case quell_SHAPER_EI: return "ei";
-    case quell_SHAPER_EI_2HUMP: return "2hump_ei";
-    case quell_SHAPER_EI_3HUMP: return "3hump_ei";
-    case quell_SHAPER_IST: return "ist";
-    case quell_SHAPER_TVIST: return "tvist";
-    case quell_SHAPER_LIST: return "list";
+    case quell_SHAPER_NONE:
+      return "none";
+    case quell_SHAPER_ZV:
+      return "zv";
+    case quell_SHAPER_ZVD:
+      return "zvd";
+    case quell_SHAPER_MZV:
+      return "mzv";
+    case quell_SHAPER_EI:
+      return "ei";
+    case quell_SHAPER_EI_2HUMP:
+      return "2hump_ei";
+    case quell_SHAPER_EI_3HUMP:
+      return "3hump_ei";
+    case quell_SHAPER_IST:
+      return "ist";
+    case quell_SHAPER_TVIST:
+      return "tvist";
+    case quell_SHAPER_LIST:
+      return "list";
   }
   return "?";
 }
 }  // namespace
 
-std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode) const {
-  std::array<quell_AxisShaper, 3> out{};
-  for (auto& a : out) a = from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}}, 0, 0);
-  if (mode == "none") return out;
-  if (mode == "list") throw std::invalid_argument("mode 'list' (the learner of issue #5) is not available yet");
-  Vector3 anchor = Vector3::Zero();
-  for (int i = 0; i < 3; ++i) {
-    if (identified_[i]) anchor[i] = identified_[i]->natural_hz;
-  }
-  std::optional<Vector3> mean_f;
-  if (mode == "ist") {
-    // Conventional IST: ZV at the mean of the frequencies each axis sees over the move.
-    auto robot = config_.robot_params;
-    robot.payload_kg = config_.payload_kg;
-    const shaper::FrequencyMap map(robot, config_.servo, config_.dt_s, config_.trajectory.points_rad, anchor);
-    Vector3 sum = Vector3::Zero();
-    int n = 0;
-    for (double t = 0; t <= trajectory_.duration() + 1e-12; t += config_.dt_s, ++n) sum += map.frequency_hz(trajectory_.at(t).position_rad);
-    mean_f = sum / n;
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (!identified_[i]) continue;
-    const double f = identified_[i]->natural_hz, zeta = identified_[i]->damping_ratio;
-    if (mode == "tvist") {
-      quell_AxisShaper a = from_impulses(quell_SHAPER_TVIST, shaper::design(shaper::ShaperKind::kZv, f, zeta), f, zeta);
-      out[i] = a;  // amplitude[0] = A1 (eq. 16); T2 is computed by the shaper from the map
-    } else if (mode == "ist") {
-      out[i] = from_impulses(quell_SHAPER_IST, shaper::design(shaper::ShaperKind::kZv, (*mean_f)[i], zeta), (*mean_f)[i], zeta);
-    } else {
-      const auto kind = shaper::parse_shaper_kind(mode);
-      out[i] = from_impulses(idl_type(kind), shaper::design(kind, f, zeta), f, zeta);
-    }
-  }
-  return out;
-}
-
-RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const quell_Trial& trial, std::vector<Vector3> samples) {
-  if (samples.size() != trial.tick_count) {
-    throw std::runtime_error("run " + std::to_string(index) + ": got " + std::to_string(samples.size()) +
-                             " Acceleration samples, expected " + std::to_string(trial.tick_count));
-  }
+RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial) {
   RunRecord r;
   r.index = index;
   r.mode = mode;
@@ -178,6 +165,53 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
       }
     }
   }
+  return r;
+}
+
+std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode) const {
+  std::array<quell_AxisShaper, 3> out{};
+  for (auto& a : out) a = from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}}, 0, 0);
+  if (mode == "none") return out;
+  Vector3 anchor = Vector3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (identified_[i]) anchor[i] = identified_[i]->natural_hz;
+  }
+  std::optional<Vector3> mean_f;
+  if (mode == "ist") {
+    // Conventional IST: ZV at the mean of the frequencies each axis sees over the move.
+    auto robot = config_.robot_params;
+    robot.payload_kg = config_.payload_kg;
+    const shaper::FrequencyMap map(robot, config_.servo, config_.dt_s, config_.trajectory.points_rad, anchor);
+    Vector3 sum = Vector3::Zero();
+    int n = 0;
+    for (double t = 0; t <= trajectory_.duration() + 1e-12; t += config_.dt_s, ++n)
+      sum += map.frequency_hz(trajectory_.at(t).position_rad);
+    mean_f = sum / n;
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!identified_[i]) continue;
+    const double f = identified_[i]->natural_hz, zeta = identified_[i]->damping_ratio;
+    if (mode == "tvist") {
+      quell_AxisShaper a = from_impulses(quell_SHAPER_TVIST, shaper::design(shaper::ShaperKind::kZv, f, zeta), f, zeta);
+      out[i] = a;  // amplitude[0] = A1 (eq. 16); T2 is computed by the shaper from the map
+    } else if (mode == "ist") {
+      out[i] = from_impulses(quell_SHAPER_IST, shaper::design(shaper::ShaperKind::kZv, (*mean_f)[i], zeta),
+                             (*mean_f)[i], zeta);
+    } else {
+      const auto kind = shaper::parse_shaper_kind(mode);
+      out[i] = from_impulses(idl_type(kind), shaper::design(kind, f, zeta), f, zeta);
+    }
+  }
+  return out;
+}
+
+RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const quell_Trial& trial,
+                                std::vector<Vector3> samples) {
+  if (samples.size() != trial.tick_count) {
+    throw std::runtime_error("run " + std::to_string(index) + ": got " + std::to_string(samples.size()) +
+                             " Acceleration samples, expected " + std::to_string(trial.tick_count));
+  }
+  RunRecord r = describe_shapers(index, mode, trial);
   r.residual_start_s = window_.start_s;
   r.residual_window_s = window_.length_s;
   r.accel_sha256 = accel_digest(samples);
@@ -189,9 +223,17 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
     const AxisVibration axes = split_by_axis(nu, jacobian_final_, theta1_final_);
     Vector3 phi = Vector3::Zero();
     for (int i = 0; i < 3; ++i) {
-      if (identified_[i]) {
-        phi[i] = phase_against(axes.joint_accel[i], baseline_.joint_accel[i], 2 * std::numbers::pi * identified_[i]->frequency_hz,
-                               config_.dt_s, window_);
+      if (!identified_[i]) continue;
+      const double f = identified_[i]->frequency_hz;
+      phi[i] =
+          phase_against(axes.joint_accel[i], baseline_.joint_accel[i], 2 * std::numbers::pi * f, config_.dt_s, window_);
+      // φ compares two vibrations at one frequency: it means something only when this run's
+      // residual still rings near it (the paper's caveat for a softening drive).
+      try {
+        r.peak_hz[i] = peak_frequency(axes.joint_accel[i], config_.dt_s, window_);
+        r.phi_valid[i] = std::abs(r.peak_hz[i] / f - 1) <= kPhaseFrequencyTolerance;
+      } catch (const std::runtime_error&) {
+        r.phi_valid[i] = false;  // no peak at all: nothing rings
       }
     }
     r.phi = phi;
@@ -202,10 +244,38 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
   return r;
 }
 
-std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const std::function<void(const RunRecord&)>& on_run) {
+RunRecord Campaign::run_one(uint32_t index, const std::string& mode, const quell_Trial& trial,
+                            const TrialExecutor& execute, const RunObserver& on_run,
+                            const std::vector<RunRecord>& history) {
+  if (index > 0 && index < history.size()) {
+    // Resumed: the stored run must be the one this launch would run now.
+    RunRecord stored = history[index];
+    bool same = stored.mode == mode && stored.index == index;
+    const RunRecord planned = describe_shapers(index, mode, trial);
+    for (int i = 0; i < 3 && same; ++i)
+      same = stored.shaper[i].A == planned.shaper[i].A && stored.shaper[i].T == planned.shaper[i].T;
+    if (!same) {
+      throw std::runtime_error(
+          "learning.db: run " + std::to_string(index) + " (" + stored.mode +
+          ") is not the run this launch makes at that point: the configuration or the code changed");
+    }
+    on_run(stored, true);
+    return stored;
+  }
+  RunRecord r = measure_run(index, mode, trial, execute(trial));
+  if (index == 0 && !history.empty() && history[0].accel_sha256 != r.accel_sha256) {
+    throw std::runtime_error("learning.db: the baseline no longer gives the stored digest (" +
+                             history[0].accel_sha256.substr(0, 16) + "..., now " + r.accel_sha256.substr(0, 16) +
+                             "...): the plant, servo or accelerometer changed since the interrupted launch");
+  }
+  return r;
+}
+
+std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObserver& on_run,
+                                     const std::vector<RunRecord>& history) {
   std::vector<RunRecord> runs;
   const quell_Trial baseline = make_trial(0, "none", design_shapers("none"));
-  runs.push_back(measure_run(0, "none", baseline, execute(baseline)));
+  runs.push_back(run_one(0, "none", baseline, execute, on_run, history));
   for (int i = 0; i < 3; ++i) {
     identified_[i].reset();
     if (!moving_[i]) continue;
@@ -215,16 +285,105 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const std::fu
       // No clear vibration on this axis: it stays unshaped.
     }
   }
-  on_run(runs.back());
+  on_run(runs.back(), false);
   uint32_t index = 1;
   for (const auto& mode : config_.modes) {
     if (mode == "none") continue;
+    if (mode == "list") {
+      run_list(index, runs, execute, on_run, history);
+      continue;
+    }
     const quell_Trial trial = make_trial(index, mode, design_shapers(mode));
-    runs.push_back(measure_run(index, mode, trial, execute(trial)));
-    on_run(runs.back());
+    runs.push_back(run_one(index, mode, trial, execute, on_run, history));
+    if (index >= history.size()) on_run(runs.back(), false);
     ++index;
   }
   return runs;
+}
+
+void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
+                        const RunObserver& on_run, const std::vector<RunRecord>& history) {
+  // The SISO problems LIST learns: each moving axis with an identified mode, except that θ2 and
+  // θ3 are one problem when they ring at one frequency. The parallelogram arm is a planar 2-DOF
+  // linkage: its low mode moves both joints (joint-space M_axis of both see it), and only one
+  // shaper on both commands cancels it; tuned apart, each axis's step disturbs the other's
+  // measure. The swing moves across the arm's plane (M12 = M13 = 0) and stays its own problem.
+  struct Group {
+    std::vector<int> axes;
+    AxisLearner learner;
+  };
+  const std::array<quell_AxisShaper, 3> ist = design_shapers("ist");
+  std::vector<Group> groups;
+  auto initial = [&](const std::vector<int>& axes) {
+    // Step 1: A1, T2 from eqs. 16-17 at the identified ω, ζ (their mean over a group).
+    double f = 0, zeta = 0;
+    for (int i : axes) {
+      f += identified_[i]->natural_hz / static_cast<double>(axes.size());
+      zeta += identified_[i]->damping_ratio / static_cast<double>(axes.size());
+    }
+    const auto zv = shaper::design(shaper::ShaperKind::kZv, f, zeta);
+    return ShaperParameters{zv[0].amplitude, zv[1].time_s};
+  };
+  auto learns = [&](int i) { return identified_[i].has_value() && !config_.list_fixed_ist[i]; };
+  if (learns(0)) groups.push_back({{0}, AxisLearner(initial({0}), config_.list)});
+  if (learns(1) && learns(2) &&
+      std::abs(identified_[1]->natural_hz / identified_[2]->natural_hz - 1) <= kSharedModeTolerance) {
+    groups.push_back({{1, 2}, AxisLearner(initial({1, 2}), config_.list)});
+  } else {
+    for (int i : {1, 2}) {
+      if (learns(i)) groups.push_back({{i}, AxisLearner(initial({i}), config_.list)});
+    }
+  }
+  struct Best {
+    double M;
+    std::array<ShaperParameters, 3> params;
+  };
+  std::optional<Best> best;
+  for (uint32_t k = 1; k <= config_.list_trials; ++k) {
+    bool all_converged = true;
+    for (const auto& g : groups) all_converged = all_converged && g.learner.converged();
+    // The last trial runs on the best trial's parameters (M_list is measured there).
+    const bool final = best && (k == config_.list_trials || all_converged);
+    std::array<quell_AxisShaper, 3> shapers{};
+    for (int i = 0; i < 3; ++i)
+      shapers[i] = config_.list_fixed_ist[i] && identified_[i] ? ist[i] : design_shapers("none")[i];
+    std::array<UpdateRule, 3> rules{};
+    std::array<bool, 3> clipped{};
+    std::array<ShaperParameters, 3> params{};
+    for (const auto& g : groups) {
+      for (int i : g.axes) {
+        params[i] = final ? best->params[i] : g.learner.next();
+        rules[i] = final ? UpdateRule::kBest : g.learner.rule();
+        clipped[i] = !final && g.learner.clipped();
+        const double A1 = params[i].A1, T2 = params[i].T2_s;
+        shapers[i] =
+            from_impulses(quell_SHAPER_LIST, {{A1, 0.0}, {1 - A1, T2}}, 0.5 / T2, identified_[i]->damping_ratio);
+      }
+    }
+    const quell_Trial trial = make_trial(index, "list", shapers);
+    RunRecord r = run_one(index, "list", trial, execute, on_run, history);
+    r.rule = rules;
+    r.clipped = clipped;
+    const bool replayed = index < history.size();
+    runs.push_back(r);
+    if (!replayed) on_run(runs.back(), false);
+    ++index;
+    if (final) return;
+    for (auto& g : groups) {
+      // The group's measure is its axes' M_axis together; its phase that of the axis that
+      // vibrates most, where trustworthy.
+      double M = 0;
+      int loudest = g.axes.front();
+      for (int i : g.axes) {
+        M += r.M_axis[i];
+        if (r.M_axis[i] > r.M_axis[loudest]) loudest = i;
+      }
+      std::optional<double> phi;
+      if (r.phi && r.phi_valid[loudest]) phi = (*r.phi)[loudest];
+      g.learner.observe({M, phi});
+    }
+    if (!best || r.M < best->M) best = Best{r.M, params};
+  }
 }
 
 }  // namespace quell::learner

@@ -46,7 +46,8 @@ std::vector<double> window_of(const std::vector<double>& x, double dt, const Res
   const auto first = static_cast<std::size_t>(std::ceil(w.start_s / dt - 1e-9));
   const auto last = std::min(x.size() - 1, static_cast<std::size_t>(std::floor((w.start_s + w.length_s) / dt + 1e-9)));
   if (first >= last) throw std::runtime_error("identification: the residual window holds no samples");
-  return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(first), x.begin() + static_cast<std::ptrdiff_t>(last) + 1);
+  return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(first),
+                             x.begin() + static_cast<std::ptrdiff_t>(last) + 1);
 }
 }  // namespace
 
@@ -60,7 +61,8 @@ std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double
   fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(padded), in.get(), out.get(), FFTW_ESTIMATE);
   const std::size_t n = x.size();
   for (std::size_t i = 0; i < padded; ++i) {
-    const double hann = i < n ? 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1)) : 0.0;
+    const double hann =
+        i < n ? 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1)) : 0.0;
     in.get()[i] = i < n ? x[i] * hann : 0.0;
   }
   fftw_execute(plan);
@@ -70,8 +72,8 @@ std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double
   return magnitude;
 }
 
-IdentifiedMode identify_mode(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,
-                             double max_hz) {
+double peak_frequency(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,
+                      double max_hz) {
   const std::size_t n = window_of(signal, dt, w).size();
   std::size_t padded = 1;
   while (padded < 16 * n) padded *= 2;
@@ -89,11 +91,17 @@ IdentifiedMode identify_mode(const std::vector<double>& signal, double dt, const
   }
   const double l = std::log(spectrum[peak - 1]), c = std::log(spectrum[peak]), r = std::log(spectrum[peak + 1]);
   const double offset = 0.5 * (l - r) / (l - 2 * c + r);
+  return (static_cast<double>(peak) + offset) * bin_hz;
+}
+
+IdentifiedMode identify_mode(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,
+                             double max_hz) {
   IdentifiedMode mode;
-  mode.frequency_hz = (static_cast<double>(peak) + offset) * bin_hz;
+  mode.frequency_hz = peak_frequency(signal, dt, w, min_hz, max_hz);
   // A first estimate of the decay from the extrema of the band-limited vibration, then the
   // least-squares fit of a damped sine to the window's samples.
-  const IirFilter narrow = butterworth_bandpass(2, mode.frequency_hz / 2, std::min(mode.frequency_hz * 2, 0.45 / dt), 1.0 / dt);
+  const IirFilter narrow =
+      butterworth_bandpass(2, mode.frequency_hz / 2, std::min(mode.frequency_hz * 2, 0.45 / dt), 1.0 / dt);
   const std::vector<double> raw = window_of(signal, dt, w);
   const std::vector<double> y = window_of(filtfilt(narrow, signal), dt, w);
   double st = 0, sl = 0, stt = 0, stl = 0;

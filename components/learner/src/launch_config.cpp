@@ -1,9 +1,16 @@
 #include "quell/learner/launch_config.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "quell/config.hpp"
+#include "quell/digest.hpp"
+#include "quell/learner/learning_db.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
 
@@ -30,6 +37,15 @@ LaunchConfig load_launch_config(const std::string& path) {
   r.text("files.plant", plant, 4096);
   r.text("files.servo", servo, 4096);
   r.text("files.accel", accel, 4096);
+  std::vector<double> fixed;
+  r.numbers("list.fixed_ist_axes", fixed, 0, 3, 1, 3, "");
+  for (double axis : fixed) {
+    if (axis != std::floor(axis))
+      throw ConfigError(path + ": list.fixed_ist_axes: axis numbers are 1, 2 or 3, got " + std::to_string(axis));
+    c.campaign.list_fixed_ist[static_cast<std::size_t>(axis) - 1] = true;
+  }
+  r.number("list.improvement", c.campaign.list.improvement, 0, 0.5, "");
+  r.number("list.t2_band", c.campaign.list.t2_band, 0.05, 0.9, "");
   r.reject_unknown_keys();
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   auto relative = [&](const std::string& p) {
@@ -49,7 +65,7 @@ LaunchConfig load_launch_config(const std::string& path) {
 std::vector<std::string> expand_modes(const std::string& mode) {
   std::vector<std::string> out{"none"};
   if (mode == "all") {
-    out.insert(out.end(), {"ist", "tvist"});  // and LIST, with issue #5
+    out.insert(out.end(), {"ist", "tvist", "list"});
     return out;
   }
   std::string::size_type start = 0;
@@ -62,7 +78,6 @@ std::vector<std::string> expand_modes(const std::string& mode) {
       throw ConfigError("--mode: unknown mode '" + name +
                         "' (all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
     }
-    if (name == "list") throw ConfigError("--mode: 'list' (the LIST learner) arrives with issue #5");
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
   }
   return out;
@@ -84,6 +99,7 @@ void finalise(LaunchConfig& c) {
   }
   c.campaign.trajectory = resolve_trajectory(c.campaign.trajectory_label);
   c.campaign.modes = expand_modes(c.mode);
+  c.campaign.list_trials = static_cast<uint32_t>(c.list_trials);
   c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
 }
 
@@ -94,23 +110,132 @@ namespace quell::learner {
 void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--config", f.config_file, "launch configuration (TOML); default deploy/default.toml");
   app.add_option("--out", f.out, "output folder (summary.json, runs/, ...)");
-  app.add_option("--mode", f.mode, "all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
+  app.add_option("--mode", f.mode,
+                 "all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
   app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
   app.add_option("--payload", f.payload, "payload [kg], 0-200");
   app.add_option("--trials", f.trials, "LIST trial budget");
   app.add_option("--seed", f.seed, "seed of every random source");
   app.add_option("--deployment", f.deployment, "processes, single or netns");
   app.add_flag("--secure", f.secure, "DDS Security (issue #7)");
+  app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
 }
 
-LaunchConfig resolve_launch(const LaunchFlags& f, const std::string& default_config) {
+namespace {
+
+std::string file_digest(const std::string& path) {
+  if (path.empty()) return "built-in";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string bytes = text.str();
+  Sha256 sha;
+  sha.update(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+  return sha.hex();
+}
+
+std::string g17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string describe(const LaunchConfig& c) {
+  const CampaignConfig& k = c.campaign;
+  std::string d;
+  auto line = [&](const std::string& key, const std::string& value) { d += key + " = " + value + "\n"; };
+  std::string points, durations;
+  for (const auto& p : k.trajectory.points_rad) points += "[" + g17(p[0]) + " " + g17(p[1]) + " " + g17(p[2]) + "]";
+  for (double t : k.trajectory.durations_s) durations += g17(t) + " ";
+  line("trajectory.points_rad", points);
+  line("trajectory.durations_s", durations);
+  line("trajectory.ramp_fraction", g17(k.trajectory.ramp_fraction));
+  line("payload_kg", g17(k.payload_kg));
+  line("seed", std::to_string(k.seed));
+  line("robot", std::to_string(k.robot));
+  line("dt_s", g17(k.dt_s));
+  line("residual_window_s", g17(k.residual_window_s));
+  line("record_after_window_s", g17(k.record_after_window_s));
+  std::string modes;
+  for (const auto& m : k.modes) modes += m + " ";
+  line("modes", modes);
+  line("list.trials", std::to_string(k.list_trials));
+  line("list.fixed_ist_axes",
+       std::to_string(k.list_fixed_ist[0]) + std::to_string(k.list_fixed_ist[1]) + std::to_string(k.list_fixed_ist[2]));
+  line("list.improvement", g17(k.list.improvement));
+  line("list.t2_band", g17(k.list.t2_band));
+  line("plant file sha256", file_digest(c.plant_config));
+  line("servo file sha256", file_digest(c.servo_config));
+  line("accel file sha256", file_digest(c.accel_config));
+  return d;
+}
+
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  while (true) {
+    const bool ha = static_cast<bool>(std::getline(sa, la)), hb = static_cast<bool>(std::getline(sb, lb));
+    if (!ha && !hb) return "?";
+    if (la != lb || ha != hb) return "stored '" + la + "', now '" + lb + "'";
+  }
+}
+
+std::string flags_to_json(const LaunchConfig& c, const LaunchFlags& f) {
+  auto absolute = [](const std::string& p) {
+    return p.empty() ? p : std::filesystem::absolute(p).lexically_normal().string();
+  };
+  const std::string& t = c.campaign.trajectory_label;
+  nlohmann::json j = {{"config", absolute(f.config_file)},
+                      {"mode", c.mode},
+                      {"trajectory", t == "1" || t == "2" ? t : absolute(t)},
+                      {"payload", c.campaign.payload_kg},
+                      {"seed", c.campaign.seed},
+                      {"trials", c.list_trials},
+                      {"deployment", c.campaign.deployment}};
+  return j.dump();
+}
+
+}  // namespace
+
+LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default_config) {
+  LaunchFlags f = given;
+  std::optional<StoredLaunch> stored;
+  if (!given.resume.empty()) {
+    // Everything but the placement comes from the interrupted launch.
+    if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload != -1 ||
+        given.seed != -1 || given.trials != -1 || (!given.out.empty() && given.out != given.resume)) {
+      throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
+    }
+    try {
+      stored = LearningDb::inspect(given.resume);
+    } catch (const LearningDbError& e) {
+      throw ConfigError(std::string("--resume: ") + e.what());
+    }
+    if (!stored) throw ConfigError("--resume: " + given.resume + " holds no learning.db: there is no launch to resume");
+    if (stored->finished) throw ConfigError("--resume: the launch in " + given.resume + " finished already");
+    try {
+      const auto j = nlohmann::json::parse(stored->flags);
+      f.config_file = j.at("config").get<std::string>();
+      f.mode = j.at("mode").get<std::string>();
+      f.trajectory = j.at("trajectory").get<std::string>();
+      f.payload = j.at("payload").get<double>();
+      f.seed = j.at("seed").get<int64_t>();
+      f.trials = j.at("trials").get<int64_t>();
+      if (f.deployment.empty()) f.deployment = j.at("deployment").get<std::string>();
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError("--resume: the stored flags of " + given.resume + "/learning.db cannot be read: " + e.what());
+    }
+    f.out = given.resume;
+  }
   LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file);
   if (!f.out.empty()) config.out_dir = f.out;
   if (!f.mode.empty()) config.mode = f.mode;
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
   if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
   if (f.payload != -1) {
-    if (!(f.payload >= 0 && f.payload <= 200)) throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(f.payload));
+    if (!(f.payload >= 0 && f.payload <= 200))
+      throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(f.payload));
     config.campaign.payload_kg = f.payload;
   }
   if (f.seed != -1) {
@@ -118,7 +243,8 @@ LaunchConfig resolve_launch(const LaunchFlags& f, const std::string& default_con
     config.campaign.seed = static_cast<uint64_t>(f.seed);
   }
   if (f.trials != -1) {
-    if (f.trials < 1 || f.trials > 1000) throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(f.trials));
+    if (f.trials < 1 || f.trials > 1000)
+      throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(f.trials));
     config.list_trials = f.trials;
   }
   if (f.secure) throw ConfigError("--secure: DDS Security arrives with issue #7");
@@ -126,7 +252,40 @@ LaunchConfig resolve_launch(const LaunchFlags& f, const std::string& default_con
   if (!config.servo_config.empty()) config.campaign.servo = servo::load_servo_config(config.servo_config);
   if (!config.plant_config.empty()) config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
   if (config.campaign.deployment == "netns") throw ConfigError("--deployment netns arrives with issue #6");
+  config.description = describe(config);
+  Sha256 sha;
+  sha.update(
+      std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(config.description.data()), config.description.size()));
+  config.fingerprint = sha.hex();
+  config.flags_json = flags_to_json(config, f);
+  config.resume = stored.has_value();
+  if (stored && stored->fingerprint != config.fingerprint) {
+    throw ConfigError("--resume: " + given.resume + "/learning.db is from another configuration (" +
+                      first_difference(stored->description, config.description) + "); it was left untouched");
+  }
   return config;
+}
+
+void check_output_folder(const LaunchConfig& config) {
+  std::optional<StoredLaunch> stored;
+  try {
+    stored = LearningDb::inspect(config.out_dir);
+  } catch (const LearningDbError& e) {
+    throw ConfigError(e.what());
+  }
+  if (config.resume) {
+    if (!stored || stored->finished) throw ConfigError(config.out_dir + ": no unfinished launch to resume");
+    return;
+  }
+  if (!stored) return;
+  if (!stored->finished) {
+    throw ConfigError(config.out_dir + "/learning.db holds an unfinished launch (" +
+                      std::to_string(stored->runs.size()) + " runs): continue it with --resume " + config.out_dir +
+                      ", or choose another --out");
+  }
+  // A finished launch, replaced by this one: its database and the runs it wrote.
+  LearningDb::remove(config.out_dir);
+  std::filesystem::remove_all(std::filesystem::path(config.out_dir) / "runs");
 }
 
 }  // namespace quell::learner

@@ -20,7 +20,63 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   std::filesystem::rename(tmp, path);
 }
 nlohmann::json vec(const Vector3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
+const char* const kAxisNames[3] = {"theta1", "theta2", "theta3"};
 }  // namespace
+
+nlohmann::json run_to_json(const RunRecord& r) {
+  using nlohmann::json;
+  json shaper = json::object();
+  for (int i = 0; i < 3; ++i)
+    shaper[kAxisNames[i]] = {{"type", r.shaper[i].type}, {"A", r.shaper[i].A}, {"T", r.shaper[i].T}};
+  json rule = nullptr;
+  if (r.rule) rule = json::array({rule_name((*r.rule)[0]), rule_name((*r.rule)[1]), rule_name((*r.rule)[2])});
+  return {{"index", r.index},
+          {"mode", r.mode},
+          {"trial", r.trial},
+          {"shaper", shaper},
+          {"residual_start_s", r.residual_start_s},
+          {"residual_window_s", r.residual_window_s},
+          {"M", r.M},
+          {"M_axis", vec(r.M_axis)},
+          {"phi", r.phi ? vec(*r.phi) : json(nullptr)},
+          {"phi_valid", r.phi_valid},
+          {"peak_hz", vec(r.peak_hz)},
+          {"rule", rule},
+          {"clipped", r.clipped},
+          {"accel_sha256", r.accel_sha256}};
+}
+
+RunRecord run_from_json(const nlohmann::json& j) {
+  // Throws nlohmann::json::exception on a missing field or a wrong type.
+  RunRecord r;
+  r.index = j.at("index").get<uint32_t>();
+  r.mode = j.at("mode").get<std::string>();
+  r.trial = j.at("trial").get<uint32_t>();
+  for (int i = 0; i < 3; ++i) {
+    const auto& a = j.at("shaper").at(kAxisNames[i]);
+    r.shaper[i].type = a.at("type").get<std::string>();
+    r.shaper[i].A = a.at("A").get<std::vector<double>>();
+    r.shaper[i].T = a.at("T").get<std::vector<double>>();
+  }
+  r.residual_start_s = j.at("residual_start_s").get<double>();
+  r.residual_window_s = j.at("residual_window_s").get<double>();
+  r.M = j.at("M").get<double>();
+  auto v3 = [](const nlohmann::json& a) {
+    return Vector3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
+  };
+  r.M_axis = v3(j.at("M_axis"));
+  if (!j.at("phi").is_null()) r.phi = v3(j.at("phi"));
+  r.phi_valid = j.at("phi_valid").get<std::array<bool, 3>>();
+  r.peak_hz = v3(j.at("peak_hz"));
+  if (!j.at("rule").is_null()) {
+    std::array<UpdateRule, 3> rules{};
+    for (int i = 0; i < 3; ++i) rules[i] = parse_rule(j.at("rule").at(i).get<std::string>());
+    r.rule = rules;
+  }
+  r.clipped = j.at("clipped").get<std::array<bool, 3>>();
+  r.accel_sha256 = j.at("accel_sha256").get<std::string>();
+  return r;
+}
 
 CampaignResult result_of(const std::vector<RunRecord>& runs) {
   CampaignResult r;
@@ -36,7 +92,8 @@ CampaignResult result_of(const std::vector<RunRecord>& runs) {
   return r;
 }
 
-void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign, const std::vector<RunRecord>& runs) {
+void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign,
+                   const std::vector<RunRecord>& runs) {
   using nlohmann::json;
   json config = {{"trajectory", c.trajectory_label},
                  {"trajectory_name", c.trajectory.name},
@@ -50,27 +107,12 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
   json identified = json::array();
   for (int i = 0; i < 3; ++i) {
     const auto& m = campaign.identified()[i];
-    identified.push_back(m ? json{{"frequency_hz", m->frequency_hz}, {"natural_hz", m->natural_hz},
-                                  {"damping_ratio", m->damping_ratio}}
-                           : json(nullptr));
+    identified.push_back(
+        m ? json{{"frequency_hz", m->frequency_hz}, {"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}
+          : json(nullptr));
   }
   json out_runs = json::array();
-  for (const auto& r : runs) {
-    json shaper = json::object();
-    const char* axes[3] = {"theta1", "theta2", "theta3"};
-    for (int i = 0; i < 3; ++i) shaper[axes[i]] = {{"type", r.shaper[i].type}, {"A", r.shaper[i].A}, {"T", r.shaper[i].T}};
-    out_runs.push_back({{"index", r.index},
-                        {"mode", r.mode},
-                        {"trial", r.trial},
-                        {"shaper", shaper},
-                        {"residual_start_s", r.residual_start_s},
-                        {"residual_window_s", r.residual_window_s},
-                        {"M", r.M},
-                        {"M_axis", vec(r.M_axis)},
-                        {"phi", r.phi ? vec(*r.phi) : json(nullptr)},
-                        {"rule", nullptr},
-                        {"accel_sha256", r.accel_sha256}});
-  }
+  for (const auto& r : runs) out_runs.push_back(run_to_json(r));
   const CampaignResult res = result_of(runs);
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   json summary = {{"config", config},
@@ -87,20 +129,37 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
 }
 
 void print_run(const RunRecord& r) {
-  std::printf("run %3u %-9s M %.4f m/s   M_axis [%.4f %.4f %.4f]   %s\n", r.index, r.mode.c_str(), r.M, r.M_axis[0],
+  std::printf("run %3u %-9s M %.4f m/s   M_axis [%.4f %.4f %.4f]   %s", r.index, r.mode.c_str(), r.M, r.M_axis[0],
               r.M_axis[1], r.M_axis[2], r.accel_sha256.substr(0, 16).c_str());
+  if (r.rule) {
+    for (int i = 0; i < 3; ++i) {
+      if (r.shaper[i].type != "list") continue;
+      std::printf("   %s A1 %.4f T2 %.2f ms %s%s", kAxisNames[i], r.shaper[i].A[0], 1e3 * r.shaper[i].T[1],
+                  rule_name((*r.rule)[i]), r.clipped[i] ? " (clipped)" : "");
+    }
+  }
+  std::printf("\n");
   std::fflush(stdout);
 }
 
 void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
   std::printf("\nidentified from the baseline:");
-  const char* axes[3] = {"theta1", "theta2", "theta3"};
   for (int i = 0; i < 3; ++i) {
     const auto& m = campaign.identified()[i];
-    if (m) std::printf("  %s %.3f Hz, zeta %.3f", axes[i], m->natural_hz, m->damping_ratio);
+    if (m) std::printf("  %s %.3f Hz, zeta %.3f", kAxisNames[i], m->natural_hz, m->damping_ratio);
   }
   std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
-  for (const auto& r : runs) std::printf("%-10s %10.4f %10.3f\n", r.mode.c_str(), r.M, r.M / runs.front().M);
+  for (const auto& r : runs) {
+    if (r.mode == "list") continue;  // LIST: its final trial, below
+    std::printf("%-10s %10.4f %10.3f\n", r.mode.c_str(), r.M, r.M / runs.front().M);
+  }
+  const CampaignResult res = result_of(runs);
+  if (res.M_list) {
+    std::printf("%-10s %10.4f %10.3f   after %u trials", "list", *res.M_list, *res.M_list / runs.front().M,
+                res.list_trials);
+    if (res.M_tvist) std::printf(", %.2f x TVIST", *res.M_list / *res.M_tvist);
+    std::printf("\n");
+  }
   std::fflush(stdout);
 }
 

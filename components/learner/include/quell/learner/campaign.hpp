@@ -11,6 +11,7 @@
 
 #include "Trial.h"
 #include "quell/learner/identify.hpp"
+#include "quell/learner/list.hpp"
 #include "quell/learner/measures.hpp"
 #include "quell/plant/params.hpp"
 #include "quell/servo/servo.hpp"
@@ -20,17 +21,20 @@ namespace quell::learner {
 
 struct CampaignConfig {
   shaper::TrajectorySpec trajectory;
-  std::string trajectory_label = "1";     // as given on the command line
+  std::string trajectory_label = "1";  // as given on the command line
   double payload_kg = 120;
   uint64_t seed = 1;
   uint32_t robot = 0;
   double dt_s = 1e-3;
-  double residual_window_s = 1.5;         // t_f − t_i
-  double record_after_window_s = 0.5;     // recorded past t_f
-  std::vector<std::string> modes;         // after the baseline: ist, tvist, zv, ...
+  double residual_window_s = 1.5;      // t_f − t_i
+  double record_after_window_s = 0.5;  // recorded past t_f
+  std::vector<std::string> modes;      // after the baseline: ist, tvist, zv, ...
   plant::RobotParams robot_params = plant::RobotParams::defaults();
   servo::ServoParams servo = servo::ServoParams::defaults();  // for the frequency map
   std::string deployment = "processes";
+  uint32_t list_trials = 10;             // LIST's trial budget, its final trial included
+  std::array<bool, 3> list_fixed_ist{};  // axes held at conventional IST during LIST
+  ListSettings list;
 };
 
 struct AxisShaperRecord {
@@ -46,20 +50,31 @@ struct RunRecord {
   double residual_start_s = 0, residual_window_s = 0;
   double M = 0;
   Vector3 M_axis = Vector3::Zero();
-  std::optional<Vector3> phi;             // null for the baseline
+  std::optional<Vector3> phi;                     // null for the baseline
+  std::array<bool, 3> phi_valid{};                // φ trustworthy: the residual rings near the identified frequency
+  Vector3 peak_hz = Vector3::Zero();              // spectral peak of each axis's residual vibration
+  std::optional<std::array<UpdateRule, 3>> rule;  // LIST runs: how each axis's A1, T2 were found
+  std::array<bool, 3> clipped{};                  // LIST: the update left its band and was clipped
   std::string accel_sha256;
-  std::vector<Vector3> samples;           // raw Acceleration, tick order
+  std::vector<Vector3> samples;  // raw Acceleration, tick order
 };
 
 // Runs one Trial and returns its raw Acceleration samples in tick order (tick_count of them).
 using TrialExecutor = std::function<std::vector<Vector3>(const quell_Trial&)>;
+// Sees each run as it completes; `replayed` runs come from a resumed launch's learning.db and
+// were not executed again.
+using RunObserver = std::function<void(const RunRecord&, bool replayed)>;
 
 class Campaign {
  public:
   explicit Campaign(CampaignConfig config);
 
-  // Runs the baseline and every mode; `on_run` sees each run as it completes.
-  std::vector<RunRecord> run(const TrialExecutor& execute, const std::function<void(const RunRecord&)>& on_run);
+  // Runs the baseline and every mode; `on_run` sees each run as it completes. `history` holds
+  // the runs of an interrupted launch (learning.db, without samples): the baseline is executed
+  // again and must reproduce its digest, the others are replayed, each checked against the
+  // Trial this launch would run, and the launch continues from the first run missing.
+  std::vector<RunRecord> run(const TrialExecutor& execute, const RunObserver& on_run,
+                             const std::vector<RunRecord>& history = {});
 
   [[nodiscard]] const CampaignConfig& config() const noexcept { return config_; }
   // The modes identified from the baseline, per axis (nullopt: the axis does not move, or
@@ -68,11 +83,19 @@ class Campaign {
   [[nodiscard]] const ResidualWindow& window() const noexcept { return window_; }
   [[nodiscard]] uint32_t tick_count() const noexcept { return tick_count_; }
   // The Trial of run `index` in mode `mode` with these shapers.
-  [[nodiscard]] quell_Trial make_trial(uint32_t index, const std::string& mode, const std::array<quell_AxisShaper, 3>& shapers) const;
+  [[nodiscard]] quell_Trial make_trial(uint32_t index, const std::string& mode,
+                                       const std::array<quell_AxisShaper, 3>& shapers) const;
+  // Measures a run's samples (run 0 is the baseline: it sets what φ is measured against).
+  RunRecord measure_run(uint32_t index, const std::string& mode, const quell_Trial& trial,
+                        std::vector<Vector3> samples);
 
  private:
   std::array<quell_AxisShaper, 3> design_shapers(const std::string& mode) const;
-  RunRecord measure_run(uint32_t index, const std::string& mode, const quell_Trial& trial, std::vector<Vector3> samples);
+  // Runs `trial` (or replays history[index]) and measures it.
+  RunRecord run_one(uint32_t index, const std::string& mode, const quell_Trial& trial, const TrialExecutor& execute,
+                    const RunObserver& on_run, const std::vector<RunRecord>& history);
+  void run_list(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute, const RunObserver& on_run,
+                const std::vector<RunRecord>& history);
 
   CampaignConfig config_;
   shaper::Trajectory trajectory_;
@@ -84,6 +107,9 @@ class Campaign {
   std::array<std::optional<IdentifiedMode>, 3> identified_;
   AxisVibration baseline_;
 };
+
+// The run record of `trial` before it is measured: index, mode and the shaper of each axis.
+RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial);
 
 // "ist", "tvist", "list" and the shaper names are modes; anything else is refused.
 bool is_mode(const std::string& name);

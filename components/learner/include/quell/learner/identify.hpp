@@ -12,16 +12,21 @@
 namespace quell::learner {
 
 struct IdentifiedMode {
-  double frequency_hz = 0;   // damped frequency f_d
-  double natural_hz = 0;     // f_n = f_d / √(1 − ζ²)
+  double frequency_hz = 0;  // damped frequency f_d
+  double natural_hz = 0;    // f_n = f_d / √(1 − ζ²)
   double damping_ratio = 0;
-  double amplitude = 0;      // first extremum's magnitude in the window
-  int extrema = 0;           // how many the decay fit used
+  double amplitude = 0;  // first extremum's magnitude in the window
+  int extrema = 0;       // how many the decay fit used
 };
 
 // Throws std::runtime_error naming the problem when the window holds no clear vibration.
 IdentifiedMode identify_mode(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
                              double min_hz = 1.5, double max_hz = 30.0);
+
+// The frequency of the window's spectral peak in [min_hz, max_hz] (Hann, zero-padded FFT,
+// parabolic interpolation of the log magnitude). Throws std::runtime_error when there is none.
+double peak_frequency(const std::vector<double>& signal, double dt_s, const ResidualWindow& window, double min_hz = 1.5,
+                      double max_hz = 30.0);
 
 // |X(f)| of the window's samples (Hann), on a grid of `bins` frequencies from 0 to fs/2.
 std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,

@@ -21,6 +21,10 @@ struct LaunchConfig {
   std::string plant_config;  // path of plant.toml ("" = built-in defaults)
   std::string servo_config;  // servo.toml
   std::string accel_config;  // accel.toml
+  bool resume = false;       // continue the launch in out_dir (learning.db)
+  // What fixes a launch's results, one item per line (deployment and domain do not), its
+  // SHA-256, and the flags that reproduce it (JSON): learning.db keeps all three.
+  std::string description, fingerprint, flags_json;
 };
 
 // Reads `path` (strict: unknown keys, types and ranges are ConfigErrors). Relative file paths
@@ -43,10 +47,18 @@ struct LaunchFlags {
   double payload = -1;
   int64_t seed = -1, trials = -1;
   bool secure = false;
+  std::string resume;  // DIR of an interrupted launch: continue it (only --deployment may change)
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);
 // Loads the file (flags.config_file, or `default_config`), applies the flags, finalises.
 // Throws ConfigError (or std::invalid_argument) on bad input.
+// With flags.resume, the launch stored in that folder's learning.db is resolved again from its
+// flags and must have the same fingerprint (a ConfigError names the first item that differs).
 LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default_config);
+
+// Before a launch starts: a fresh launch refuses a folder whose learning.db is unfinished or not
+// Quell's, and deletes a finished one it replaces; a resumed launch needs an unfinished one.
+// Throws ConfigError naming the problem (nothing is changed then).
+void check_output_folder(const LaunchConfig& config);
 
 }  // namespace quell::learner

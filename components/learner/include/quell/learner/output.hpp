@@ -2,6 +2,7 @@
 // runs/NNN-MODE.csv.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,10 @@ struct CampaignResult {
   uint32_t list_trials = 0;
 };
 CampaignResult result_of(const std::vector<RunRecord>& runs);
+
+// A run as summary.json and learning.db hold it (no samples); doubles round-trip exactly.
+nlohmann::json run_to_json(const RunRecord& run);
+RunRecord run_from_json(const nlohmann::json& json);  // throws nlohmann::json::exception
 
 // Writes DIR/summary.json (atomically: a temporary file renamed into place).
 void write_summary(const std::string& dir, const CampaignConfig& config, const Campaign& campaign,

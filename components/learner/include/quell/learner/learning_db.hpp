@@ -1,0 +1,69 @@
+// learning.db (ARCHITECTURE.md "Output contract"): every trial of a launch as it completes, in
+// SQLite (WAL, synchronous FULL, one transaction per trial), so that a launch stopped at any
+// point (kill -9 included) loses no completed trial and `--resume DIR` continues it.
+//
+//   launch(key, value)   fingerprint, description (what the fingerprint covers, one line per
+//                        item), flags (the launch's command line as JSON), state running|finished
+//   runs(idx, mode, trial, M, M_axis1..3, A1_1..3, T2_1..3, phi1..3, rule1..3, accel_sha256,
+//        record)         one row per run; `record` is the run as JSON (exact doubles), the
+//                        columns are for people and tools that query it
+//
+// PRAGMA application_id marks the file as Quell's and user_version its schema; anything else
+// is refused with a clear error, and a file that is refused is never written.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "quell/learner/campaign.hpp"
+
+namespace quell::learner {
+
+class LearningDbError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct StoredLaunch {
+  std::string fingerprint, description, flags;
+  bool finished = false;
+  std::vector<RunRecord> runs;  // in index order, without samples
+};
+
+class LearningDb {
+ public:
+  static constexpr const char* kFileName = "learning.db";
+
+  // Reads DIR/learning.db without writing it; nullopt when there is none. Throws
+  // LearningDbError when it is not Quell's, corrupt, of another schema, or locked.
+  static std::optional<StoredLaunch> inspect(const std::string& dir);
+  // Deletes DIR/learning.db and its -wal, -shm files (a finished launch's, being replaced).
+  static void remove(const std::string& dir);
+  // A new launch's database; DIR/learning.db must not exist.
+  static LearningDb create(const std::string& dir, const std::string& fingerprint, const std::string& description,
+                           const std::string& flags);
+  // An unfinished launch's database, to continue it: its fingerprint must be `fingerprint`.
+  static LearningDb resume(const std::string& dir, const std::string& fingerprint);
+
+  LearningDb(LearningDb&& other) noexcept;
+  LearningDb& operator=(LearningDb&&) = delete;
+  LearningDb(const LearningDb&) = delete;
+  ~LearningDb();
+
+  // Stores one run in one transaction (a run stored already is replaced by the same run).
+  void append(const RunRecord& run);
+  // Marks the launch finished: a new launch into DIR may then replace it.
+  void finish();
+
+ private:
+  explicit LearningDb(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  void exec(const char* sql);
+  sqlite3* db_;
+  std::string path_;
+};
+
+}  // namespace quell::learner

@@ -1,0 +1,42 @@
+#include "quell/learner/launch_run.hpp"
+
+#include <cstdio>
+
+#include "quell/learner/learning_db.hpp"
+#include "quell/learner/output.hpp"
+
+namespace quell::learner {
+
+std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign, const TrialExecutor& execute,
+                                  const std::function<void(const RunRecord&)>& published) {
+  std::vector<RunRecord> history;
+  std::optional<LearningDb> db;
+  if (config.resume) {
+    history = LearningDb::inspect(config.out_dir).value().runs;
+    db.emplace(LearningDb::resume(config.out_dir, config.fingerprint));
+    std::printf("resuming %s: %zu runs stored\n", config.out_dir.c_str(), history.size());
+  } else {
+    db.emplace(LearningDb::create(config.out_dir, config.fingerprint, config.description, config.flags_json));
+  }
+  std::vector<RunRecord> so_far;
+  const auto runs = campaign.run(
+      execute,
+      [&](const RunRecord& r, bool replayed) {
+        if (!replayed) {
+          write_run_csv(config.out_dir, r, config.campaign.dt_s);
+          db->append(r);  // the commit point: a run is complete once stored
+        }
+        if (replayed) std::printf("(stored) ");
+        print_run(r);
+        so_far.push_back(r);
+        write_summary(config.out_dir, config.campaign, campaign, so_far);
+        if (published) published(r);
+      },
+      history);
+  write_summary(config.out_dir, config.campaign, campaign, runs);
+  db->finish();
+  print_table(runs, campaign);
+  return runs;
+}
+
+}  // namespace quell::learner
