@@ -17,3 +17,13 @@ target_compile_definitions(launch_test PRIVATE
   QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py")
 add_dependencies(launch_test quell-launch)
 gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
+
+# LIST end to end: learning, learning.db, resume.
+find_package(SQLite3 REQUIRED)
+add_executable(list_test list_test.cpp)
+target_link_libraries(list_test PRIVATE quell_test_support nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
+target_compile_definitions(list_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(list_test quell-launch)
+gtest_discover_tests(list_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)

@@ -26,8 +26,8 @@ class Launch : public ::testing::Test {
   std::string config() {
     const std::string path = dir + "/launch.toml";
     std::ofstream(path) << "[run]\nresidual_window_s = 0.8\n[dds]\ndomain = " << iso.domain << "\n[files]\nplant = \""
-                        << QUELL_DEPLOY_DIR << "/plant.toml\"\nservo = \"" << QUELL_DEPLOY_DIR << "/servo.toml\"\naccel = \""
-                        << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
+                        << QUELL_DEPLOY_DIR << "/plant.toml\"\nservo = \"" << QUELL_DEPLOY_DIR
+                        << "/servo.toml\"\naccel = \"" << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
     return path;
   }
 
@@ -44,7 +44,8 @@ class Launch : public ::testing::Test {
     Child child(argv, {}, out + ".log");
     const auto code = child.wait_for(300s);
     Result r{code.value_or(-1), nullptr, out, child.log()};
-    if (std::filesystem::exists(out + "/summary.json")) r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    if (std::filesystem::exists(out + "/summary.json"))
+      r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     return r;
   }
 
@@ -94,7 +95,8 @@ TEST_F(Launch, EveryShaperLowersTheResidualVibration) {
     const auto m = measures(r.summary);
     for (const auto& [mode, value] : m) {
       if (mode != "none") {
-        EXPECT_LT(value, m.at("none")) << mode << " on trajectory " << trajectory << " at " << payload << " kg\n" << r.log;
+        EXPECT_LT(value, m.at("none")) << mode << " on trajectory " << trajectory << " at " << payload << " kg\n"
+                                       << r.log;
       }
     }
     EXPECT_EQ(r.summary["result"]["M_none"], m.at("none"));
@@ -108,7 +110,8 @@ TEST_F(Launch, EveryShaperLowersTheResidualVibration) {
 // trajectory. (At 120 kg it does: see the closing note of issue #4.)
 TEST_F(Launch, TvistNoWorseThanIstOnTrajectoryTwo) {
   for (const char* payload : {"0", "60"}) {
-    const auto r = launch({"--deployment", "single", "--trajectory", "2", "--payload", payload, "--mode", "none,ist,tvist"});
+    const auto r =
+        launch({"--deployment", "single", "--trajectory", "2", "--payload", payload, "--mode", "none,ist,tvist"});
     ASSERT_EQ(r.exit_code, 0) << r.log;
     const auto m = measures(r.summary);
     EXPECT_LE(m.at("tvist"), m.at("ist")) << payload << " kg\n" << r.log;
@@ -121,20 +124,6 @@ TEST_F(Launch, MEqualsAnIndependentComputationFromTheCsv) {
   Child check({"/usr/bin/python3", QUELL_CHECK_M_PY, r.out}, {}, dir + "/check.log");
   EXPECT_EQ(check.wait_for(120s), 0) << check.log();
   std::cout << check.log();
-}
-
-std::vector<pid_t> children_of(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
-  std::vector<pid_t> out;
-  for (pid_t child; in >> child;) out.push_back(child);
-  return out;
-}
-
-std::string name_of(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/comm");
-  std::string name;
-  std::getline(in, name);
-  return name;
 }
 
 // kill -9 of a component in the middle of a launch: the launcher names it, exits 1, and

@@ -26,8 +26,7 @@ namespace {
 int decode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
 }  // namespace
 
-Child::Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
-             std::string log_path)
+Child::Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env, std::string log_path)
     : log_path_(std::move(log_path)) {
   std::map<std::string, std::string> merged;
   for (char** e = environ; *e != nullptr; ++e) {
@@ -127,6 +126,20 @@ std::string test_dir() {
 std::string built_program(const std::string& name) {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
   return (self.parent_path() / name).string();
+}
+
+std::vector<pid_t> children_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t child; in >> child;) out.push_back(child);
+  return out;
+}
+
+std::string name_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/comm");
+  std::string name;
+  std::getline(in, name);
+  return name;
 }
 
 }  // namespace quell::test

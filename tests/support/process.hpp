@@ -15,8 +15,7 @@ namespace quell::test {
 class Child {
  public:
   // Starts `argv` with the current environment plus `env`, stdout and stderr into `log_path`.
-  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
-        std::string log_path);
+  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env, std::string log_path);
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
   Child(Child&& other) noexcept;
@@ -48,6 +47,10 @@ DdsIsolation isolate_dds();
 
 // Directory for the running test's logs and files (under the build tree), created empty.
 std::string test_dir();
+
+// The direct children of `pid` (from /proc), and a process's name (its comm).
+std::vector<pid_t> children_of(pid_t pid);
+std::string name_of(pid_t pid);
 
 // Path of a program built next to the test binary.
 std::string built_program(const std::string& name);

@@ -1,0 +1,191 @@
+// LIST end to end: the learning loop meets its targets on trajectory 1 (short residual window),
+// learning.db holds every run, a learner killed mid-launch resumes to exactly the uninterrupted
+// end, and a learning.db that is corrupt, foreign, unfinished or of another configuration is
+// refused with exit code 2 and left untouched.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "process.hpp"
+
+namespace quell::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class List : public ::testing::Test {
+ protected:
+  DdsIsolation iso = isolate_dds();
+  std::string dir = test_dir();
+
+  std::string config(double window_s = 0.8) {
+    const std::string path = dir + "/launch.toml";
+    std::ofstream(path) << "[run]\nresidual_window_s = " << window_s << "\n[dds]\ndomain = " << iso.domain
+                        << "\n[files]\nplant = \"" << QUELL_DEPLOY_DIR << "/plant.toml\"\nservo = \""
+                        << QUELL_DEPLOY_DIR << "/servo.toml\"\naccel = \"" << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
+    return path;
+  }
+
+  struct Result {
+    int exit_code;
+    nlohmann::json summary;
+    std::string log;
+  };
+  Result launch(const std::string& out, std::vector<std::string> args, const std::string& log_name) {
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN};
+    argv.insert(argv.end(), args.begin(), args.end());
+    if (std::find(args.begin(), args.end(), "--resume") == args.end())
+      argv.insert(argv.end(), {"--config", config(), "--out", out});
+    Child child(argv, {}, dir + "/" + log_name + ".log");
+    const auto code = child.wait_for(300s);
+    Result r{code.value_or(-1), nullptr, child.log()};
+    if (std::filesystem::exists(out + "/summary.json"))
+      r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    return r;
+  }
+
+  static int stored_runs(const std::string& out) {
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open_v2((out + "/learning.db").c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    int n = -1;
+    if (sqlite3_prepare_v2(db, "SELECT count(*) FROM runs", -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW) {
+      n = sqlite3_column_int(st, 0);
+    }
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+    return n;
+  }
+};
+
+TEST_F(List, LearnsToTheTargetsOnTrajectoryOne) {
+  const std::string out = dir + "/all";
+  const auto r = launch(out, {"--deployment", "single", "--payload", "120", "--mode", "all"}, "all");
+  ASSERT_EQ(r.exit_code, 0) << r.log;
+  const auto& result = r.summary["result"];
+  std::vector<nlohmann::json> list;
+  for (const auto& run : r.summary["runs"]) {
+    if (run["mode"] == "list") list.push_back(run);
+  }
+  ASSERT_GE(list.size(), 2u);
+  EXPECT_EQ(result["list_trials"], list.size());
+  EXPECT_LE(list.size(), 10u);
+  EXPECT_EQ(result["M_list"], list.back()["M"]) << "M_list is the last trial's, measured on the best parameters";
+  const double m_list = result["M_list"], m_none = result["M_none"], m_tvist = result["M_tvist"];
+  EXPECT_LT(m_list, list.front()["M"].get<double>()) << "LIST ends better than its first trial";
+  EXPECT_LE(m_list, 1.1 * m_tvist);
+  EXPECT_LE(m_list, 0.2 * m_none);
+  for (int i : {1, 2}) {
+    EXPECT_EQ(list.front()["rule"][i], "initial");
+    EXPECT_EQ(list.back()["rule"][i], "best");
+    const double a1 = list.back()["shaper"][i == 1 ? "theta2" : "theta3"]["A"][0];
+    EXPECT_GE(a1, 0.5);
+    EXPECT_LE(a1, 1.0);
+  }
+  EXPECT_EQ(list.front()["rule"][0], "none") << "trajectory 1 does not move the swing axis";
+  EXPECT_EQ(stored_runs(out), static_cast<int>(r.summary["runs"].size()));
+  std::cout << r.log;
+}
+
+// Kill the learner after trial 3, resume: the same runs, digests and final parameters as a
+// launch never interrupted (run in one process: digests do not depend on the placement).
+TEST_F(List, AKilledLearnerResumesToTheUninterruptedEnd) {
+  const std::vector<std::string> flags{"--payload", "60", "--mode", "list", "--trials", "6"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), flags.begin(), flags.end());
+    return more;
+  };
+  const auto reference = launch(dir + "/reference", with({"--deployment", "single"}), "reference");
+  ASSERT_EQ(reference.exit_code, 0) << reference.log;
+
+  const std::string out = dir + "/interrupted";
+  std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--deployment", "processes"};
+  argv.insert(argv.end(), flags.begin(), flags.end());
+  Child launcher(argv, {}, dir + "/interrupted.log");
+  ASSERT_TRUE(launcher.wait_for_log("run   3 list", 120s)) << launcher.log();
+  pid_t learner = -1;
+  for (pid_t c : children_of(launcher.pid())) {
+    if (name_of(c) == "quell-learner") learner = c;
+  }
+  ASSERT_GT(learner, 0);
+  ::kill(learner, SIGKILL);
+  const auto code = launcher.wait_for(20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 1) << launcher.log();
+  EXPECT_NE(launcher.log().find("learner was killed by SIGKILL"), std::string::npos) << launcher.log();
+  const int stored = stored_runs(out);
+  EXPECT_GE(stored, 4) << "runs 0-3 were complete when the learner died";
+
+  // A fresh launch into the folder of an unfinished one, and a resume under another
+  // configuration, are refused; the database is left as it was.
+  const std::string db_before = bytes_of(out + "/learning.db");
+  const auto fresh = launch(out, with({"--deployment", "single"}), "fresh");
+  EXPECT_EQ(fresh.exit_code, 2) << fresh.log;
+  EXPECT_NE(fresh.log.find("unfinished launch"), std::string::npos) << fresh.log;
+  config(0.9);
+  const auto changed = launch(out, {"--resume", out, "--deployment", "single"}, "changed");
+  EXPECT_EQ(changed.exit_code, 2) << changed.log;
+  EXPECT_NE(changed.log.find("from another configuration (stored 'residual_window_s = 0.80000000000000004'"),
+            std::string::npos)
+      << changed.log;
+  EXPECT_EQ(bytes_of(out + "/learning.db"), db_before);
+  config(0.8);
+
+  const auto resumed = launch(out, {"--resume", out, "--deployment", "processes"}, "resumed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.log;
+  EXPECT_NE(resumed.log.find("(stored) run   1 list"), std::string::npos) << resumed.log;
+  const auto& a = reference.summary["runs"];
+  const auto& b = resumed.summary["runs"];
+  ASSERT_EQ(a.size(), b.size()) << resumed.log;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k]["accel_sha256"], b[k]["accel_sha256"]) << "run " << k;
+    EXPECT_EQ(a[k]["shaper"], b[k]["shaper"]) << "run " << k;
+    EXPECT_EQ(a[k]["rule"], b[k]["rule"]) << "run " << k;
+  }
+  EXPECT_EQ(reference.summary["result"], resumed.summary["result"]);
+  EXPECT_EQ(stored_runs(out), static_cast<int>(a.size()));
+  const auto again = launch(out, {"--resume", out}, "again");
+  EXPECT_EQ(again.exit_code, 2) << "a finished launch cannot be resumed";
+}
+
+TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
+  const std::string corrupt = dir + "/corrupt", foreign = dir + "/foreign";
+  std::filesystem::create_directories(corrupt);
+  std::filesystem::create_directories(foreign);
+  std::ofstream(corrupt + "/learning.db", std::ios::binary) << std::string(4096, '\x5a') << "not sqlite";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((foreign + "/learning.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE photos (id INTEGER, name TEXT); INSERT INTO photos VALUES (1, 'cat');",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  for (const auto& [folder, message] :
+       {std::pair{corrupt, "not a database, or corrupt"}, std::pair{foreign, "not a Quell learning database"}}) {
+    const std::string before = bytes_of(folder + "/learning.db");
+    for (const auto& args :
+         std::vector<std::vector<std::string>>{{"--deployment", "single", "--mode", "none"}, {"--resume", folder}}) {
+      const auto r = launch(folder, args, "refused");
+      EXPECT_EQ(r.exit_code, 2) << r.log;
+      EXPECT_NE(r.log.find(message), std::string::npos) << r.log;
+      EXPECT_NE(r.log.find("learning.db"), std::string::npos) << r.log;
+      EXPECT_EQ(bytes_of(folder + "/learning.db"), before);
+      EXPECT_FALSE(std::filesystem::exists(folder + "/summary.json"));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quell::test
