@@ -21,7 +21,7 @@ gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integrat
 # LIST end to end: learning, learning.db, resume.
 find_package(SQLite3 REQUIRED)
 add_executable(list_test list_test.cpp)
-target_link_libraries(list_test PRIVATE quell_test_support nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
+target_link_libraries(list_test PRIVATE quell_test_support quell_common nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
 target_compile_definitions(list_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")

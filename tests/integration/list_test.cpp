@@ -10,8 +10,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "process.hpp"
+#include "quell/dds/entities.hpp"
+#include "quell/dds/participant.hpp"
+#include "quell/dds/qos.hpp"
+#include "quell/dds/topics.hpp"
 
 namespace quell::test {
 namespace {
@@ -159,6 +164,48 @@ TEST_F(List, AKilledLearnerResumesToTheUninterruptedEnd) {
   EXPECT_EQ(stored_runs(out), static_cast<int>(a.size()));
   const auto again = launch(out, {"--resume", out}, "again");
   EXPECT_EQ(again.exit_code, 2) << "a finished launch cannot be resumed";
+}
+
+// An external tool's view: TrialResult of every run while the launch goes on, with LIST's
+// parameters and rules; an axis fixed to IST stays IST through LIST.
+TEST_F(List, TrialResultReachesAnExternalReaderAndFixedAxesStayIst) {
+  const std::string out = dir + "/watched";
+  std::ofstream(dir + "/fixed.toml") << "[run]\nresidual_window_s = 0.8\n[dds]\ndomain = " << iso.domain
+                                     << "\n[list]\nfixed_ist_axes = [1]\n[files]\nplant = \"" << QUELL_DEPLOY_DIR
+                                     << "/plant.toml\"\nservo = \"" << QUELL_DEPLOY_DIR << "/servo.toml\"\naccel = \""
+                                     << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
+  Child launcher({QUELL_LAUNCH_BIN, "--config", dir + "/fixed.toml", "--out", out, "--trajectory", "2", "--mode",
+                  "none,zv,list", "--trials", "3", "--deployment", "processes"},
+                 {}, dir + "/watched.log");
+  dds::Participant participant(iso.domain, "watcher");
+  dds::Topic<quell_TrialResult> topic(participant);
+  dds::Reader<quell_TrialResult> reader(participant, topic, dds::qos::for_reader(dds::qos::event(64)));
+  std::vector<quell_TrialResult> seen;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  while (seen.size() < 5 && std::chrono::steady_clock::now() < deadline) {
+    reader.take_each([&](const quell_TrialResult& r, const dds_sample_info_t& info) {
+      if (info.valid_data) seen.push_back(r);
+    });
+    std::this_thread::sleep_for(20ms);
+  }
+  const auto code = launcher.wait_for(120s);
+  ASSERT_EQ(code, 0) << launcher.log();
+  ASSERT_EQ(seen.size(), 5u) << launcher.log();
+  const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const auto& run = summary["runs"][k];
+    EXPECT_EQ(seen[k].run_index, k);
+    EXPECT_EQ(std::string(seen[k].mode), run["mode"].get<std::string>());
+    EXPECT_EQ(std::string(seen[k].accel_sha256), run["accel_sha256"].get<std::string>());
+    EXPECT_EQ(seen[k].M, run["M"].get<double>());
+  }
+  EXPECT_EQ(seen[2].axis[1].type, quell_SHAPER_LIST);
+  EXPECT_EQ(seen[2].axis[1].rule, quell_RULE_INITIAL);
+  EXPECT_EQ(seen[4].axis[2].rule, quell_RULE_BEST);
+  for (std::size_t k = 2; k < 5; ++k) {
+    EXPECT_EQ(seen[k].axis[0].type, quell_SHAPER_IST) << "the swing axis was fixed to IST";
+    EXPECT_EQ(summary["runs"][k]["shaper"]["theta1"]["type"], "ist");
+  }
 }
 
 TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
