@@ -47,9 +47,9 @@ int main(int argc, char** argv) {
   try {
     if (config.campaign.deployment == "processes") return quell::launch::run_processes(config, flags, argv[0]);
     quell::launch::ChainConfig chain;
-    if (!config.plant_config.empty()) chain.plant = quell::plant::load_plant_config(config.plant_config);
+    chain.plant = quell::plant::load_plant_config(config.plant_config);
     chain.servo = config.campaign.servo;
-    if (!config.accel_config.empty()) chain.accel = quell::accel::load_accel_config(config.accel_config);
+    chain.accel = quell::accel::load_accel_config(config.accel_config);
     quell::learner::Campaign campaign(config.campaign);
     quell::learner::run_launch(config, campaign,
                                [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });

@@ -13,8 +13,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "the sensor's parameters (deploy/accel.toml); default: built-in");
   return quell::run_node("accel", app, argc, argv, [&] {
     // Bad configuration: refused before anything starts (exit 2).
-    const quell::accel::AccelParams params =
-        config_path.empty() ? quell::accel::AccelParams{} : quell::accel::load_accel_config(config_path);
+    const quell::accel::AccelParams params = quell::accel::load_accel_config(config_path);
     quell::dds::Participant participant(options.domain, "accel");
     quell::lockstep::Session session(participant, quell::session_params(options, "accel", quell_INPUT_PLANT_STATE));
     quell::dds::Topic<quell_PlantState> state_topic(participant);

@@ -14,6 +14,7 @@ void read_accel_config(ConfigReader& r, AccelParams& p) {
 
 AccelParams load_accel_config(const std::string& path) {
   AccelParams p;
+  if (path.empty()) return p;
   ConfigReader reader(path);
   read_accel_config(reader, p);
   return p;

@@ -14,6 +14,12 @@ TEST(AccelConfig, TheShippedFileIsTheCompiledInDefaults) {
   EXPECT_NEAR(file.range_m_s2, defaults.range_m_s2, 1e-9);
 }
 
+TEST(AccelConfig, AnEmptyPathIsTheBuiltInDefaults) {
+  const AccelParams none = load_accel_config("");
+  EXPECT_EQ(none.noise_density_ug_rtHz, AccelParams{}.noise_density_ug_rtHz);
+  EXPECT_EQ(none.bias_m_s2, AccelParams{}.bias_m_s2);
+}
+
 TEST(AccelConfig, RefusesBadValues) {
   ConfigReader reader("[sensor]\nbias_m_s2 = [0.1, 0.2]\n", "accel.toml");
   AccelParams p;

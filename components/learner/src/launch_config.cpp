@@ -249,8 +249,8 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   }
   if (f.secure) throw ConfigError("--secure: DDS Security arrives with issue #7");
   finalise(config);
-  if (!config.servo_config.empty()) config.campaign.servo = servo::load_servo_config(config.servo_config);
-  if (!config.plant_config.empty()) config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
+  config.campaign.servo = servo::load_servo_config(config.servo_config);
+  config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
   if (config.campaign.deployment == "netns") throw ConfigError("--deployment netns arrives with issue #6");
   config.description = describe(config);
   Sha256 sha;

@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "plant parameters (TOML, deploy/plant.toml); default: built-in");
   return quell::run_node("plant", app, argc, argv, [&] {
     // Bad configuration: refused before anything starts (exit 2).
-    const quell::plant::PlantConfig config =
-        config_path.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(config_path);
+    const quell::plant::PlantConfig config = quell::plant::load_plant_config(config_path);
     quell::dds::Participant participant(options.domain, "plant");
     quell::lockstep::Session session(participant, quell::session_params(options, "plant", quell_INPUT_JOINT_TORQUE));
     quell::dds::Topic<quell_JointTorque> torque_topic(participant);

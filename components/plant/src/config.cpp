@@ -52,6 +52,7 @@ void read_plant_config(ConfigReader& r, PlantConfig& c) {
 
 PlantConfig load_plant_config(const std::string& path) {
   PlantConfig config;
+  if (path.empty()) return config;
   ConfigReader reader(path);
   read_plant_config(reader, config);
   return config;

@@ -43,13 +43,20 @@ std::string error_of(std::string_view text) {
 TEST(PlantConfig, RefusesBadValuesWithTheKeyAndRange) {
   EXPECT_EQ(error_of("[drive.swing]\ngear_ratio = -3\n"),
             "plant.toml:2: drive.swing.gear_ratio = -3 is out of range: allowed (0, 10000]");
-  EXPECT_EQ(error_of("[drive.arm2]\nk_low_Nm_rad = 2e6\n"),
-            "plant.toml: drive.arm2.k_high_Nm_rad must be at least drive.arm2.k_low_Nm_rad (the drive stiffens under load)");
+  EXPECT_EQ(
+      error_of("[drive.arm2]\nk_low_Nm_rad = 2e6\n"),
+      "plant.toml: drive.arm2.k_high_Nm_rad must be at least drive.arm2.k_low_Nm_rad (the drive stiffens under load)");
   EXPECT_EQ(error_of("[links]\nl_b_m = 2.0\n"),
             "plant.toml: links.l_d_m must exceed links.l_b_m (the tip is l_d - l_b in front of the elbow)");
   EXPECT_EQ(error_of("payload_kg = 120\n"), "plant.toml:1: unknown key 'payload_kg'");
   EXPECT_EQ(error_of("[integrator]\nrelative_tolerance = 0\n"),
             "plant.toml:2: integrator.relative_tolerance = 0 is out of range: allowed (0, 0.01]");
+}
+
+TEST(PlantConfig, AnEmptyPathIsTheBuiltInDefaults) {
+  const PlantConfig none = load_plant_config("");
+  EXPECT_EQ(none.robot.drives[0].stiffness.k_low_Nm_rad, RobotParams::defaults().drives[0].stiffness.k_low_Nm_rad);
+  EXPECT_EQ(none.tolerances.relative, Tolerances{}.relative);
 }
 
 TEST(PlantConfig, OverridesOnlyWhatItNames) {

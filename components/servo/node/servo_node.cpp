@@ -15,10 +15,8 @@ int main(int argc, char** argv) {
   std::string servo_config;
   app.add_option("--config", servo_config, "the servo's gains (deploy/servo.toml); default: built-in");
   return quell::run_node("servo", app, argc, argv, [&] {
-    const quell::plant::PlantConfig plant =
-        plant_config.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(plant_config);
-    const quell::servo::ServoParams gains =
-        servo_config.empty() ? quell::servo::ServoParams::defaults() : quell::servo::load_servo_config(servo_config);
+    const quell::plant::PlantConfig plant = quell::plant::load_plant_config(plant_config);
+    const quell::servo::ServoParams gains = quell::servo::load_servo_config(servo_config);
     quell::dds::Participant participant(options.domain, "servo");
     quell::lockstep::Session session(
         participant, quell::session_params(options, "servo", quell_INPUT_JOINT_COMMAND | quell_INPUT_PLANT_STATE));

@@ -19,6 +19,7 @@ void read_servo_config(ConfigReader& r, ServoParams& p) {
 
 ServoParams load_servo_config(const std::string& path) {
   ServoParams p = ServoParams::defaults();
+  if (path.empty()) return p;
   ConfigReader reader(path);
   read_servo_config(reader, p);
   return p;

@@ -18,6 +18,14 @@ TEST(ServoConfig, TheShippedFileIsTheCompiledInDefaults) {
   }
 }
 
+TEST(ServoConfig, AnEmptyPathIsTheBuiltInDefaults) {
+  const ServoParams none = load_servo_config("");
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(none.axes[i].position_gain_1_s, ServoParams::defaults().axes[i].position_gain_1_s) << i;
+    EXPECT_EQ(none.axes[i].velocity_gain_Nms, ServoParams::defaults().axes[i].velocity_gain_Nms) << i;
+  }
+}
+
 TEST(ServoConfig, RefusesBadGains) {
   auto error = [](std::string_view text) {
     try {

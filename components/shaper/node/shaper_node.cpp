@@ -19,10 +19,8 @@ int main(int argc, char** argv) {
   std::string servo_config;
   app.add_option("--servo-config", servo_config, "the servo gains of TVIST's frequency map (deploy/servo.toml)");
   return quell::run_node("shaper", app, argc, argv, [&] {
-    const quell::plant::PlantConfig plant =
-        plant_config.empty() ? quell::plant::PlantConfig{} : quell::plant::load_plant_config(plant_config);
-    const quell::servo::ServoParams gains =
-        servo_config.empty() ? quell::servo::ServoParams::defaults() : quell::servo::load_servo_config(servo_config);
+    const quell::plant::PlantConfig plant = quell::plant::load_plant_config(plant_config);
+    const quell::servo::ServoParams gains = quell::servo::load_servo_config(servo_config);
     quell::dds::Participant participant(options.domain, "shaper");
     quell::lockstep::Session session(participant, quell::session_params(options, "shaper", quell_INPUT_PLANT_STATE));
     quell::dds::Topic<quell_PlantState> state_topic(participant);

@@ -19,7 +19,7 @@ struct PlantConfig {
 // relations between keys, and rejects unknown keys.
 void read_plant_config(ConfigReader& reader, PlantConfig& config);
 
-// The defaults overridden by the file at `path`.
+// The defaults overridden by the file at `path`; an empty path: the built-in defaults.
 PlantConfig load_plant_config(const std::string& path);
 
 }  // namespace quell::plant

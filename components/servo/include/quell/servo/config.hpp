@@ -9,6 +9,7 @@
 namespace quell::servo {
 
 void read_servo_config(ConfigReader& reader, ServoParams& params);
+// The defaults overridden by the file at `path`; an empty path: the built-in defaults.
 ServoParams load_servo_config(const std::string& path);
 
 }  // namespace quell::servo
