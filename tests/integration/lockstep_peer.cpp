@@ -18,6 +18,7 @@
 #include "quell/dds/waitset.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
+#include "quell/node.hpp"
 
 namespace {
 
@@ -119,15 +120,10 @@ int run_half(const Options& o) {
       trial_number = trial->number;
       tick = 0;
       if (is_plant) {
-        torque_in->await_matched();
-        torque_in->start_trial(trial->number, trial->tick_count);
+        quell::enter_trial(session, *trial, *state_out, *torque_in);
       } else {
-        state_in->await_matched();
-        state_in->start_trial(trial->number, trial->tick_count);
+        quell::enter_trial(session, *trial, *torque_out, *state_in);
       }
-      session.report(quell_STATUS_READY, trial->number);
-      session.await_start(trial->number);
-      if (is_plant) state_out->await_readers(trial->number); else torque_out->await_readers(trial->number);
       log_line(o.role + ": trial " + std::to_string(trial->number) + " started");
       quell::Sha256 digest;
       auto state = quell::test::pingpong_initial(trial->seed);

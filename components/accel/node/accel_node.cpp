@@ -23,11 +23,7 @@ int main(int argc, char** argv) {
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       quell::accel::Accelerometer sensor(params, quell::accel::Accelerometer::trial_seed(trial.seed, trial.robot),
                                          trial.dt_s);
-      state_in.await_matched();
-      state_in.start_trial(trial.number, trial.tick_count);
-      session.report(quell_STATUS_READY, trial.number);
-      session.await_start(trial.number);
-      accel_out.await_readers(trial.number);
+      quell::enter_trial(session, trial, accel_out, state_in);
       for (; tick < trial.tick_count; ++tick) {
         const auto& s = state_in.await(tick);
         const auto y = sensor.measure(Eigen::Vector3d(s.a_WTip_W_m_s2[0], s.a_WTip_W_m_s2[1], s.a_WTip_W_m_s2[2]),

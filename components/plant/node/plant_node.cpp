@@ -79,11 +79,7 @@ int main(int argc, char** argv) {
       params.payload_kg = trial.payload_kg;
       const Vector3 start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
       quell::plant::PlantSimulation simulation(params, start, trial.dt_s, config.tolerances);
-      torque_in.await_matched();
-      torque_in.start_trial(trial.number, trial.tick_count);
-      session.report(quell_STATUS_READY, trial.number);
-      session.await_start(trial.number);
-      state_out.await_readers(trial.number);
+      quell::enter_trial(session, trial, state_out, torque_in);
       for (; tick < trial.tick_count; ++tick) {
         state_out.write(to_message(simulation.sample(), options.robot, trial.number));
         const auto& torque = torque_in.await(tick);

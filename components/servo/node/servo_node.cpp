@@ -31,13 +31,7 @@ int main(int argc, char** argv) {
       robot.payload_kg = trial.payload_kg;
       const quell::plant::RobotModel model(robot);
       quell::servo::Servo servo(gains, model, trial.dt_s);
-      command_in.await_matched();
-      state_in.await_matched();
-      command_in.start_trial(trial.number, trial.tick_count);
-      state_in.start_trial(trial.number, trial.tick_count);
-      session.report(quell_STATUS_READY, trial.number);
-      session.await_start(trial.number);
-      torque_out.await_readers(trial.number);
+      quell::enter_trial(session, trial, torque_out, command_in, state_in);
       for (; tick < trial.tick_count; ++tick) {
         const auto& c = command_in.await(tick);
         const auto& s = state_in.await(tick);

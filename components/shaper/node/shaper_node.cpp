@@ -29,11 +29,7 @@ int main(int argc, char** argv) {
     quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       quell::shaper::TrialShaper shaper(trial, plant.robot, gains);
-      state_in.await_matched();
-      state_in.start_trial(trial.number, trial.tick_count);
-      session.report(quell_STATUS_READY, trial.number);
-      session.await_start(trial.number);
-      command_out.await_readers(trial.number);
+      quell::enter_trial(session, trial, command_out, state_in);
       std::optional<Eigen::Vector3d> previous;
       for (; tick < trial.tick_count; ++tick) {
         if (tick > 0) {

@@ -51,6 +51,18 @@ int serve_trials(lockstep::Session& session, RunTrial&& run_trial) {
   }
 }
 
+// How a component that serves ticks enters a trial (the handshake of ARCHITECTURE.md): its
+// inputs matched and expecting this trial's ticks, READY reported, the coordinator's RUNNING
+// awaited, then its output's readers. `Output` is a TickOutput, `Inputs` TickInputs.
+template <class Output, class... Inputs>
+void enter_trial(lockstep::Session& session, const quell_Trial& trial, Output& output, Inputs&... inputs) {
+  (inputs.await_matched(), ...);
+  (inputs.start_trial(trial.number, trial.tick_count), ...);
+  session.report(quell_STATUS_READY, trial.number);
+  session.await_start(trial.number);
+  output.await_readers(trial.number);
+}
+
 // Parses the command line and runs `body`, turning what it throws into an exit code and a
 // message on stderr naming the component. `body` reports ERROR on its Session itself (it
 // knows the trial); this catches what escapes.
