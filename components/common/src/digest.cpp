@@ -29,6 +29,10 @@ void Sha256::update(std::span<const uint8_t> bytes) {
   }
 }
 
+void Sha256::update(std::string_view text) {
+  update(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+
 void Sha256::update(double value) {
   static_assert(std::endian::native == std::endian::little, "Quell's digests assume a little-endian host");
   uint8_t bytes[sizeof value];

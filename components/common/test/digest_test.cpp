@@ -11,6 +11,8 @@ TEST(Sha256, KnownVectors) {
   const uint8_t abc[] = {'a', 'b', 'c'};
   sha.update(abc);
   EXPECT_EQ(sha.hex(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  sha.update(std::string_view("abc"));
+  EXPECT_EQ(sha.hex(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 TEST(Sha256, DoublesAreHashedAsLittleEndianIeee) {

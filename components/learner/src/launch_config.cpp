@@ -129,9 +129,8 @@ std::string file_digest(const std::string& path) {
   if (!in) throw ConfigError("cannot read " + path);
   std::ostringstream text;
   text << in.rdbuf();
-  const std::string bytes = text.str();
   Sha256 sha;
-  sha.update(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+  sha.update(text.str());
   return sha.hex();
 }
 
@@ -254,8 +253,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (config.campaign.deployment == "netns") throw ConfigError("--deployment netns arrives with issue #6");
   config.description = describe(config);
   Sha256 sha;
-  sha.update(
-      std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(config.description.data()), config.description.size()));
+  sha.update(config.description);
   config.fingerprint = sha.hex();
   config.flags_json = flags_to_json(config, f);
   config.resume = stored.has_value();

@@ -6,6 +6,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace quell {
 
@@ -17,6 +18,8 @@ class Sha256 {
   ~Sha256();
 
   void update(std::span<const uint8_t> bytes);
+  // The bytes of `text` as they are.
+  void update(std::string_view text);
   // The 8 bytes of `value`'s IEEE-754 representation, little-endian.
   void update(double value);
   template <std::size_t N>
