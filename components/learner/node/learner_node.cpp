@@ -24,18 +24,6 @@ static_assert(static_cast<int>(UpdateRule::kBest) == quell_RULE_BEST &&
                   static_cast<int>(UpdateRule::kRetryAverage) == quell_RULE_RETRY_AVERAGE,
               "UpdateRule follows idl/Common.idl's order");
 
-quell_ShaperType shaper_type(const std::string& name) {
-  static const std::pair<const char*, quell_ShaperType> kTypes[] = {
-      {"none", quell_SHAPER_NONE},         {"zv", quell_SHAPER_ZV},   {"zvd", quell_SHAPER_ZVD},
-      {"mzv", quell_SHAPER_MZV},           {"ei", quell_SHAPER_EI},   {"2hump_ei", quell_SHAPER_EI_2HUMP},
-      {"3hump_ei", quell_SHAPER_EI_3HUMP}, {"ist", quell_SHAPER_IST}, {"tvist", quell_SHAPER_TVIST},
-      {"list", quell_SHAPER_LIST}};
-  for (const auto& [n, t] : kTypes) {
-    if (name == n) return t;
-  }
-  return quell_SHAPER_NONE;
-}
-
 // What external tools see of a run (idl/TrialResult.idl).
 quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& r) {
   quell_TrialResult out{};
@@ -47,7 +35,7 @@ quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& 
   for (int i = 0; i < 3; ++i) {
     auto& a = out.axis[i];
     const auto& sh = r.shaper[i];
-    a.type = shaper_type(sh.type);
+    a.type = quell::learner::shaper_type_of(sh.type);
     a.A1 = sh.A.empty() ? 1.0 : sh.A[0];
     a.T2_s = sh.T.size() >= 2 ? sh.T[1] : 0.0;
     a.M_axis = r.M_axis[i];

@@ -120,32 +120,27 @@ quell_ShaperType idl_type(shaper::ShaperKind kind) {
   return quell_SHAPER_NONE;
 }
 
-const char* type_name(quell_ShaperType t) {
-  switch (t) {
-    case quell_SHAPER_NONE:
-      return "none";
-    case quell_SHAPER_ZV:
-      return "zv";
-    case quell_SHAPER_ZVD:
-      return "zvd";
-    case quell_SHAPER_MZV:
-      return "mzv";
-    case quell_SHAPER_EI:
-      return "ei";
-    case quell_SHAPER_EI_2HUMP:
-      return "2hump_ei";
-    case quell_SHAPER_EI_3HUMP:
-      return "3hump_ei";
-    case quell_SHAPER_IST:
-      return "ist";
-    case quell_SHAPER_TVIST:
-      return "tvist";
-    case quell_SHAPER_LIST:
-      return "list";
+// The names of summary.json and the command line, one per IDL shaper type.
+constexpr std::pair<quell_ShaperType, const char*> kShaperTypeNames[] = {
+    {quell_SHAPER_NONE, "none"},         {quell_SHAPER_ZV, "zv"},   {quell_SHAPER_ZVD, "zvd"},
+    {quell_SHAPER_MZV, "mzv"},           {quell_SHAPER_EI, "ei"},   {quell_SHAPER_EI_2HUMP, "2hump_ei"},
+    {quell_SHAPER_EI_3HUMP, "3hump_ei"}, {quell_SHAPER_IST, "ist"}, {quell_SHAPER_TVIST, "tvist"},
+    {quell_SHAPER_LIST, "list"}};
+}  // namespace
+
+const char* shaper_type_name(quell_ShaperType type) {
+  for (const auto& [t, name] : kShaperTypeNames) {
+    if (t == type) return name;
   }
   return "?";
 }
-}  // namespace
+
+quell_ShaperType shaper_type_of(const std::string& name) {
+  for (const auto& [t, n] : kShaperTypeNames) {
+    if (name == n) return t;
+  }
+  return quell_SHAPER_NONE;
+}
 
 RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial) {
   RunRecord r;
@@ -154,7 +149,7 @@ RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_
   r.trial = trial.number;
   for (int i = 0; i < 3; ++i) {
     const auto& a = trial.shaper[i];
-    r.shaper[i].type = type_name(a.type);
+    r.shaper[i].type = shaper_type_name(a.type);
     if (a.type == quell_SHAPER_TVIST) {
       r.shaper[i].A = {a.amplitude[0], 1 - a.amplitude[0]};
       r.shaper[i].T = {0.0};  // T2(t) varies: see the Trial's design frequency

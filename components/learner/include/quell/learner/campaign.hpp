@@ -108,6 +108,11 @@ class Campaign {
   AxisVibration baseline_;
 };
 
+// The name of an IDL shaper type in summary.json ("zv", "list", ...; "?" for none known), and
+// back (quell_SHAPER_NONE for a name that is none).
+const char* shaper_type_name(quell_ShaperType type);
+quell_ShaperType shaper_type_of(const std::string& name);
+
 // The run record of `trial` before it is measured: index, mode and the shaper of each axis.
 RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial);
 
