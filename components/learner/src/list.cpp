@@ -4,36 +4,31 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace quell::learner {
 
+namespace {
+constexpr std::pair<UpdateRule, const char*> kRuleNames[] = {{UpdateRule::kNone, "none"},
+                                                             {UpdateRule::kInitial, "initial"},
+                                                             {UpdateRule::kProbe, "probe"},
+                                                             {UpdateRule::kSecant, "secant"},
+                                                             {UpdateRule::kWeightedAverage, "weighted_average"},
+                                                             {UpdateRule::kRetryAverage, "retry_average"},
+                                                             {UpdateRule::kBest, "best"},
+                                                             {UpdateRule::kRetrySecant, "retry_secant"}};
+}  // namespace
+
 const char* rule_name(UpdateRule rule) {
-  switch (rule) {
-    case UpdateRule::kNone:
-      return "none";
-    case UpdateRule::kInitial:
-      return "initial";
-    case UpdateRule::kProbe:
-      return "probe";
-    case UpdateRule::kSecant:
-      return "secant";
-    case UpdateRule::kWeightedAverage:
-      return "weighted_average";
-    case UpdateRule::kRetryAverage:
-      return "retry_average";
-    case UpdateRule::kBest:
-      return "best";
-    case UpdateRule::kRetrySecant:
-      return "retry_secant";
+  for (const auto& [r, name] : kRuleNames) {
+    if (r == rule) return name;
   }
   return "none";
 }
 
 UpdateRule parse_rule(const std::string& name) {
-  for (auto r :
-       {UpdateRule::kNone, UpdateRule::kInitial, UpdateRule::kProbe, UpdateRule::kSecant, UpdateRule::kWeightedAverage,
-        UpdateRule::kRetryAverage, UpdateRule::kBest, UpdateRule::kRetrySecant}) {
-    if (name == rule_name(r)) return r;
+  for (const auto& [r, n] : kRuleNames) {
+    if (name == n) return r;
   }
   throw std::invalid_argument("unknown update rule '" + name + "'");
 }
@@ -70,12 +65,19 @@ std::optional<int> AxisLearner::side_of(const std::optional<double>& phi) const 
   return std::cos(*phi) > 0 ? 1 : -1;
 }
 
+AxisLearner::Band AxisLearner::band() const {
+  if (phase_ == LearnedParameter::kT2) {
+    return {(1 - settings_.t2_band) * t2_initial_, (1 + settings_.t2_band) * t2_initial_,
+            settings_.t2_resolution * t2_initial_};
+  }
+  return {settings_.a1_min, settings_.a1_max, settings_.a1_resolution};
+}
+
 void AxisLearner::propose(double p, UpdateRule rule) {
   const bool t2 = phase_ == LearnedParameter::kT2;
-  const double lo = t2 ? (1 - settings_.t2_band) * t2_initial_ : settings_.a1_min;
-  const double hi = t2 ? (1 + settings_.t2_band) * t2_initial_ : settings_.a1_max;
+  const Band b = band();
   const double last = points_.back().p;
-  double bounded = std::isfinite(p) ? std::clamp(p, lo, hi) : (t2 ? t2_initial_ : next_.A1);
+  double bounded = std::isfinite(p) ? std::clamp(p, b.lo, b.hi) : (t2 ? t2_initial_ : next_.A1);
   if (points_.size() >= 2 && rule != UpdateRule::kProbe) {
     // Trust region: M has a floor the V model lacks (other modes, noise, the delayed command's
     // tail in the window), so eq. 19 overshoots where M is nearly flat. A step may be at most
@@ -83,8 +85,7 @@ void AxisLearner::propose(double p, UpdateRule rule) {
     const double reach = 2 * std::abs(points_.back().p - points_[points_.size() - 2].p);
     bounded = std::clamp(bounded, last - reach, last + reach);
   }
-  const double resolution = t2 ? settings_.t2_resolution * t2_initial_ : settings_.a1_resolution;
-  if (std::abs(bounded - last) < resolution) {
+  if (std::abs(bounded - last) < b.resolution) {
     end_phase();  // the rules have nowhere left to go in this parameter
     return;
   }
@@ -101,22 +102,20 @@ void AxisLearner::start_phase(LearnedParameter phase) {
   best_M_at_phase_start_ = best_M_;
   points_ = {Point{value_of(best_), best_M_, best_phi_}};
   const bool t2 = phase == LearnedParameter::kT2;
-  const double resolution = t2 ? settings_.t2_resolution * t2_initial_ : settings_.a1_resolution;
+  const Band b = band();
   double slope = t2 ? slope_t2_ : slope_a1_;
   // Before A1 has a slope of its own, the two-impulse model (section 3.1) relates it to T2's:
   // |∂C/∂A1| ≈ 2 and |∂C/∂T2| ≈ A2 ω_d ≈ π / (2 T2), so slope_A1 ≈ slope_T2 · 4 T2 / π.
   if (!t2 && slope == 0 && slope_t2_ > 0) slope = slope_t2_ * 4 * best_.T2_s / std::numbers::pi;
   double step = t2 ? settings_.t2_probe * t2_initial_ : settings_.a1_probe;
-  if (slope > 0) step = std::clamp(best_M_ / slope, 2 * resolution, step);
+  if (slope > 0) step = std::clamp(best_M_ / slope, 2 * b.resolution, step);
   const auto side = side_of(best_phi_);
   // No trustworthy phase: the residual vibration of a softening drive rings slower than the
   // unshaped one, so T2 is first tried longer; A1 first smaller.
   const int direction = side ? -*side : (t2 ? 1 : -1);
   const double from = points_.front().p;
-  const double lo = t2 ? (1 - settings_.t2_band) * t2_initial_ : settings_.a1_min;
-  const double hi = t2 ? (1 + settings_.t2_band) * t2_initial_ : settings_.a1_max;
   double p = from + direction * step;
-  if (p < lo || p > hi) p = from - direction * step;  // against a bound: the other way
+  if (p < b.lo || p > b.hi) p = from - direction * step;  // against a bound: the other way
   propose(p, UpdateRule::kProbe);
 }
 

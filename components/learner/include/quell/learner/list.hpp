@@ -83,20 +83,22 @@ class AxisLearner {
   [[nodiscard]] UpdateRule rule() const noexcept { return rule_; }
   [[nodiscard]] bool clipped() const noexcept { return clipped_; }
   [[nodiscard]] bool converged() const noexcept { return converged_; }
-  [[nodiscard]] LearnedParameter learning() const noexcept { return phase_; }
 
   // The result of a trial run with next(); computes the next proposal.
   void observe(const AxisObservation& result);
 
   [[nodiscard]] const ShaperParameters& best() const noexcept { return best_; }
   [[nodiscard]] double best_M() const noexcept { return best_M_; }
-  [[nodiscard]] int observations() const noexcept { return observations_; }
 
  private:
   struct Point {
     double p, M;
     std::optional<double> phi;
   };
+  struct Band {
+    double lo, hi, resolution;  // where the learned parameter may go; a smaller step ends the phase
+  };
+  [[nodiscard]] Band band() const;  // of the parameter being learned
   [[nodiscard]] double value_of(const ShaperParameters& s) const;
   [[nodiscard]] std::optional<int> side_of(const std::optional<double>& phi) const;  // +1 above p*, −1 below
   void propose(double p, UpdateRule rule);
