@@ -15,6 +15,10 @@ namespace quell::learner {
 namespace {
 constexpr double kPhaseFrequencyTolerance = 0.15;
 constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
+
+// Run `index` of a resumed launch is stored: it is replayed, not executed (the baseline, run 0,
+// is always executed: φ needs its signals).
+bool replays(uint32_t index, const std::vector<RunRecord>& history) { return index > 0 && index < history.size(); }
 }  // namespace
 
 bool is_mode(const std::string& name) {
@@ -240,9 +244,8 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
 }
 
 RunRecord Campaign::run_one(uint32_t index, const std::string& mode, const quell_Trial& trial,
-                            const TrialExecutor& execute, const RunObserver& on_run,
-                            const std::vector<RunRecord>& history) {
-  if (index > 0 && index < history.size()) {
+                            const TrialExecutor& execute, const std::vector<RunRecord>& history) {
+  if (replays(index, history)) {
     // Resumed: the stored run must be the one this launch would run now.
     RunRecord stored = history[index];
     bool same = stored.mode == mode && stored.index == index;
@@ -254,7 +257,6 @@ RunRecord Campaign::run_one(uint32_t index, const std::string& mode, const quell
           "learning.db: run " + std::to_string(index) + " (" + stored.mode +
           ") is not the run this launch makes at that point: the configuration or the code changed");
     }
-    on_run(stored, true);
     return stored;
   }
   RunRecord r = measure_run(index, mode, trial, execute(trial));
@@ -270,7 +272,7 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
                                      const std::vector<RunRecord>& history) {
   std::vector<RunRecord> runs;
   const quell_Trial baseline = make_trial(0, "none", design_shapers("none"));
-  runs.push_back(run_one(0, "none", baseline, execute, on_run, history));
+  runs.push_back(run_one(0, "none", baseline, execute, history));
   for (int i = 0; i < 3; ++i) {
     identified_[i].reset();
     if (!moving_[i]) continue;
@@ -289,8 +291,8 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
       continue;
     }
     const quell_Trial trial = make_trial(index, mode, design_shapers(mode));
-    runs.push_back(run_one(index, mode, trial, execute, on_run, history));
-    if (index >= history.size()) on_run(runs.back(), false);
+    runs.push_back(run_one(index, mode, trial, execute, history));
+    on_run(runs.back(), replays(index, history));
     ++index;
   }
   return runs;
@@ -307,7 +309,15 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     std::vector<int> axes;
     AxisLearner learner;
   };
-  const std::array<quell_AxisShaper, 3> ist = design_shapers("ist");
+  // The axes LIST does not learn: unshaped, or held at conventional IST where the user asks
+  // (only then is IST's frequency map built).
+  std::array<quell_AxisShaper, 3> held = design_shapers("none");
+  std::optional<std::array<quell_AxisShaper, 3>> ist;
+  for (int i = 0; i < 3; ++i) {
+    if (!config_.list_fixed_ist[i] || !identified_[i]) continue;
+    if (!ist) ist = design_shapers("ist");
+    held[i] = (*ist)[i];
+  }
   std::vector<Group> groups;
   auto initial = [&](const std::vector<int>& axes) {
     // Step 1: A1, T2 from eqs. 16-17 at the identified ω, ζ (their mean over a group).
@@ -339,9 +349,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     for (const auto& g : groups) all_converged = all_converged && g.learner.converged();
     // The last trial runs on the best trial's parameters (M_list is measured there).
     const bool final = best && (k == config_.list_trials || all_converged);
-    std::array<quell_AxisShaper, 3> shapers{};
-    for (int i = 0; i < 3; ++i)
-      shapers[i] = config_.list_fixed_ist[i] && identified_[i] ? ist[i] : design_shapers("none")[i];
+    std::array<quell_AxisShaper, 3> shapers = held;
     std::array<UpdateRule, 3> rules{};
     std::array<bool, 3> clipped{};
     std::array<ShaperParameters, 3> params{};
@@ -356,12 +364,11 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
       }
     }
     const quell_Trial trial = make_trial(index, "list", shapers);
-    RunRecord r = run_one(index, "list", trial, execute, on_run, history);
+    RunRecord r = run_one(index, "list", trial, execute, history);
     r.rule = rules;
     r.clipped = clipped;
-    const bool replayed = index < history.size();
     runs.push_back(r);
-    if (!replayed) on_run(runs.back(), false);
+    on_run(runs.back(), replays(index, history));
     ++index;
     if (final) return;
     for (auto& g : groups) {

@@ -91,9 +91,9 @@ class Campaign {
 
  private:
   std::array<quell_AxisShaper, 3> design_shapers(const std::string& mode) const;
-  // Runs `trial` (or replays history[index]) and measures it.
+  // Runs `trial` and measures it, or returns history[index] when that is stored.
   RunRecord run_one(uint32_t index, const std::string& mode, const quell_Trial& trial, const TrialExecutor& execute,
-                    const RunObserver& on_run, const std::vector<RunRecord>& history);
+                    const std::vector<RunRecord>& history);
   void run_list(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute, const RunObserver& on_run,
                 const std::vector<RunRecord>& history);
 
