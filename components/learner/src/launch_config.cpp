@@ -265,15 +265,12 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
 }
 
 void check_output_folder(const LaunchConfig& config) {
+  if (config.resume) return;  // resolve_launch found an unfinished launch of this configuration there
   std::optional<StoredLaunch> stored;
   try {
     stored = LearningDb::inspect(config.out_dir);
   } catch (const LearningDbError& e) {
     throw ConfigError(e.what());
-  }
-  if (config.resume) {
-    if (!stored || stored->finished) throw ConfigError(config.out_dir + ": no unfinished launch to resume");
-    return;
   }
   if (!stored) return;
   if (!stored->finished) {

@@ -9,32 +9,29 @@ namespace quell::learner {
 
 std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign, const TrialExecutor& execute,
                                   const std::function<void(const RunRecord&)>& published) {
-  std::vector<RunRecord> history;
-  std::optional<LearningDb> db;
-  if (config.resume) {
-    history = LearningDb::inspect(config.out_dir).value().runs;
-    db.emplace(LearningDb::resume(config.out_dir, config.fingerprint));
-    std::printf("resuming %s: %zu runs stored\n", config.out_dir.c_str(), history.size());
-  } else {
-    db.emplace(LearningDb::create(config.out_dir, config.fingerprint, config.description, config.flags_json));
-  }
+  LearningDb db = config.resume
+                      ? LearningDb::resume(config.out_dir, config.fingerprint)
+                      : LearningDb::create(config.out_dir, config.fingerprint, config.description, config.flags_json);
+  const std::vector<RunRecord>& history = db.stored_runs();
+  if (config.resume) std::printf("resuming %s: %zu runs stored\n", config.out_dir.c_str(), history.size());
   std::vector<RunRecord> so_far;
   const auto runs = campaign.run(
       execute,
       [&](const RunRecord& r, bool replayed) {
         if (!replayed) {
           write_run_csv(config.out_dir, r, config.campaign.dt_s);
-          db->append(r);  // the commit point: a run is complete once stored
+          db.append(r);  // the commit point: a run is complete once stored
         }
         if (replayed) std::printf("(stored) ");
         print_run(r);
         so_far.push_back(r);
+        so_far.back().samples.clear();  // summary.json holds no samples; the campaign keeps them
         write_summary(config.out_dir, config.campaign, campaign, so_far);
         if (published) published(r);
       },
       history);
   write_summary(config.out_dir, config.campaign, campaign, runs);
-  db->finish();
+  db.finish();
   print_table(runs, campaign);
   return runs;
 }

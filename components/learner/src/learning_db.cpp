@@ -151,18 +151,18 @@ LearningDb LearningDb::create(const std::string& dir, const std::string& fingerp
 LearningDb LearningDb::resume(const std::string& dir, const std::string& fingerprint) {
   const std::string path = path_in(dir);
   if (!std::filesystem::exists(path)) throw LearningDbError(path + ": there is no launch to resume in " + dir);
-  {
-    const auto stored = inspect(dir);
-    if (stored->fingerprint != fingerprint) {
-      throw LearningDbError(path + ": from another configuration (the fingerprints differ); it was left untouched");
-    }
+  auto stored = inspect(dir);
+  if (stored->fingerprint != fingerprint) {
+    throw LearningDbError(path + ": from another configuration (the fingerprints differ); it was left untouched");
   }
   LearningDb db(open(path, SQLITE_OPEN_READWRITE, "cannot open"), path);
   db.exec("PRAGMA synchronous=FULL");
+  db.stored_runs_ = std::move(stored->runs);
   return db;
 }
 
-LearningDb::LearningDb(LearningDb&& other) noexcept : db_(other.db_), path_(std::move(other.path_)) {
+LearningDb::LearningDb(LearningDb&& other) noexcept
+    : db_(other.db_), path_(std::move(other.path_)), stored_runs_(std::move(other.stored_runs_)) {
   other.db_ = nullptr;
 }
 

@@ -56,8 +56,9 @@ void add_launch_flags(CLI::App& app, LaunchFlags& flags);
 // flags and must have the same fingerprint (a ConfigError names the first item that differs).
 LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default_config);
 
-// Before a launch starts: a fresh launch refuses a folder whose learning.db is unfinished or not
-// Quell's, and deletes a finished one it replaces; a resumed launch needs an unfinished one.
+// Before a fresh launch starts: it refuses a folder whose learning.db is unfinished or not
+// Quell's, and deletes a finished one it replaces (a resumed launch was checked by
+// resolve_launch).
 // Throws ConfigError naming the problem (nothing is changed then).
 void check_output_folder(const LaunchConfig& config);
 

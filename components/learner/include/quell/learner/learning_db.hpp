@@ -47,6 +47,7 @@ class LearningDb {
   static LearningDb create(const std::string& dir, const std::string& fingerprint, const std::string& description,
                            const std::string& flags);
   // An unfinished launch's database, to continue it: its fingerprint must be `fingerprint`.
+  // Its runs, read on the way, are stored_runs().
   static LearningDb resume(const std::string& dir, const std::string& fingerprint);
 
   LearningDb(LearningDb&& other) noexcept;
@@ -59,11 +60,15 @@ class LearningDb {
   // Marks the launch finished: a new launch into DIR may then replace it.
   void finish();
 
+  // The runs stored when the database was opened with resume() (none after create()).
+  [[nodiscard]] const std::vector<RunRecord>& stored_runs() const noexcept { return stored_runs_; }
+
  private:
   explicit LearningDb(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
   void exec(const char* sql);
   sqlite3* db_;
   std::string path_;
+  std::vector<RunRecord> stored_runs_;
 };
 
 }  // namespace quell::learner
