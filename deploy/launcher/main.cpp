@@ -18,17 +18,10 @@
 using quell::learner::RunRecord;
 
 int main(int argc, char** argv) {
-  CLI::App app{"quell-launch: baseline, IST, TVIST (and LIST) on the simulated robot"};
+  CLI::App app{"quell-launch: baseline, IST, TVIST and LIST on the simulated robot"};
   quell::learner::LaunchFlags flags;
   quell::learner::add_launch_flags(app, flags);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "quell-launch: " << e.what() << "\n";
-    return quell::kExitBadInput;
-  }
+  if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;
   quell::learner::LaunchConfig config;
   try {
     config = quell::learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);

@@ -28,16 +28,21 @@ lockstep::SessionParams session_params(const NodeOptions& o, const std::string& 
   return p;
 }
 
-int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  dds::ShutdownGuard::install();
+std::optional<int> parse_command_line(const std::string& program, CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << component << ": " << e.what() << "\n";
+    std::cerr << program << ": " << e.what() << "\n";
     return kExitBadInput;
   }
+  return std::nullopt;
+}
+
+int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  dds::ShutdownGuard::install();
+  if (const auto code = parse_command_line(component, app, argc, argv)) return *code;
   try {
     return body();
   } catch (const dds::ShutdownRequested& e) {

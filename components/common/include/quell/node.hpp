@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "quell/lockstep/session.hpp"
@@ -62,6 +63,10 @@ void enter_trial(lockstep::Session& session, const quell_Trial& trial, Output& o
   session.await_start(trial.number);
   output.await_readers(trial.number);
 }
+
+// Parses the command line: nullopt when the program goes on, else the exit code (help printed:
+// 0; a bad command line, named on stderr after `program`: kExitBadInput).
+std::optional<int> parse_command_line(const std::string& program, CLI::App& app, int argc, char** argv);
 
 // Parses the command line and runs `body`, turning what it throws into an exit code and a
 // message on stderr naming the component. `body` reports ERROR on its Session itself (it
