@@ -25,9 +25,7 @@ class Launch : public ::testing::Test {
   // A launch configuration of the test's own: its domain, a shorter residual window.
   std::string config() {
     const std::string path = dir + "/launch.toml";
-    std::ofstream(path) << "[run]\nresidual_window_s = 0.8\n[dds]\ndomain = " << iso.domain << "\n[files]\nplant = \""
-                        << QUELL_DEPLOY_DIR << "/plant.toml\"\nservo = \"" << QUELL_DEPLOY_DIR
-                        << "/servo.toml\"\naccel = \"" << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
+    write_launch_config(path, iso.domain, QUELL_DEPLOY_DIR, 0.8);
     return path;
   }
 

@@ -37,9 +37,7 @@ class List : public ::testing::Test {
 
   std::string config(double window_s = 0.8) {
     const std::string path = dir + "/launch.toml";
-    std::ofstream(path) << "[run]\nresidual_window_s = " << window_s << "\n[dds]\ndomain = " << iso.domain
-                        << "\n[files]\nplant = \"" << QUELL_DEPLOY_DIR << "/plant.toml\"\nservo = \""
-                        << QUELL_DEPLOY_DIR << "/servo.toml\"\naccel = \"" << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
+    write_launch_config(path, iso.domain, QUELL_DEPLOY_DIR, window_s);
     return path;
   }
 
@@ -170,10 +168,7 @@ TEST_F(List, AKilledLearnerResumesToTheUninterruptedEnd) {
 // parameters and rules; an axis fixed to IST stays IST through LIST.
 TEST_F(List, TrialResultReachesAnExternalReaderAndFixedAxesStayIst) {
   const std::string out = dir + "/watched";
-  std::ofstream(dir + "/fixed.toml") << "[run]\nresidual_window_s = 0.8\n[dds]\ndomain = " << iso.domain
-                                     << "\n[list]\nfixed_ist_axes = [1]\n[files]\nplant = \"" << QUELL_DEPLOY_DIR
-                                     << "/plant.toml\"\nservo = \"" << QUELL_DEPLOY_DIR << "/servo.toml\"\naccel = \""
-                                     << QUELL_DEPLOY_DIR << "/accel.toml\"\n";
+  write_launch_config(dir + "/fixed.toml", iso.domain, QUELL_DEPLOY_DIR, 0.8, "[list]\nfixed_ist_axes = [1]\n");
   Child launcher({QUELL_LAUNCH_BIN, "--config", dir + "/fixed.toml", "--out", out, "--trajectory", "2", "--mode",
                   "none,zv,list", "--trials", "3", "--deployment", "processes"},
                  {}, dir + "/watched.log");

@@ -128,6 +128,13 @@ std::string built_program(const std::string& name) {
   return (self.parent_path() / name).string();
 }
 
+void write_launch_config(const std::string& path, uint32_t domain, const std::string& deploy_dir,
+                         double residual_window_s, const std::string& more) {
+  std::ofstream(path) << "[run]\nresidual_window_s = " << residual_window_s << "\n[dds]\ndomain = " << domain << "\n"
+                      << more << "[files]\nplant = \"" << deploy_dir << "/plant.toml\"\nservo = \"" << deploy_dir
+                      << "/servo.toml\"\naccel = \"" << deploy_dir << "/accel.toml\"\n";
+}
+
 std::vector<pid_t> children_of(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
   std::vector<pid_t> out;

@@ -48,6 +48,11 @@ DdsIsolation isolate_dds();
 // Directory for the running test's logs and files (under the build tree), created empty.
 std::string test_dir();
 
+// Writes a launch configuration of a test's own (deploy/default.toml's keys) to `path`: its DDS
+// domain, a residual window, the parameter files in `deploy_dir`, and `more` (TOML sections).
+void write_launch_config(const std::string& path, uint32_t domain, const std::string& deploy_dir,
+                         double residual_window_s, const std::string& more = "");
+
 // The direct children of `pid` (from /proc), and a process's name (its comm).
 std::vector<pid_t> children_of(pid_t pid);
 std::string name_of(pid_t pid);
