@@ -23,6 +23,9 @@ TrajectorySpec trajectory_of(const quell_Trial& trial) {
 }
 
 namespace {
+// T2 of eqs. 17 and 21: half the damped period of a mode of natural frequency `f_hz`.
+double half_damped_period_s(double f_hz, double zeta) { return 0.5 / (f_hz * std::sqrt(1 - zeta * zeta)); }
+
 ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
   if (axis.type == quell_SHAPER_NONE) return {{1.0, 0.0}};
   if (axis.impulse_count < 1 || axis.impulse_count > quell_MAX_IMPULSES) {
@@ -68,7 +71,7 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const plant::RobotParams& rob
     map_ = std::make_unique<FrequencyMap>(with_payload, servo, trial.dt_s, trajectory_.spec().points_rad, anchor);
     const Vector3 f0 = map_->frequency_hz(trajectory_.spec().points_rad.front());
     for (int i = 0; i < 3; ++i) {
-      if (tvist_[i]) t2_[i] = 0.5 / (f0[i] * std::sqrt(1 - zeta_[i] * zeta_[i]));  // eq. 17 at the start
+      if (tvist_[i]) t2_[i] = half_damped_period_s(f0[i], zeta_[i]);  // eq. 17 at the start
     }
   }
 }
@@ -83,7 +86,7 @@ JointSample TrialShaper::command(uint32_t tick, const std::optional<Vector3>& pr
     const Vector3 f = map_->frequency_hz(*previous_link_angles);
     for (int i = 0; i < 3; ++i) {
       if (!tvist_[i] || !(f[i] > 0)) continue;
-      const double target = 0.5 / (f[i] * std::sqrt(1 - zeta_[i] * zeta_[i]));
+      const double target = half_damped_period_s(f[i], zeta_[i]);
       const double next = std::clamp(target, t2_[i] - 0.5 * dt_, t2_[i] + 0.5 * dt_);
       t2_rate_[i] = (next - t2_[i]) / dt_;
       t2_[i] = next;
