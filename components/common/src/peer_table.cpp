@@ -67,7 +67,10 @@ std::optional<std::string> PeerTable::fault(Clock::time_point now) const {
       return name + " failed in trial " + std::to_string(peer.trial) + ": " + peer.text;
     }
     if (finished || peer.state == quell_STATUS_FINISHED) continue;
-    if (peer.left) {
+    // A peer that ends normally leaves right after the coordinator's FINISHED, which may
+    // reach us later than its leaving does: leaving, like lost liveliness, is a fault only
+    // once the grace has passed without that FINISHED.
+    if (peer.left && now - peer.not_alive_since >= grace_) {
       return name + " left during the run (its process ended without finishing)";
     }
     if (!peer.alive && now - peer.not_alive_since >= grace_) {
@@ -81,8 +84,9 @@ std::optional<std::string> PeerTable::fault(Clock::time_point now) const {
 
 std::optional<PeerTable::Clock::time_point> PeerTable::next_deadline() const {
   std::optional<Clock::time_point> deadline;
+  if (coordinator_finished()) return deadline;
   for (const auto& [name, peer] : peers_) {
-    if (peer.alive || peer.left) continue;
+    if (peer.alive || peer.state == quell_STATUS_FINISHED) continue;
     const auto when = peer.not_alive_since + grace_;
     if (!deadline || when < *deadline) deadline = when;
   }

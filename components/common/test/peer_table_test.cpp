@@ -54,15 +54,39 @@ TEST(PeerTable, LivelinessRegainedWithinTheGraceIsNoFault) {
   EXPECT_FALSE(table.next_deadline());
 }
 
-TEST(PeerTable, LeavingIsAFaultUnlessTheRunFinished) {
+TEST(PeerTable, LeavingIsAFaultOnlyAfterTheGraceWithoutFinished) {
   PeerTable table("plant", "learner", 1s);
+  const auto t0 = Clock::now();
   table.on_status(status("servo", quell_STATUS_DONE, 1), 11);
   table.on_status(status("learner", quell_STATUS_RUNNING, 1), 12);
-  table.on_writer_left(11, Clock::now());
-  ASSERT_TRUE(table.fault(Clock::now()));
-  EXPECT_NE(table.fault(Clock::now())->find("servo left"), std::string::npos);
+  table.on_writer_left(11, t0);
+  EXPECT_FALSE(table.fault(t0 + 999ms));
+  ASSERT_TRUE(table.next_deadline());
+  EXPECT_EQ(*table.next_deadline(), t0 + 1s);
+  const auto fault = table.fault(t0 + 1001ms);
+  ASSERT_TRUE(fault);
+  EXPECT_NE(fault->find("servo left"), std::string::npos) << *fault;
+}
+
+TEST(PeerTable, LeavingBeforeTheCoordinatorsFinishedArrivesIsNoFault) {
+  // The servo saw FINISHED and ended; ours arrives a little later.
+  PeerTable table("plant", "learner", 1s);
+  const auto t0 = Clock::now();
+  table.on_status(status("servo", quell_STATUS_DONE, 1), 11);
+  table.on_status(status("learner", quell_STATUS_RUNNING, 1), 12);
+  table.on_writer_left(11, t0);
   table.on_status(status("learner", quell_STATUS_FINISHED, 1), 12);
-  EXPECT_FALSE(table.fault(Clock::now()));
+  EXPECT_FALSE(table.fault(t0 + 5s));
+  EXPECT_FALSE(table.next_deadline());
+}
+
+TEST(PeerTable, APeerThatFinishedMayLeave) {
+  PeerTable table("plant", "learner", 1s);
+  const auto t0 = Clock::now();
+  table.on_status(status("servo", quell_STATUS_FINISHED, 1), 11);
+  table.on_writer_left(11, t0);
+  EXPECT_FALSE(table.fault(t0 + 5s));
+  EXPECT_FALSE(table.next_deadline());
 }
 
 TEST(PeerTable, IgnoresItselfAndUnknownWriters) {

@@ -45,6 +45,9 @@ int serve_trials(lockstep::Session& session, RunTrial&& run_trial) {
       tick = 0;
       run_trial(*trial, tick);
     }
+    // Peers still waiting for the coordinator's FINISHED learn from this one that our
+    // leaving is the end of the run, not a death.
+    session.report(quell_STATUS_FINISHED, trial_number);
     return kExitOk;
   } catch (const std::exception& e) {
     session.report(quell_STATUS_ERROR, trial_number, "tick " + std::to_string(tick) + ": " + e.what());

@@ -46,11 +46,12 @@ class PeerTable {
   void on_writer_left(Handle writer, Clock::time_point now);
 
   // The first reason why the current trial cannot go on, if any: a peer reported ERROR; a
-  // peer lost liveliness for longer than the grace; a peer left while the run still needs
-  // it. Peers leaving after the coordinator FINISHED, or after they FINISHED, are fine.
+  // peer lost liveliness, or left, and the grace passed without the coordinator's (or its
+  // own) FINISHED arriving. Peers leaving after either FINISHED are fine.
   [[nodiscard]] std::optional<std::string> fault(Clock::time_point now) const;
 
-  // When fault() may next change by the clock alone (a grace expiring), if ever.
+  // When fault() may next change by the clock alone (a grace expiring), if ever: never for
+  // peers that FINISHED, or once the coordinator has.
   [[nodiscard]] std::optional<Clock::time_point> next_deadline() const;
 
   [[nodiscard]] const Peer* find(const std::string& component) const;

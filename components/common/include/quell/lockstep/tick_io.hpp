@@ -70,7 +70,10 @@ class TickInput {
 
   // The sample stamped with `tick` (ticks are asked for in order 0, 1, ...). Throws
   // LockstepError on a gap, on no input within the stall timeout (naming the writers), or
-  // when a peer fails.
+  // when a peer fails. Tick 0 may take up to the ready timeout: it waits for every
+  // component upstream to see RUNNING, match its readers and prepare its trial, which on a
+  // loaded machine takes longer than a steady tick ever may. A peer that dies meanwhile is
+  // still named within the stall timeout, through its liveliness (PeerTable).
   const T& await(uint32_t tick) {
     if (tick != consumed_) {
       throw dds::LockstepError(sequence_.stream() + ": tick " + std::to_string(tick) +
@@ -80,7 +83,7 @@ class TickInput {
       queue_.pop_front();
       popped_ = false;
     }
-    const auto deadline = Session::Clock::now() + session_.params().stall_timeout;
+    const auto deadline = Session::Clock::now() + timeout_for(tick);
     drain();
     while (queue_.empty()) {
       session_.service();
@@ -109,6 +112,10 @@ class TickInput {
     });
   }
 
+  [[nodiscard]] std::chrono::milliseconds timeout_for(uint32_t tick) const {
+    return tick == 0 ? session_.params().ready_timeout : session_.params().stall_timeout;
+  }
+
   std::string timeout_message(uint32_t tick) const {
     std::string writers = join([&] {
       std::vector<std::string> names;
@@ -120,7 +127,7 @@ class TickInput {
     }());
     return "no " + sequence_.stream() + " for tick " + std::to_string(tick) + " of trial " +
            std::to_string(sequence_.trial()) + " within " +
-           std::to_string(session_.params().stall_timeout.count()) + " ms from " +
+           std::to_string(timeout_for(tick).count()) + " ms from " +
            (writers.empty() ? std::string("any writer (none matched)") : writers) +
            ": stalled or died";
   }
