@@ -2,3 +2,8 @@
 find_package(benchmark REQUIRED)
 add_executable(quell_plant_bench plant_bench.cpp)
 target_link_libraries(quell_plant_bench PRIVATE quell_plant benchmark::benchmark quell_warnings)
+
+# A study: the lowest M any per-axis two-impulse shaper reaches on a launch configuration.
+add_executable(quell_shaper_floor shaper_floor.cpp)
+target_compile_definitions(quell_shaper_floor PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+target_link_libraries(quell_shaper_floor PRIVATE quell_direct quell_learner CLI11::CLI11 quell_warnings)

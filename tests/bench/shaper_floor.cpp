@@ -1,0 +1,126 @@
+// How low can any two-impulse shaper get? A study, not a test: for one launch configuration it
+// runs the baseline, conventional IST and TVIST (single-process chain, noise on), then searches
+// the per-axis two-impulse shapers LIST can express (swing: A1, T2; θ2 and θ3 one shared
+// A1, T2, as LIST groups them) for the lowest M: a coarse grid over A1 ∈ [0.5, 1) and T2 ∈
+// [0.3, 2.2] × the identified half period, then a pattern search from its best point. It
+// prints the best M found and its ratio to M_none: the floor that no learning rule of this
+// shaper family beats on this plant, to weigh LIST's result and the targets against.
+//   quell_shaper_floor --trajectory 2 --payload 120 [--grid 6]
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+
+#include "direct.hpp"
+#include "quell/accel/config.hpp"
+#include "quell/learner/campaign.hpp"
+#include "quell/learner/launch_config.hpp"
+#include "quell/node.hpp"
+#include "quell/plant/config.hpp"
+
+namespace {
+
+using namespace quell;
+
+quell_AxisShaper two_impulse(double A1, double T2) {
+  quell_AxisShaper a{};
+  a.type = quell_SHAPER_LIST;
+  a.impulse_count = 2;
+  a.amplitude[0] = A1;
+  a.amplitude[1] = 1 - A1;
+  a.time_s[1] = T2;
+  a.frequency_hz = 0.5 / T2;
+  return a;
+}
+
+struct Point {
+  std::array<double, 4> p;  // swing A1, T2; arm A1, T2
+  double M = 1e300;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quell_shaper_floor: the lowest M of any per-axis two-impulse shaper, found by search"};
+  learner::LaunchFlags flags;
+  learner::add_launch_flags(app, flags);
+  int grid = 6;
+  app.add_option("--grid", grid, "coarse grid points per parameter")->check(CLI::Range(2, 20));
+  if (const auto code = parse_command_line("quell_shaper_floor", app, argc, argv)) return *code;
+  try {
+    auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    config.campaign.modes = {"ist", "tvist"};
+    launch::ChainConfig chain;
+    chain.plant = plant::load_plant_config(config.plant_config);
+    chain.servo = config.campaign.servo;
+    chain.accel = accel::load_accel_config(config.accel_config);
+    learner::Campaign campaign(config.campaign);
+    auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
+    double M_none = 0;
+    campaign.run(execute, [&](const learner::RunRecord& r, bool) {
+      if (r.mode == "none") M_none = r.M;
+      std::printf("%-6s M = %.4f  (M_axis %.3f %.3f %.3f)\n", r.mode.c_str(), r.M, r.M_axis[0], r.M_axis[1], r.M_axis[2]);
+    });
+    const auto& id = campaign.identified();
+    if (!id[0] || !id[1]) {
+      std::fprintf(stderr, "quell_shaper_floor: needs a trajectory that moves the swing and the arm\n");
+      return kExitBadInput;
+    }
+    const std::array<double, 2> half_period{0.5 / id[0]->natural_hz, 0.5 / id[1]->natural_hz};
+    uint32_t index = 1000;
+    int trials = 0;
+    auto evaluate = [&](Point& x) {
+      for (int k : {0, 2}) {
+        x.p[k] = std::clamp(x.p[k], 0.5, 1.0);
+        x.p[k + 1] = std::clamp(x.p[k + 1], 0.3 * half_period[k / 2], 2.2 * half_period[k / 2]);
+      }
+      const auto arm = two_impulse(x.p[2], x.p[3]);
+      const quell_Trial trial = campaign.make_trial(index, "list", {two_impulse(x.p[0], x.p[1]), arm, arm});
+      x.M = campaign.measure_run(index++, "list", trial, execute(trial)).M;
+      ++trials;
+    };
+    Point best;
+    for (int a = 0; a < grid; ++a)
+      for (int b = 0; b < grid; ++b)
+        for (int c = 0; c < grid; ++c)
+          for (int d = 0; d < grid; ++d) {
+            const double s = 1.0 / (grid - 1);
+            Point x{{0.5 + 0.45 * a * s, half_period[0] * (0.3 + 1.9 * b * s), 0.5 + 0.45 * c * s,
+                     half_period[1] * (0.3 + 1.9 * d * s)}};
+            evaluate(x);
+            if (x.M < best.M) best = x;
+          }
+    std::printf("grid   M = %.4f at swing A1 %.3f T2 %.1f ms, arm A1 %.3f T2 %.1f ms (%d trials)\n", best.M, best.p[0],
+                1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
+    // Pattern search: try ± a step on each parameter, keep any improvement, halve the steps
+    // when none improves, until they fall below 0.5 % of A1 and 0.5 % of T2.
+    std::array<double, 4> step{0.45 / (grid - 1), 0.5 * half_period[0] / (grid - 1), 0.45 / (grid - 1),
+                               0.5 * half_period[1] / (grid - 1)};
+    while (step[0] > 0.005) {
+      bool improved = false;
+      for (int k = 0; k < 4; ++k) {
+        for (double sign : {1.0, -1.0}) {
+          Point x = best;
+          x.p[k] += sign * step[k];
+          evaluate(x);
+          if (x.M < best.M) {
+            best = x;
+            improved = true;
+          }
+        }
+      }
+      if (!improved)
+        for (auto& s : step) s /= 2;
+    }
+    std::printf("floor  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, arm A1 %.3f T2 %.1f ms (%d trials)\n",
+                best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
+    return kExitOk;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "quell_shaper_floor: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quell_shaper_floor: %s\n", e.what());
+    return kExitFailure;
+  }
+}
