@@ -1,6 +1,6 @@
 // quell-launch: runs a launch (ARCHITECTURE.md's command-line contract). deploy/launch builds
 // it and calls it. Exit codes: 0 success, 2 bad input (nothing started), 1 a failure during
-// the run (the message names the process and the reason).
+// the run (the message names the process and the reason), 130 stopped by Ctrl-C / SIGTERM.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -14,8 +14,32 @@
 #include "quell/learner/launch_config.hpp"
 #include "quell/learner/launch_run.hpp"
 #include "quell/node.hpp"
+#include "report.hpp"
 
-using quell::learner::RunRecord;
+namespace {
+
+// The launch itself: its exit code.
+int run(const quell::learner::LaunchConfig& config, const quell::learner::LaunchFlags& flags, const char* argv0) {
+  try {
+    if (config.campaign.deployment == "processes") return quell::launch::run_processes(config, flags, argv0);
+    quell::launch::ChainConfig chain;
+    chain.plant = quell::plant::load_plant_config(config.plant_config);
+    chain.servo = config.campaign.servo;
+    chain.accel = quell::accel::load_accel_config(config.accel_config);
+    quell::learner::Campaign campaign(config.campaign);
+    quell::learner::run_launch(config, campaign,
+                               [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
+    return quell::kExitOk;
+  } catch (const quell::ConfigError& e) {
+    std::cerr << "quell-launch: " << e.what() << "\n";
+    return quell::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "quell-launch: the run failed: " << e.what() << "\n";
+    return quell::kExitFailure;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"quell-launch: baseline, IST, TVIST and LIST on the simulated robot"};
@@ -37,21 +61,13 @@ int main(int argc, char** argv) {
   for (const auto& m : config.campaign.modes) std::printf(",%s", m.c_str());
   std::printf(" -> %s\n", config.out_dir.c_str());
   std::fflush(stdout);
-  try {
-    if (config.campaign.deployment == "processes") return quell::launch::run_processes(config, flags, argv[0]);
-    quell::launch::ChainConfig chain;
-    chain.plant = quell::plant::load_plant_config(config.plant_config);
-    chain.servo = config.campaign.servo;
-    chain.accel = quell::accel::load_accel_config(config.accel_config);
-    quell::learner::Campaign campaign(config.campaign);
-    quell::learner::run_launch(config, campaign,
-                               [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
-    return quell::kExitOk;
-  } catch (const quell::ConfigError& e) {
-    std::cerr << "quell-launch: " << e.what() << "\n";
-    return quell::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "quell-launch: the run failed: " << e.what() << "\n";
+  const int code = run(config, flags, argv[0]);
+  if (code != quell::kExitOk || !config.plots) return code;
+  // The results are complete before the report is drawn: a report that fails loses none of them.
+  if (const int drawn = quell::launch::draw_report(config.out_dir); drawn != 0) {
+    std::cerr << "quell-launch: the report could not be drawn (deploy/report exit " << drawn << "); the results in "
+              << config.out_dir << " are complete: redraw with deploy/report " << config.out_dir << "\n";
     return quell::kExitFailure;
   }
+  return quell::kExitOk;
 }

@@ -27,3 +27,13 @@ target_compile_definitions(list_test PRIVATE
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(list_test quell-launch)
 gtest_discover_tests(list_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
+
+# The report: plots and report.md after a launch, deploy/report redraws them.
+add_executable(report_test report_test.cpp)
+target_link_libraries(report_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(report_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/report"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(report_test quell-launch)
+gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)

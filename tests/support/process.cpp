@@ -132,7 +132,8 @@ void write_launch_config(const std::string& path, uint32_t domain, const std::st
                          double residual_window_s, const std::string& more) {
   std::ofstream(path) << "[run]\nresidual_window_s = " << residual_window_s << "\n[dds]\ndomain = " << domain << "\n"
                       << more << "[files]\nplant = \"" << deploy_dir << "/plant.toml\"\nservo = \"" << deploy_dir
-                      << "/servo.toml\"\naccel = \"" << deploy_dir << "/accel.toml\"\n";
+                      << "/servo.toml\"\naccel = \"" << deploy_dir << "/accel.toml\"\n"
+                      << "[report]\nplots = false\n";  // the report's own test asks for it
 }
 
 std::vector<pid_t> children_of(pid_t pid) {

@@ -119,6 +119,15 @@ void ConfigReader::text(std::string_view key, std::string& value, std::size_t ma
   value = str->get();
 }
 
+void ConfigReader::boolean(std::string_view key, bool& value) {
+  known_.insert(std::string(key));
+  const toml::node* node = table_->at_path(key).node();
+  if (node == nullptr) return;
+  const auto* b = node->as_boolean();
+  if (b == nullptr) throw ConfigError(where(name_, *node) + ": " + std::string(key) + " must be true or false");
+  value = b->get();
+}
+
 namespace {
 double element(const toml::node& node, const std::string& name, const std::string& what, double min, double max,
                const std::string& range) {

@@ -47,6 +47,21 @@ TEST(Config, ClearErrorsNameTheLineTheKeyAndTheRange) {
   EXPECT_NE(error_of("payload_kg = = 3\n", read_gear).find("plant.toml:1: "), std::string::npos);
 }
 
+TEST(Config, BooleansAreTrueOrFalseOnly) {
+  ConfigReader r("[report]\nplots = false\n", "x.toml");
+  bool plots = true, absent = true;
+  r.boolean("report.plots", plots);
+  r.boolean("report.other", absent);
+  EXPECT_FALSE(plots);
+  EXPECT_TRUE(absent);
+  auto read_plots = [](ConfigReader& reader) {
+    bool b = true;
+    reader.boolean("report.plots", b);
+  };
+  EXPECT_EQ(error_of("[report]\nplots = 1\n", read_plots), "plant.toml:2: report.plots must be true or false");
+  EXPECT_EQ(error_of("[report]\nplots = \"yes\"\n", read_plots), "plant.toml:2: report.plots must be true or false");
+}
+
 TEST(Config, AMissingFileIsAConfigError) {
   EXPECT_THROW(ConfigReader("/nonexistent/quell.toml"), ConfigError);
 }

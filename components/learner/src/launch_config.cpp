@@ -46,6 +46,7 @@ LaunchConfig load_launch_config(const std::string& path) {
   }
   r.number("list.improvement", c.campaign.list.improvement, 0, 0.5, "");
   r.number("list.t2_band", c.campaign.list.t2_band, 0.05, 0.9, "");
+  r.boolean("report.plots", c.plots);
   r.reject_unknown_keys();
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   auto relative = [&](const std::string& p) {
@@ -119,6 +120,7 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--deployment", f.deployment, "processes, single or netns");
   app.add_flag("--secure", f.secure, "DDS Security (issue #7)");
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
+  app.add_flag("--plots,!--no-plots", f.plots, "draw the report (PNG plots, report.md) after the launch: report.plots");
 }
 
 namespace {
@@ -232,6 +234,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!f.mode.empty()) config.mode = f.mode;
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
   if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
+  if (given.plots != 0) config.plots = given.plots > 0;
   if (f.payload != -1) {
     if (!(f.payload >= 0 && f.payload <= 200))
       throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(f.payload));

@@ -43,6 +43,7 @@ class ConfigReader {
   void positive(std::string_view key, double& value, double max, std::string_view unit);
   void integer(std::string_view key, int64_t& value, int64_t min, int64_t max);
   void text(std::string_view key, std::string& value, std::size_t max_length);
+  void boolean(std::string_view key, bool& value);
   // An array of numbers, each in [min, max], with a count in [min_count, max_count]; a single
   // number is accepted as an array of one when min_count is 1.
   void numbers(std::string_view key, std::vector<double>& values, std::size_t min_count, std::size_t max_count,

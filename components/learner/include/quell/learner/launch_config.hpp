@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct LaunchConfig {
   std::string servo_config;  // servo.toml
   std::string accel_config;  // accel.toml
   bool resume = false;       // continue the launch in out_dir (learning.db)
+  bool plots = true;         // draw the report (deploy/report) when the launch ends
   // What fixes a launch's results, one item per line (deployment and domain do not), its
   // SHA-256, and the flags that reproduce it (JSON): learning.db keeps all three.
   std::string description, fingerprint, flags_json;
@@ -48,6 +50,7 @@ struct LaunchFlags {
   int64_t seed = -1, trials = -1;
   bool secure = false;
   std::string resume;  // DIR of an interrupted launch: continue it (only --deployment may change)
+  int plots = 0;  // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);
 // Loads the file (flags.config_file, or `default_config`), applies the flags, finalises.
