@@ -169,6 +169,14 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
        (logs / "accel.log").string()},
       {"learner", with({QUELL_LEARNER_BIN}, learner_flags), ""},
   };
+  // Components played from outside (a real sensor, another vendor's DDS program) are not
+  // started; the learner's handshake waits for them as for any other.
+  for (const auto& name : config.external) {
+    std::erase_if(components, [&](const Component& c) { return c.name == name; });
+    std::printf("quell: %s is external: not started; the learner waits for it on domain %u, robot %u\n", name.c_str(),
+                config.domain, config.campaign.robot);
+  }
+  std::fflush(stdout);
   try {
     for (auto& c : components) spawn(c);
   } catch (const std::exception& e) {

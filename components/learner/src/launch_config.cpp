@@ -10,6 +10,7 @@
 
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
+#include "quell/lockstep/session.hpp"
 #include "quell/learner/learning_db.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
@@ -30,6 +31,7 @@ LaunchConfig load_launch_config(const std::string& path) {
   r.number("run.dt_s", c.campaign.dt_s, 1e-4, 0.01, "s");
   r.number("run.residual_window_s", c.campaign.residual_window_s, 0.2, 10, "s");
   r.text("run.out", c.out_dir, 4096);
+  r.text("run.external", c.external_list, 256);
   int64_t domain = c.domain, robot = c.campaign.robot;
   r.integer("dds.domain", domain, 0, 230);
   r.integer("dds.robot", robot, 0, 1000000);
@@ -98,6 +100,16 @@ void finalise(LaunchConfig& c) {
   if (c.campaign.deployment != "processes" && c.campaign.deployment != "single" && c.campaign.deployment != "netns") {
     throw ConfigError("--deployment: '" + c.campaign.deployment + "' is not one of processes, single, netns");
   }
+  c.external.clear();
+  for (const auto& name : lockstep::split(c.external_list)) {
+    if (name != "plant" && name != "servo" && name != "shaper" && name != "accel") {
+      throw ConfigError("--external: '" + name + "' is not a component the launcher starts (plant, servo, shaper, accel)");
+    }
+    if (std::find(c.external.begin(), c.external.end(), name) == c.external.end()) c.external.push_back(name);
+  }
+  if (!c.external.empty() && c.campaign.deployment == "single") {
+    throw ConfigError("--external: the single-process deployment has no processes to leave out (use processes)");
+  }
   c.campaign.trajectory = resolve_trajectory(c.campaign.trajectory_label);
   c.campaign.modes = expand_modes(c.mode);
   c.campaign.list_trials = static_cast<uint32_t>(c.list_trials);
@@ -120,6 +132,8 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--deployment", f.deployment, "processes, single or netns");
   app.add_flag("--secure", f.secure, "DDS Security (issue #7)");
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
+  app.add_option("--external", f.external,
+                 "components played from outside, not started: comma list of plant, servo, shaper, accel");
   app.add_flag("--plots,!--no-plots", f.plots, "draw the report (PNG plots, report.md) after the launch: report.plots");
 }
 
@@ -235,6 +249,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
   if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
   if (given.plots != 0) config.plots = given.plots > 0;
+  if (!given.external.empty()) config.external_list = given.external;
   if (f.payload != -1) {
     if (!(f.payload >= 0 && f.payload <= 200))
       throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(f.payload));

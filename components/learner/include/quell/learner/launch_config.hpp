@@ -24,6 +24,10 @@ struct LaunchConfig {
   std::string accel_config;  // accel.toml
   bool resume = false;       // continue the launch in out_dir (learning.db)
   bool plots = true;         // draw the report (deploy/report) when the launch ends
+  // --deployment processes: components something outside plays (a real sensor, another
+  // DDS vendor's program), which the launcher does not start. Not part of the fingerprint.
+  std::vector<std::string> external;
+  std::string external_list;  // as given (run.external, --external)
   // What fixes a launch's results, one item per line (deployment and domain do not), its
   // SHA-256, and the flags that reproduce it (JSON): learning.db keeps all three.
   std::string description, fingerprint, flags_json;
@@ -50,6 +54,7 @@ struct LaunchFlags {
   int64_t seed = -1, trials = -1;
   bool secure = false;
   std::string resume;  // DIR of an interrupted launch: continue it (only --deployment may change)
+  std::string external;  // --external: comma list (run.external)
   int plots = 0;  // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);

@@ -1,0 +1,68 @@
+// The launch configuration: deploy/default.toml's keys, the flags that override them, and the
+// errors that name what is wrong before anything starts.
+#include "quell/learner/launch_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "process.hpp"
+#include "quell/config.hpp"
+
+namespace quell::learner {
+namespace {
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = test::test_dir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const LaunchFlags& flags, const std::string& config = QUELL_DEFAULT_CONFIG) {
+  try {
+    resolve_launch(flags, config);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(LaunchConfig, TheShippedDefaultsLoad) {
+  const LaunchConfig c = resolve_launch({}, QUELL_DEFAULT_CONFIG);
+  EXPECT_EQ(c.campaign.trajectory_label, "1");
+  EXPECT_EQ(c.campaign.payload_kg, 120);
+  EXPECT_EQ(c.campaign.deployment, "processes");
+  EXPECT_EQ(c.campaign.modes, (std::vector<std::string>{"ist", "tvist", "list"}));
+  EXPECT_TRUE(c.plots);
+  EXPECT_TRUE(c.external.empty());
+}
+
+TEST(LaunchConfig, FlagsOverrideTheFile) {
+  LaunchFlags f;
+  f.payload = 60;
+  f.trajectory = "2";
+  f.plots = -1;  // --no-plots
+  f.external = "accel,servo,accel";
+  const LaunchConfig c = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  EXPECT_EQ(c.campaign.payload_kg, 60);
+  EXPECT_EQ(c.campaign.trajectory_label, "2");
+  EXPECT_FALSE(c.plots);
+  EXPECT_EQ(c.external, (std::vector<std::string>{"accel", "servo"}));
+}
+
+TEST(LaunchConfig, BadValuesAreNamed) {
+  LaunchFlags f;
+  f.external = "accel,learner";
+  EXPECT_EQ(error_of(f), "--external: 'learner' is not a component the launcher starts (plant, servo, shaper, accel)");
+  f.external = "accel";
+  f.deployment = "single";
+  EXPECT_EQ(error_of(f), "--external: the single-process deployment has no processes to leave out (use processes)");
+  const std::string path = write("bad.toml", "[report]\nplots = \"yes\"\n");
+  EXPECT_EQ(error_of({}, path), path + ":2: report.plots must be true or false");
+  const std::string unknown = write("unknown.toml", "[report]\nplot = true\n");
+  EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
+}
+
+}  // namespace
+}  // namespace quell::learner
