@@ -4,10 +4,12 @@ target_include_directories(quell_direct PUBLIC launcher)
 target_link_libraries(quell_direct PUBLIC quell_servo quell_accel quell_plant quell_common PRIVATE quell_warnings)
 
 # The launcher: runs a launch in one process or as five supervised processes.
-add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp)
+add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp
+                            launcher/netns.cpp)
 target_compile_definitions(quell-launch PRIVATE
   QUELL_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/default.toml"
   QUELL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report"
+  QUELL_MULTIHOST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-multihost.xml"
   QUELL_PLANT_BIN="$<TARGET_FILE:quell-plant>"
   QUELL_SERVO_BIN="$<TARGET_FILE:quell-servo>"
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"

@@ -21,7 +21,7 @@ namespace {
 // The launch itself: its exit code.
 int run(const quell::learner::LaunchConfig& config, const quell::learner::LaunchFlags& flags, const char* argv0) {
   try {
-    if (config.campaign.deployment == "processes") return quell::launch::run_processes(config, flags, argv0);
+    if (config.campaign.deployment != "single") return quell::launch::run_processes(config, flags, argv0);
     quell::launch::ChainConfig chain;
     chain.plant = quell::plant::load_plant_config(config.plant_config);
     chain.servo = config.campaign.servo;

@@ -13,11 +13,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "netns.hpp"
 #include "quell/dds/waitset.hpp"
 #include "quell/node.hpp"
 
@@ -135,7 +137,7 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
   };
   if (config.resume) {
     // The learner resolves the stored launch again and checks its fingerprint itself.
-    learner_flags.insert(learner_flags.end(), {"--resume", config.out_dir, "--deployment", "processes"});
+    learner_flags.insert(learner_flags.end(), {"--resume", config.out_dir, "--deployment", config.campaign.deployment});
   } else {
     flag("--config", flags.config_file);
     flag("--out", config.out_dir);
@@ -145,7 +147,7 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
     std::snprintf(payload, sizeof payload, "%.17g", config.campaign.payload_kg);
     learner_flags.insert(learner_flags.end(),
                          {"--payload", payload, "--seed", std::to_string(config.campaign.seed), "--trials",
-                          std::to_string(config.list_trials), "--deployment", "processes"});
+                          std::to_string(config.list_trials), "--deployment", config.campaign.deployment});
   }
   auto file_flags = [](std::initializer_list<std::pair<const char*, std::string>> files) {
     std::vector<std::string> out;
@@ -169,6 +171,30 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
        (logs / "accel.log").string()},
       {"learner", with({QUELL_LEARNER_BIN}, learner_flags), ""},
   };
+  // --deployment netns: the plant on host a, servo and shaper on b, accelerometer and learner
+  // on c, over deploy/cyclonedds-multihost.xml. The namespaces go when `network` does, after
+  // every process has ended.
+  std::optional<NetnsTopology> network;
+  if (config.campaign.deployment == "netns") {
+    if (const auto why = netns_unavailable(); !why.empty()) {
+      std::cerr << "quell-launch: " << why << "\n";
+      return kExitBadInput;
+    }
+    try {
+      network.emplace("q" + std::to_string(getpid()));
+    } catch (const std::exception& e) {
+      std::cerr << "quell-launch: " << e.what() << "\n";
+      return kExitFailure;
+    }
+    setenv("CYCLONEDDS_URI", "file://" QUELL_MULTIHOST_CONFIG, 1);
+    setenv("QUELL_DDS_INTERFACE", NetnsTopology::kInterface, 1);
+    const std::map<std::string, int> host_of{{"plant", 0}, {"servo", 1}, {"shaper", 1}, {"accel", 2}, {"learner", 2}};
+    for (auto& c : components) {
+      const int h = host_of.at(c.name);
+      c.argv = network->inside(h, c.argv);
+      std::printf("quell: %s on %s (%s)\n", c.name.c_str(), network->host(h).c_str(), NetnsTopology::address(h).c_str());
+    }
+  }
   // Components played from outside (a real sensor, another vendor's DDS program) are not
   // started; the learner's handshake waits for them as for any other.
   for (const auto& name : config.external) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -144,6 +145,73 @@ TEST_F(Launch, AKilledComponentIsNamedAndNothingIsLeftBehind) {
   EXPECT_EQ(*code, 1) << launcher.log();
   EXPECT_NE(launcher.log().find("quell-launch: servo was killed by SIGKILL"), std::string::npos) << launcher.log();
   for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
+}
+
+// Ctrl-C: every process stops cleanly, the launcher says so and exits 130, nothing is left.
+TEST_F(Launch, CtrlCStopsEveryProcessAndExits130) {
+  const std::string out = dir + "/out-interrupted";
+  Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--mode", "none,ist,tvist,zv,zvd,mzv,ei"}, {},
+                 dir + "/interrupted.log");
+  ASSERT_TRUE(launcher.wait_for_log("run   1 ist", 120s)) << launcher.log();
+  const auto children = children_of(launcher.pid());
+  ASSERT_EQ(children.size(), 5u) << launcher.log();
+  launcher.signal(SIGINT);
+  const auto code = launcher.wait_for(20s);
+  ASSERT_TRUE(code.has_value()) << "the launcher did not end";
+  EXPECT_EQ(*code, 130) << launcher.log();
+  EXPECT_NE(launcher.log().find("quell-launch: stopping every process (Interrupt)"), std::string::npos)
+      << launcher.log();
+  for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
+  EXPECT_TRUE(std::filesystem::exists(out + "/runs/001-ist.csv")) << "completed runs are kept";
+}
+
+// --deployment netns: three network namespaces on a bridge, one component group in each;
+// the same digests as one process, and the namespaces gone afterwards, also after Ctrl-C.
+TEST_F(Launch, ThreeNetworkNamespacesGiveTheLoopbackDigests) {
+  if (::geteuid() != 0) GTEST_SKIP() << "--deployment netns needs root";
+  const std::string out = dir + "/out-netns";
+  Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--trajectory", "2", "--mode", "none,ist,tvist",
+                  "--deployment", "netns"},
+                 {}, dir + "/netns.log");
+  ASSERT_TRUE(launcher.wait_for_log("run   0 none", 120s)) << launcher.log();
+  const std::string prefix = "q" + std::to_string(launcher.pid()) + "-";
+  // Each group runs in a namespace of its own, none in ours.
+  auto net_of = [](pid_t pid) {
+    std::error_code ec;
+    return std::filesystem::read_symlink("/proc/" + std::to_string(pid) + "/ns/net", ec).string();
+  };
+  std::map<std::string, std::string> net;
+  for (pid_t c : children_of(launcher.pid())) net[name_of(c)] = net_of(c);
+  ASSERT_EQ(net.size(), 5u) << launcher.log();
+  EXPECT_NE(net["quell-plant"], net["quell-servo"]);
+  EXPECT_EQ(net["quell-servo"], net["quell-shaper"]);
+  EXPECT_NE(net["quell-servo"], net["quell-learner"]);
+  EXPECT_EQ(net["quell-accel"], net["quell-learner"]);
+  for (const auto& [name, ns] : net) EXPECT_NE(ns, net_of(::getpid())) << name << " runs in the test's namespace";
+  const auto code = launcher.wait_for(300s);
+  ASSERT_EQ(code, 0) << launcher.log();
+  const auto multi = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  EXPECT_EQ(multi["config"]["deployment"], "netns");
+  const auto single = launch({"--trajectory", "2", "--mode", "none,ist,tvist", "--deployment", "single"});
+  ASSERT_EQ(single.exit_code, 0) << single.log;
+  EXPECT_EQ(digests(multi), digests(single.summary));
+  auto left = [&](const std::string& p) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator("/run/netns", ec))
+      if (e.path().filename().string().rfind(p, 0) == 0) names.push_back(e.path().filename().string());
+    return names;
+  };
+  EXPECT_TRUE(left(prefix).empty()) << "namespaces left behind: " << left(prefix).front();
+
+  // Interrupted: the processes stop and the namespaces go all the same.
+  Child interrupted({QUELL_LAUNCH_BIN, "--config", config(), "--out", dir + "/out-netns-int", "--mode",
+                     "none,ist,tvist,zv,zvd", "--deployment", "netns"},
+                    {}, dir + "/netns-int.log");
+  ASSERT_TRUE(interrupted.wait_for_log("run   0 none", 120s)) << interrupted.log();
+  interrupted.signal(SIGINT);
+  EXPECT_EQ(interrupted.wait_for(20s), 130) << interrupted.log();
+  EXPECT_TRUE(left("q" + std::to_string(interrupted.pid()) + "-").empty()) << interrupted.log();
 }
 
 TEST_F(Launch, BadInputExitsTwoAndStartsNothing) {

@@ -268,7 +268,6 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   finalise(config);
   config.campaign.servo = servo::load_servo_config(config.servo_config);
   config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
-  if (config.campaign.deployment == "netns") throw ConfigError("--deployment netns arrives with issue #6");
   config.description = describe(config);
   Sha256 sha;
   sha.update(config.description);
