@@ -11,6 +11,7 @@
 #include "quell/learner/launch_run.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/lockstep/session.hpp"
+#include "quell/learner/progress.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 
@@ -80,10 +81,15 @@ int main(int argc, char** argv) {
         session.report(quell_STATUS_RUNNING, trial.number, quell::lockstep::join(components));
         std::vector<Eigen::Vector3d> samples;
         samples.reserve(trial.tick_count);
+        auto& bar = quell::learner::ProgressBar::terminal();
+        char label[48];
+        std::snprintf(label, sizeof label, "run %3u %-9s", trial.run_index, trial.mode);
         for (uint32_t n = 0; n < trial.tick_count; ++n) {
           const auto& a = accel_in.await(n);
           samples.emplace_back(a.specific_force_S_m_s2[0], a.specific_force_S_m_s2[1], a.specific_force_S_m_s2[2]);
+          bar.show(label, n + 1, trial.tick_count);
         }
+        bar.clear();
         session.await_all(quell_STATUS_DONE, trial.number, components, session.params().ready_timeout);
         return samples;
       };
