@@ -35,6 +35,7 @@ LaunchConfig load_launch_config(const std::string& path) {
   int64_t domain = c.domain, robot = c.campaign.robot;
   r.integer("dds.domain", domain, 0, 230);
   r.integer("dds.robot", robot, 0, 1000000);
+  r.boolean("dds.secure", c.secure);
   std::string plant = "plant.toml", servo = "servo.toml", accel = "accel.toml";
   r.text("files.plant", plant, 4096);
   r.text("files.servo", servo, 4096);
@@ -264,7 +265,8 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
       throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(f.trials));
     config.list_trials = f.trials;
   }
-  if (f.secure) throw ConfigError("--secure: DDS Security arrives with issue #7");
+  if (f.secure) config.secure = true;
+  if (config.secure) throw ConfigError("--secure (dds.secure): DDS Security arrives with issue #7");
   finalise(config);
   config.campaign.servo = servo::load_servo_config(config.servo_config);
   config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;

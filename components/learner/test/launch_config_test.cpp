@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "process.hpp"
 #include "quell/config.hpp"
@@ -51,6 +52,31 @@ TEST(LaunchConfig, FlagsOverrideTheFile) {
   EXPECT_EQ(c.external, (std::vector<std::string>{"accel", "servo"}));
 }
 
+// Every flag but --config, --resume and --help overrides a key that deploy/default.toml sets
+// (and documents): a new flag without its key fails here.
+TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
+  const std::map<std::string, std::string> key_of{
+      {"--out", "out"},         {"--mode", "mode"},       {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
+      {"--trials", "trials"},   {"--seed", "seed"},       {"--deployment", "deployment"}, {"--secure", "secure"},
+      {"--external", "external"}, {"--plots", "plots"}};
+  std::ifstream in(QUELL_DEFAULT_CONFIG);
+  const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CLI::App app;
+  LaunchFlags flags;
+  add_launch_flags(app, flags);
+  for (const CLI::Option* option : app.get_options()) {
+    const std::string name = "--" + option->get_lnames().front();
+    if (name == "--config" || name == "--resume" || name == "--help") continue;
+    ASSERT_TRUE(key_of.contains(name)) << name << " overrides no key of deploy/default.toml";
+    const std::string line = "\n" + key_of.at(name) + " = ";
+    const auto at = defaults.find(line);
+    ASSERT_NE(at, std::string::npos) << key_of.at(name) << " is not in deploy/default.toml";
+    const auto end = defaults.find('\n', at + 1);
+    EXPECT_NE(defaults.substr(at, end - at).find("# " + name), std::string::npos)
+        << "its comment names " << name << ": " << defaults.substr(at, end - at);
+  }
+}
+
 TEST(LaunchConfig, BadValuesAreNamed) {
   LaunchFlags f;
   f.external = "accel,learner";
@@ -60,6 +86,8 @@ TEST(LaunchConfig, BadValuesAreNamed) {
   EXPECT_EQ(error_of(f), "--external: the single-process deployment has no processes to leave out (use processes)");
   const std::string path = write("bad.toml", "[report]\nplots = \"yes\"\n");
   EXPECT_EQ(error_of({}, path), path + ":2: report.plots must be true or false");
+  const std::string secure = write("secure.toml", "[dds]\nsecure = true\n");
+  EXPECT_EQ(error_of({}, secure), "--secure (dds.secure): DDS Security arrives with issue #7");
   const std::string unknown = write("unknown.toml", "[report]\nplot = true\n");
   EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
 }
