@@ -67,7 +67,8 @@ void ip(const std::vector<std::string>& args) {
 }  // namespace
 
 std::string netns_unavailable() {
-  if (geteuid() != 0) return "--deployment netns needs root (it creates network namespaces); run as root, or use processes";
+  if (geteuid() != 0)
+    return "--deployment netns needs root (it creates network namespaces); run as root, or use processes";
   if (access(kIp, X_OK) != 0) return std::string("--deployment netns needs iproute2 (") + kIp + " is missing)";
   return {};
 }

@@ -124,8 +124,9 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
   // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
   if (std::getenv("QUELL_DDS_TAG") == nullptr)
     setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
-  const std::vector<std::string> node{"--domain", std::to_string(config.domain), "--robot",
-                                      std::to_string(config.campaign.robot)};
+  const std::vector<std::string> node{
+      "--domain",           std::to_string(config.domain),          "--robot", std::to_string(config.campaign.robot),
+      "--stall-timeout-ms", std::to_string(config.stall_timeout_ms)};
   auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
     a.insert(a.end(), node.begin(), node.end());
     a.insert(a.end(), more.begin(), more.end());
@@ -192,7 +193,8 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
     for (auto& c : components) {
       const int h = host_of.at(c.name);
       c.argv = network->inside(h, c.argv);
-      std::printf("quell: %s on %s (%s)\n", c.name.c_str(), network->host(h).c_str(), NetnsTopology::address(h).c_str());
+      std::printf("quell: %s on %s (%s)\n", c.name.c_str(), network->host(h).c_str(),
+                  NetnsTopology::address(h).c_str());
     }
   }
   // Components played from outside (a real sensor, another vendor's DDS program) are not

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     double M_none = 0;
     campaign.run(execute, [&](const learner::RunRecord& r, bool) {
       if (r.mode == "none") M_none = r.M;
-      std::printf("%-6s M = %.4f  (M_axis %.3f %.3f %.3f)\n", r.mode.c_str(), r.M, r.M_axis[0], r.M_axis[1], r.M_axis[2]);
+      std::printf("%-6s M = %.4f  (M_axis %.3f %.3f %.3f)\n", r.mode.c_str(), r.M, r.M_axis[0], r.M_axis[1],
+                  r.M_axis[2]);
     });
     const auto& id = campaign.identified();
     if (!id[0] || !id[1]) {

@@ -37,3 +37,13 @@ target_compile_definitions(report_test PRIVATE
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(report_test quell-launch)
 gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+
+# Faults survived: kill -9 and resume, SIGSTOP, robots sharing a domain.
+add_executable(fault_test fault_test.cpp)
+target_link_libraries(fault_test PRIVATE quell_test_support nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
+target_compile_definitions(fault_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
+  $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
+add_dependencies(fault_test quell-launch)
+gtest_discover_tests(fault_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 900)

@@ -74,7 +74,8 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
   }
   // The result table and every run's M as summary.json has them.
   for (const char* key : {"M_none", "M_ist", "M_tvist", "M_list"})
-    EXPECT_NE(md.find("| " + format(summary["result"][key].get<double>()) + " |"), std::string::npos) << key << "\n" << md;
+    EXPECT_NE(md.find("| " + format(summary["result"][key].get<double>()) + " |"), std::string::npos) << key << "\n"
+                                                                                                      << md;
   for (const auto& run : summary["runs"]) {
     EXPECT_NE(md.find("| " + std::to_string(run["index"].get<int>()) + " | " + run["mode"].get<std::string>() + " | " +
                       format(run["M"].get<double>()) + " |"),
@@ -113,9 +114,9 @@ TEST_F(Report, AFolderThatIsNoLaunchOutputIsRefusedByName) {
   // A launch whose CSV has gone: named, and no report.md half written.
   write_launch_config(dir + "/launch.toml", iso.domain, QUELL_DEPLOY_DIR, 0.8);
   const std::string out = dir + "/out";
-  Child launch({QUELL_LAUNCH_BIN, "--config", dir + "/launch.toml", "--out", out, "--deployment", "single", "--mode",
-                "none,zv"},
-               {}, dir + "/launch.log");
+  Child launch(
+      {QUELL_LAUNCH_BIN, "--config", dir + "/launch.toml", "--out", out, "--deployment", "single", "--mode", "none,zv"},
+      {}, dir + "/launch.log");
   ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
   EXPECT_FALSE(std::filesystem::exists(out + "/report.md")) << "report.plots = false draws nothing";
   std::filesystem::remove(out + "/runs/001-zv.csv");

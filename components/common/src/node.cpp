@@ -24,6 +24,10 @@ lockstep::SessionParams session_params(const NodeOptions& o, const std::string& 
   p.coordinator = o.coordinator;
   p.inputs = inputs;
   p.stall_timeout = std::chrono::milliseconds(o.stall_timeout_ms);
+  // The liveliness lease scales with it (400 ms at the default 1 s): a longer stall timeout
+  // is asked for where processes wait long for a core, and there a short lease would lapse
+  // and return in bursts too fast to follow for every writer.
+  p.liveliness_lease = std::chrono::milliseconds(o.stall_timeout_ms * 2 / 5);
   p.ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms);
   return p;
 }

@@ -4,11 +4,16 @@ namespace quell::lockstep {
 
 const char* to_string(quell_StatusState state) noexcept {
   switch (state) {
-    case quell_STATUS_READY: return "ready";
-    case quell_STATUS_RUNNING: return "running";
-    case quell_STATUS_DONE: return "done";
-    case quell_STATUS_ERROR: return "error";
-    case quell_STATUS_FINISHED: return "finished";
+    case quell_STATUS_READY:
+      return "ready";
+    case quell_STATUS_RUNNING:
+      return "running";
+    case quell_STATUS_DONE:
+      return "done";
+    case quell_STATUS_ERROR:
+      return "error";
+    case quell_STATUS_FINISHED:
+      return "finished";
   }
   return "?";
 }
@@ -47,6 +52,12 @@ void PeerTable::on_liveliness(Handle writer, bool alive, Clock::time_point now) 
   peer->alive = alive;
 }
 
+void PeerTable::all_alive() {
+  for (auto& [name, peer] : peers_) {
+    if (!peer.left) peer.alive = true;
+  }
+}
+
 void PeerTable::on_writer_left(Handle writer, Clock::time_point now) {
   Peer* peer = by_handle(writer);
   if (peer == nullptr) return;
@@ -75,8 +86,8 @@ std::optional<std::string> PeerTable::fault(Clock::time_point now) const {
     }
     if (!peer.alive && now - peer.not_alive_since >= grace_) {
       const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now - peer.not_alive_since);
-      return name + " lost liveliness " + std::to_string(ms.count()) +
-             " ms ago (in trial " + std::to_string(peer.trial) + "): it died or stalled";
+      return name + " lost liveliness " + std::to_string(ms.count()) + " ms ago (in trial " +
+             std::to_string(peer.trial) + "): it died or stalled";
     }
   }
   return std::nullopt;

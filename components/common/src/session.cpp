@@ -92,7 +92,8 @@ void Session::service() {
   });
   // Cyclone reports the last writer whose liveliness or match changed; we read the status on
   // every change, so a burst of changes of several writers between two reads can hide all
-  // but the last. The input timeout still catches a peer missed that way.
+  // but the last. A loss hidden so is still caught by the input timeout; a return hidden so
+  // would be taken for a death, hence the absolute count below.
   dds_liveliness_changed_status_t liveliness{};
   dds::check(dds_get_liveliness_changed_status(status_reader_.handle(), &liveliness),
              "dds_get_liveliness_changed_status", "Status reader");
@@ -101,6 +102,9 @@ void Session::service() {
   } else if (liveliness.alive_count_change > 0) {
     peers_.on_liveliness(liveliness.last_publication_handle, true, now);
   }
+  // The counts are absolute: with no writer not alive, every peer is alive, whichever
+  // returns the burst hid (many processes on few cores make leases flap).
+  if (liveliness.not_alive_count == 0) peers_.all_alive();
   dds_subscription_matched_status_t matched{};
   dds::check(dds_get_subscription_matched_status(status_reader_.handle(), &matched),
              "dds_get_subscription_matched_status", "Status reader");

@@ -54,6 +54,17 @@ TEST(PeerTable, LivelinessRegainedWithinTheGraceIsNoFault) {
   EXPECT_FALSE(table.next_deadline());
 }
 
+TEST(PeerTable, EveryWriterAliveAgainClearsAHiddenReturn) {
+  // Two writers lost liveliness and came back in one burst; only the servo's loss was seen.
+  PeerTable table("plant", "learner", 1s);
+  const auto t0 = Clock::now();
+  table.on_status(status("servo", quell_STATUS_READY, 4), 11);
+  table.on_liveliness(11, false, t0);
+  table.all_alive();
+  EXPECT_FALSE(table.fault(t0 + 5s));
+  EXPECT_FALSE(table.next_deadline());
+}
+
 TEST(PeerTable, LeavingIsAFaultOnlyAfterTheGraceWithoutFinished) {
   PeerTable table("plant", "learner", 1s);
   const auto t0 = Clock::now();

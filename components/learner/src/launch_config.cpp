@@ -10,8 +10,8 @@
 
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
-#include "quell/lockstep/session.hpp"
 #include "quell/learner/learning_db.hpp"
+#include "quell/lockstep/session.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
 
@@ -36,6 +36,7 @@ LaunchConfig load_launch_config(const std::string& path) {
   r.integer("dds.domain", domain, 0, 230);
   r.integer("dds.robot", robot, 0, 1000000);
   r.boolean("dds.secure", c.secure);
+  r.integer("dds.stall_timeout_ms", c.stall_timeout_ms, 500, 600000);
   std::string plant = "plant.toml", servo = "servo.toml", accel = "accel.toml";
   r.text("files.plant", plant, 4096);
   r.text("files.servo", servo, 4096);
@@ -104,7 +105,8 @@ void finalise(LaunchConfig& c) {
   c.external.clear();
   for (const auto& name : lockstep::split(c.external_list)) {
     if (name != "plant" && name != "servo" && name != "shaper" && name != "accel") {
-      throw ConfigError("--external: '" + name + "' is not a component the launcher starts (plant, servo, shaper, accel)");
+      throw ConfigError("--external: '" + name +
+                        "' is not a component the launcher starts (plant, servo, shaper, accel)");
     }
     if (std::find(c.external.begin(), c.external.end(), name) == c.external.end()) c.external.push_back(name);
   }

@@ -46,11 +46,11 @@ TEST(Butterworth, PassesTheBandStopsTheRest) {
     for (std::size_t n = 2000; n < 4000; ++n) peak = std::max(peak, std::abs(y[n]));
     return peak;
   };
-  EXPECT_NEAR(amplitude_after(7.7), 1.0, 0.02);   // √(2·30) ≈ the band's centre
-  EXPECT_NEAR(amplitude_after(2.0), 0.5, 0.02);   // −3 dB at each edge, twice (forward and back)
+  EXPECT_NEAR(amplitude_after(7.7), 1.0, 0.02);  // √(2·30) ≈ the band's centre
+  EXPECT_NEAR(amplitude_after(2.0), 0.5, 0.02);  // −3 dB at each edge, twice (forward and back)
   EXPECT_NEAR(amplitude_after(30.0), 0.5, 0.02);
-  EXPECT_LT(amplitude_after(0.2), 0.02);           // drift
-  EXPECT_LT(amplitude_after(150), 0.05);           // noise
+  EXPECT_LT(amplitude_after(0.2), 0.02);  // drift
+  EXPECT_LT(amplitude_after(150), 0.05);  // noise
   EXPECT_THROW(filtfilt(f, std::vector<double>(10, 1.0)), std::invalid_argument);
 }
 

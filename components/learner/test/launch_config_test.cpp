@@ -56,8 +56,8 @@ TEST(LaunchConfig, FlagsOverrideTheFile) {
 // (and documents): a new flag without its key fails here.
 TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   const std::map<std::string, std::string> key_of{
-      {"--out", "out"},         {"--mode", "mode"},       {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
-      {"--trials", "trials"},   {"--seed", "seed"},       {"--deployment", "deployment"}, {"--secure", "secure"},
+      {"--out", "out"},           {"--mode", "mode"},  {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
+      {"--trials", "trials"},     {"--seed", "seed"},  {"--deployment", "deployment"}, {"--secure", "secure"},
       {"--external", "external"}, {"--plots", "plots"}};
   std::ifstream in(QUELL_DEFAULT_CONFIG);
   const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -63,8 +63,8 @@ TEST(Measures, PhaseOfAShiftedVibration) {
   const auto lead = damped(3.5, 0.03, 1.0, 3000, 0.3, 0.8);
   const double phi = phase_against(lead, base, 2 * std::numbers::pi * 3.5, kDt, {1.0, 1.5});
   EXPECT_NEAR(phi, 0.8, 0.02);
-  EXPECT_NEAR(phase_against(damped(3.5, 0.03, 1.0, 3000, 1, -2.5), base, 2 * std::numbers::pi * 3.5, kDt, {1.0, 1.5}), -2.5,
-              0.02);
+  EXPECT_NEAR(phase_against(damped(3.5, 0.03, 1.0, 3000, 1, -2.5), base, 2 * std::numbers::pi * 3.5, kDt, {1.0, 1.5}),
+              -2.5, 0.02);
 }
 
 TEST(Identify, RecoversFrequencyAndDampingFromANoisyDecay) {

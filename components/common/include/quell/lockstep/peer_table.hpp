@@ -42,6 +42,8 @@ class PeerTable {
   void on_status(const quell_Status& status, Handle writer);
   // Liveliness of one Status writer changed (Cyclone reports the last handle that changed).
   void on_liveliness(Handle writer, bool alive, Clock::time_point now);
+  // Every Status writer is alive again (the reader counts none not alive).
+  void all_alive();
   // A Status writer disappeared (deleted, or its participant's lease expired).
   void on_writer_left(Handle writer, Clock::time_point now);
 

@@ -17,6 +17,9 @@ struct LaunchConfig {
   std::string mode = "all";
   std::string out_dir = "out";
   uint32_t domain = 0;
+  // How long a silent peer may be before it counts as stalled or dead, passed to every
+  // process (--stall-timeout-ms): raise it where many processes share few cores.
+  int64_t stall_timeout_ms = 1000;
   int64_t list_trials = 10;
   bool secure = false;
   std::string plant_config;  // path of plant.toml ("" = built-in defaults)

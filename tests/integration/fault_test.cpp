@@ -1,0 +1,236 @@
+// Faults survived end to end (issue #7): kill -9 of any component at a random tick of a random
+// trial, then --resume; SIGSTOP longer and shorter than the stall timeout; robots sharing a
+// domain. The random choices come from QUELL_FAULT_SEED, or the clock; the seed is printed so
+// that a failing case can be rerun.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "process.hpp"
+
+namespace quell::test {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+#ifdef QUELL_SANITIZED
+constexpr auto kEveryoneEndsWithin = 6s;  // ASan/UBSan slow every process down about twice
+#else
+constexpr auto kEveryoneEndsWithin = 3s;  // the issue's bound
+#endif
+
+uint64_t fault_seed() {
+  static const uint64_t seed = [] {
+    if (const char* s = std::getenv("QUELL_FAULT_SEED")) return static_cast<uint64_t>(std::strtoull(s, nullptr, 10));
+    return static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  }();
+  return seed;
+}
+
+class Faults : public ::testing::Test {
+ protected:
+  DdsIsolation iso = isolate_dds();
+  std::string dir = test_dir();
+  int runs_ = 0;
+
+  // `more` lands in the [dds] table (e.g. "robot = 3\n").
+  std::string config(const std::string& more = "") {
+    const std::string path = dir + "/launch-" + std::to_string(++runs_) + ".toml";
+    write_launch_config(path, iso.domain, QUELL_DEPLOY_DIR, 0.6, more);
+    return path;
+  }
+  std::vector<std::string> launcher(const std::string& out, const std::vector<std::string>& args,
+                                    const std::string& more = "") {
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(more), "--out", out};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+  nlohmann::json run_to_end(const std::string& out, const std::vector<std::string>& args,
+                            const std::string& more = "") {
+    Child child(launcher(out, args, more), {}, out + ".log");
+    const auto code = child.wait_for(300s);
+    EXPECT_EQ(code, 0) << child.log();
+    if (!std::filesystem::exists(out + "/summary.json")) return nullptr;
+    return nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  }
+  static std::vector<std::string> digests(const nlohmann::json& summary) {
+    std::vector<std::string> d;
+    if (summary.is_null()) return d;
+    for (const auto& run : summary["runs"]) d.push_back(run["accel_sha256"]);
+    return d;
+  }
+  static int stored_runs(const std::string& out) {
+    sqlite3* db = nullptr;
+    int n = -1;
+    if (sqlite3_open_v2((out + "/learning.db").c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+      sqlite3_stmt* st = nullptr;
+      if (sqlite3_prepare_v2(db, "SELECT count(*) FROM runs", -1, &st, nullptr) == SQLITE_OK &&
+          sqlite3_step(st) == SQLITE_ROW)
+        n = sqlite3_column_int(st, 0);
+      sqlite3_finalize(st);
+    }
+    sqlite3_close(db);
+    return n;
+  }
+  static pid_t child_named(pid_t parent, const std::string& name) {
+    for (pid_t c : children_of(parent))
+      if (name_of(c) == name) return c;
+    return -1;
+  }
+};
+
+const std::vector<std::string> kLearning{"--mode", "none,list", "--trials", "4", "--payload", "60"};
+
+// kill -9 of each component at a random tick of a random trial: every other process ends
+// within the bound, the launcher names the dead one and exits 1 leaving nothing behind,
+// learning.db holds every completed trial, and --resume ends where an uninterrupted launch does.
+TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
+  std::mt19937_64 random(fault_seed());
+  std::cout << "QUELL_FAULT_SEED=" << fault_seed() << "\n";
+  std::vector<std::string> with_single = kLearning;
+  with_single.insert(with_single.end(), {"--deployment", "single"});
+  const auto reference = run_to_end(dir + "/reference", with_single);
+  ASSERT_FALSE(reference.is_null());
+  const auto runs = reference["runs"].size();
+  for (const char* component : {"plant", "servo", "shaper", "accel", "learner"}) {
+    SCOPED_TRACE(component);
+    // Trial k (1 .. runs-1), killed 0-900 ms after the run before it was reported.
+    const auto k = std::uniform_int_distribution<std::size_t>(1, runs - 1)(random);
+    const auto delay = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 900)(random));
+    std::cout << component << ": kill -9 in run " << k << ", " << delay.count() << " ms after run " << k - 1 << "\n";
+    const std::string out = dir + "/killed-" + component;
+    std::vector<std::string> args = kLearning;
+    args.insert(args.end(), {"--deployment", "processes"});
+    Child launch(launcher(out, args), {}, out + ".log");
+    char previous[32];
+    std::snprintf(previous, sizeof previous, "run %3zu ", k - 1);
+    ASSERT_TRUE(launch.wait_for_log(previous, 120s)) << launch.log();
+    std::this_thread::sleep_for(delay);
+    const auto children = children_of(launch.pid());
+    ASSERT_EQ(children.size(), 5u) << launch.log();
+    const pid_t victim = child_named(launch.pid(), std::string("quell-") + component);
+    ASSERT_GT(victim, 0);
+    ::kill(victim, SIGKILL);
+    const auto killed_at = Clock::now();
+    const auto code = launch.wait_for(20s);
+    const auto took = Clock::now() - killed_at;
+    ASSERT_TRUE(code.has_value()) << "the launcher did not end";
+    // The learner may have finished the whole launch in the meantime (a kill after its last
+    // run): then there is nothing to resume.
+    if (*code == 0) {
+      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+      continue;
+    }
+    EXPECT_EQ(*code, 1) << launch.log();
+    EXPECT_LE(took, kEveryoneEndsWithin) << std::chrono::duration_cast<std::chrono::milliseconds>(took).count()
+                                         << " ms\n"
+                                         << launch.log();
+    EXPECT_NE(launch.log().find(std::string("quell-launch: ") + component + " was killed by SIGKILL"),
+              std::string::npos)
+        << launch.log();
+    for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
+    EXPECT_GE(stored_runs(out), static_cast<int>(k)) << "runs 0 .. k-1 were complete";
+
+    Child resume({QUELL_LAUNCH_BIN, "--resume", out, "--deployment", "processes"}, {}, out + "-resume.log");
+    ASSERT_EQ(resume.wait_for(300s), 0) << resume.log();
+    const auto resumed = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    EXPECT_EQ(digests(resumed), digests(reference));
+    EXPECT_EQ(resumed["result"], reference["result"]);
+    EXPECT_EQ(resumed["runs"].back()["shaper"], reference["runs"].back()["shaper"]) << "the same final parameters";
+  }
+}
+
+// SIGSTOP for longer than the stall timeout is reported as a stall naming the component; a
+// stop shorter than it (SIGCONT in time) changes nothing, digests included.
+TEST_F(Faults, AStoppedComponentIsAStallAndAShortStopChangesNothing) {
+  const std::vector<std::string> args{"--mode", "none,ist,tvist", "--deployment", "processes"};
+  const auto reference = run_to_end(dir + "/reference", {"--mode", "none,ist,tvist", "--deployment", "single"});
+  ASSERT_FALSE(reference.is_null());
+
+  {
+    const std::string out = dir + "/short-stop";
+    Child launch(launcher(out, args), {}, out + ".log");
+    ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
+    const pid_t servo = child_named(launch.pid(), "quell-servo");
+    ASSERT_GT(servo, 0);
+    ::kill(servo, SIGSTOP);
+    std::this_thread::sleep_for(200ms);
+    ::kill(servo, SIGCONT);
+    ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
+    EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+  }
+  {
+    const std::string out = dir + "/long-stop";
+    Child launch(launcher(out, args), {}, out + ".log");
+    ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
+    const auto children = children_of(launch.pid());
+    const pid_t servo = child_named(launch.pid(), "quell-servo");
+    ASSERT_GT(servo, 0);
+    ::kill(servo, SIGSTOP);
+    const auto code = launch.wait_for(20s);
+    ::kill(servo, SIGCONT);  // in case it was left: then the check below fails
+    ASSERT_TRUE(code.has_value()) << "the launcher did not end";
+    EXPECT_EQ(*code, 1) << launch.log();
+    const std::string log = launch.log();
+    EXPECT_TRUE(log.find("servo lost liveliness") != std::string::npos ||
+                log.find("from servo: stalled or died") != std::string::npos)
+        << "reported as a stall of the servo:\n"
+        << log;
+    for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
+  }
+}
+
+// Robots on one domain and one discovery tag, at the same time: each launch's digests equal
+// its robot's launch alone (the robot key is in the noise seed, so each has its own). Eight
+// robots are 40 processes on the test machine's 2 cores: a tick may wait for a core far
+// longer than the default 1 s stall timeout allows, so these launches take 10 s.
+TEST_F(Faults, RobotsSharingADomainDoNotMeet) {
+  constexpr int kRobots = 8;
+  const std::vector<std::string> args{"--mode", "none"};
+  std::vector<std::vector<std::string>> solo(kRobots);
+  for (int r = 0; r < kRobots; ++r) {
+    auto single = args;
+    single.insert(single.end(), {"--deployment", "single"});
+    solo[r] = digests(run_to_end(dir + "/solo-" + std::to_string(r), single, "robot = " + std::to_string(r) + "\n"));
+    ASSERT_EQ(solo[r].size(), 1u);
+  }
+  EXPECT_NE(solo[0], solo[1]) << "robots have their own noise";
+  // One tag for every launch (the launcher keeps a tag it is given): they discover each other.
+  setenv("QUELL_DDS_TAG", (iso.tag + "-shared").c_str(), 1);
+#ifdef QUELL_SANITIZED
+  const std::vector<int> counts{2};  // 40 sanitized processes on 2 cores take minutes: the ci preset runs 8
+#else
+  const std::vector<int> counts{2, kRobots};
+#endif
+  for (int count : counts) {
+    SCOPED_TRACE(std::to_string(count) + " robots");
+    std::vector<std::unique_ptr<Child>> launches;
+    for (int r = 0; r < count; ++r) {
+      auto multi = args;
+      multi.insert(multi.end(), {"--deployment", "processes"});
+      const std::string out = dir + "/shared-" + std::to_string(count) + "-" + std::to_string(r);
+      launches.push_back(
+          std::make_unique<Child>(launcher(out, multi, "robot = " + std::to_string(r) + "\nstall_timeout_ms = 10000\n"),
+                                  std::map<std::string, std::string>{}, out + ".log"));
+    }
+    for (int r = 0; r < count; ++r) {
+      ASSERT_EQ(launches[r]->wait_for(600s), 0) << launches[r]->log();
+      const std::string out = dir + "/shared-" + std::to_string(count) + "-" + std::to_string(r);
+      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), solo[r]) << "robot " << r;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quell::test
