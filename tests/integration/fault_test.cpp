@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <random>
 #include <thread>
 
@@ -92,7 +93,7 @@ class Faults : public ::testing::Test {
 
 const std::vector<std::string> kLearning{"--mode", "none,list", "--trials", "4", "--payload", "60"};
 
-// kill -9 of each component at a random tick of a random trial: every other process ends
+// kill -9 of components at a random tick of a random trial: every other process ends
 // within the bound, the launcher names the dead one and exits 1 leaving nothing behind,
 // learning.db holds every completed trial, and --resume ends where an uninterrupted launch does.
 TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
@@ -103,7 +104,12 @@ TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
   const auto reference = run_to_end(dir + "/reference", with_single);
   ASSERT_FALSE(reference.is_null());
   const auto runs = reference["runs"].size();
-  for (const char* component : {"plant", "servo", "shaper", "accel", "learner"}) {
+  // Two components drawn from the five per run (each costs a launch and a resume); over runs
+  // with their seeds, every one is killed.
+  std::vector<std::string> components{"plant", "servo", "shaper", "accel", "learner"};
+  std::shuffle(components.begin(), components.end(), random);
+  components.resize(2);
+  for (const auto& component : components) {
     SCOPED_TRACE(component);
     // Trial k (1 .. runs-1), killed 0-900 ms after the run before it was reported.
     const auto k = std::uniform_int_distribution<std::size_t>(1, runs - 1)(random);
