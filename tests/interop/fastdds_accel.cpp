@@ -103,11 +103,11 @@ class Accel {
         status_topic_(peer_.topic("Status", new quell::StatusPubSubType())),
         state_topic_(peer_.topic("PlantState", new quell::PlantStatePubSubType())),
         accel_topic_(peer_.topic("Acceleration", new quell::AccelerationPubSubType())),
-        status_writer_(peer_.writer(status_topic_, qf::latched_writer_qos(me_))),
+        status_writer_(peer_.writer(status_topic_, qf::latched_writer_qos(me_, lease()))),
         status_reader_(peer_.reader(status_topic_, qf::latched_reader_qos(me_))),
         trial_reader_(peer_.reader(trial_topic_, qf::latched_reader_qos(me_))),
         state_reader_(peer_.reader(state_topic_, qf::stream_reader_qos(me_))),
-        accel_writer_(peer_.writer(accel_topic_, qf::stream_writer_qos(me_))) {}
+        accel_writer_(peer_.writer(accel_topic_, qf::stream_writer_qos(me_, lease()))) {}
 
   // The component's life: every Trial until the coordinator's FINISHED.
   int run() {
@@ -132,6 +132,11 @@ class Accel {
   }
 
  private:
+  // Quell's nodes' liveliness lease for a stall timeout (components/common/src/node.cpp).
+  [[nodiscard]] std::chrono::milliseconds lease() const {
+    return std::chrono::milliseconds(o_.stall_timeout_ms * 2 / 5);
+  }
+
   void report(quell::StatusState state, uint32_t trial, const std::string& text = {}, uint32_t ticks_done = 0) {
     quell::Status s;
     s.robot(o_.robot);
@@ -348,7 +353,9 @@ int main(int argc, char** argv) {
   app.add_option("--participant-id", o.participant_id, "Fast DDS participant id (its ports), unique on the host")
       ->check(CLI::Range(qf::kMinParticipantId, qf::kMaxParticipantId - 1));
   app.add_option("--coordinator", o.coordinator, "component that runs the trials");
-  app.add_option("--stall-timeout-ms", o.stall_timeout_ms, "no PlantState this long within a trial is an error [ms]")
+  app.add_option("--stall-timeout-ms", o.stall_timeout_ms,
+                 "no PlantState this long within a trial is an error; the liveliness lease is 2/5 of it "
+                 "(the launch's dds.stall_timeout_ms) [ms]")
       ->check(CLI::Range(500, 600000));
   app.add_option("--ready-timeout-ms", o.ready_timeout_ms, "wait for trials, peers and matches [ms]")
       ->check(CLI::Range(1000, 3600000));

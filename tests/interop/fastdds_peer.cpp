@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string_view>
+#include <type_traits>
 
 // Under AddressSanitizer (the debug preset): deleting a DataReader, libfastrtps 2.9.1 (as
 // Debian builds it, with statistics) deletes the reader's StatisticsReaderImpl (64 bytes)
@@ -30,9 +31,6 @@ using namespace std::chrono_literals;
 constexpr int32_t kMaxSamplesPerInstance = 256;
 constexpr int32_t kMaxInstances = 64;
 constexpr auto kMaxBlockingTime = 2s;
-constexpr auto kLivelinessLease = 400ms;
-// Fast DDS asserts automatic liveliness at this period (it must be below the lease).
-constexpr auto kLivelinessAnnouncement = 100ms;
 // Fast DDS's reliable writers heartbeat every 3 s by default, and Cyclone acknowledges only
 // on a heartbeat: at 1 kHz a 256-sample history would fill long before. 50 ms keeps at most
 // ~50 samples unacknowledged, and a lost packet is repaired within the 1 s stall timeout.
@@ -75,6 +73,14 @@ void reliable(Qos& qos, fdds::DurabilityQosPolicyKind durability) {
   qos.durability().kind = durability;
   // Data sharing is Fast DDS's own shared-memory path; Quell's peers are Cyclone.
   qos.data_sharing().off();
+  if constexpr (std::is_same_v<Qos, fdds::DataReaderQos>) {
+    // Acknowledge at once. Once a Quell writer has ~100 samples unacknowledged, Cyclone asks
+    // for an acknowledgement with every packet, a few ms apart; each request restarts Fast
+    // DDS's response timer (5 ms by default), so it answered only when they paused, 200 to
+    // 250 samples later (seen with tshark), by when the writer's 256-sample history is full
+    // and it blocks, and the lockstep with it.
+    qos.reliable_reader_qos().times.heartbeatResponseDelay = duration(std::chrono::nanoseconds(0));
+  }
 }
 
 }  // namespace
@@ -116,7 +122,17 @@ std::vector<uint8_t> identity_tag(const std::string& component, std::optional<ui
   return {text.begin(), text.end()};
 }
 
-fdds::DataWriterQos stream_writer_qos(const Identity& who) {
+namespace {
+// Automatic liveliness with `lease`, asserted by Fast DDS four times per lease (its period
+// must be below the lease; the default, infinite, would never assert it).
+void automatic_liveliness(fdds::DataWriterQos& qos, std::chrono::milliseconds lease) {
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = duration(lease);
+  qos.liveliness().announcement_period = duration(lease / 4);
+}
+}  // namespace
+
+fdds::DataWriterQos stream_writer_qos(const Identity& who, std::chrono::milliseconds lease) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   reliable(qos, fdds::VOLATILE_DURABILITY_QOS);
   qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
@@ -124,9 +140,7 @@ fdds::DataWriterQos stream_writer_qos(const Identity& who) {
   qos.resource_limits().max_instances = kMaxInstances;
   qos.resource_limits().max_samples_per_instance = kMaxSamplesPerInstance;
   qos.resource_limits().allocated_samples = kMaxSamplesPerInstance;
-  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  qos.liveliness().lease_duration = duration(kLivelinessLease);
-  qos.liveliness().announcement_period = duration(kLivelinessAnnouncement);
+  automatic_liveliness(qos, lease);
   qos.reliable_writer_qos().times.heartbeatPeriod = duration(kHeartbeatPeriod);
   qos.user_data() = user_data(who);
   return qos;
@@ -144,15 +158,13 @@ fdds::DataReaderQos stream_reader_qos(const Identity& who) {
   return qos;
 }
 
-fdds::DataWriterQos latched_writer_qos(const Identity& who) {
+fdds::DataWriterQos latched_writer_qos(const Identity& who, std::chrono::milliseconds lease) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   reliable(qos, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   // The Status writer's liveliness is this process's heartbeat for Quell's peers.
-  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  qos.liveliness().lease_duration = duration(kLivelinessLease);
-  qos.liveliness().announcement_period = duration(kLivelinessAnnouncement);
+  automatic_liveliness(qos, lease);
   qos.reliable_writer_qos().times.heartbeatPeriod = duration(kHeartbeatPeriod);
   qos.user_data() = user_data(who);
   return qos;

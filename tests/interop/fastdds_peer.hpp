@@ -11,6 +11,7 @@
 //     participant indices Cyclone may take, builtin transports off (they advertise every
 //     interface and shared memory);
 //   - our participant id outside those 64 indices (see Peer's constructor);
+//   - readers that acknowledge at once, writers that heartbeat every 50 ms (see reliable());
 //   - no Cyclone discovery tag on the Quell side: Cyclone ignores participants that do not
 //     announce its tag, and Fast DDS cannot announce one.
 #pragma once
@@ -48,12 +49,13 @@ Identity parse_identity(const std::vector<uint8_t>& user_data);
 std::vector<uint8_t> identity_tag(const std::string& component, std::optional<uint32_t> robot);
 
 // Quell's QoS profiles (components/common/include/quell/dds/qos.hpp), tagged with `who`.
-// Lockstep stream: reliable, keep-all with 256 samples per robot, volatile; the writer with
-// a 400 ms automatic liveliness lease.
-fdds::DataWriterQos stream_writer_qos(const Identity& who);
+// Writers have automatic liveliness with `lease`: Quell's is 2/5 of the stall timeout
+// (components/common/src/node.cpp), 400 ms at the default 1 s; readers request none.
+// Lockstep stream: reliable, keep-all with 256 samples per robot, volatile.
+fdds::DataWriterQos stream_writer_qos(const Identity& who, std::chrono::milliseconds lease);
 fdds::DataReaderQos stream_reader_qos(const Identity& who);
 // Latched state (Trial, Status): reliable, transient-local, keep-last 1 per instance.
-fdds::DataWriterQos latched_writer_qos(const Identity& who);
+fdds::DataWriterQos latched_writer_qos(const Identity& who, std::chrono::milliseconds lease);
 fdds::DataReaderQos latched_reader_qos(const Identity& who);
 // Event (TrialResult): reliable, transient-local, keep-last `depth`.
 fdds::DataReaderQos event_reader_qos(const Identity& who, int32_t depth);

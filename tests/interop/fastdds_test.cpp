@@ -88,9 +88,10 @@ class FastDds : public InteropTest {
 };
 
 TEST_F(FastDds, AListenerReceivesEveryAccelerationSampleAndEveryTrialResult) {
-  const auto launch = watched_launch({QUELL_ACCEL_BIN, "--domain", std::to_string(iso.domain), "--robot", "0",
-                                      "--config", std::string(QUELL_DEPLOY_DIR) + "/accel.toml"},
-                                     "accel (robot 0)");
+  const auto launch =
+      watched_launch({QUELL_ACCEL_BIN, "--domain", std::to_string(iso.domain), "--robot", "0", "--stall-timeout-ms",
+                      std::to_string(kStallTimeoutMs), "--config", std::string(QUELL_DEPLOY_DIR) + "/accel.toml"},
+                     "accel (robot 0)");
   ASSERT_EQ(launch.exit_code, 0);
   ASSERT_EQ(launch.summary["runs"].size(), static_cast<std::size_t>(kRuns));
   expect_received_every_run(received_, launch.summary, listener_log_);
@@ -99,7 +100,8 @@ TEST_F(FastDds, AListenerReceivesEveryAccelerationSampleAndEveryTrialResult) {
 // The Fast DDS accelerometer plays the sensor; the Fast DDS listener watches it too.
 TEST_F(FastDds, AFastDdsAccelerometerPlaysTheSensorThroughList) {
   const auto launch =
-      watched_launch({QUELL_FASTDDS_ACCEL_BIN, "--domain", std::to_string(iso.domain), "--ready-timeout-ms", "30000"},
+      watched_launch({QUELL_FASTDDS_ACCEL_BIN, "--domain", std::to_string(iso.domain), "--stall-timeout-ms",
+                      std::to_string(kStallTimeoutMs), "--ready-timeout-ms", "30000"},
                      "accel (robot 0)");
   ASSERT_EQ(launch.exit_code, 0);
   EXPECT_NE(launch.log.find("accel is external: not started"), std::string::npos) << launch.log;

@@ -36,7 +36,8 @@ std::string untagged_loopback_config(const std::string& dir) {
 
 std::vector<std::string> InteropTest::launch_argv(const std::string& out, const std::vector<std::string>& args) {
   const std::string config = dir + "/launch.toml";
-  write_launch_config(config, iso.domain, QUELL_DEPLOY_DIR, 0.8);
+  write_launch_config(config, iso.domain, QUELL_DEPLOY_DIR, 0.8,
+                      "stall_timeout_ms = " + std::to_string(kStallTimeoutMs) + "\n");
   std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config, "--out", out};
   argv.insert(argv.end(), args.begin(), args.end());
   return argv;

@@ -36,7 +36,14 @@ class InteropTest : public ::testing::Test {
   DdsIsolation iso = isolate_dds();
   std::string dir = test_dir();
 
-  // The launcher's command line into `out`, with a launch file of this test's own.
+  // The stall timeout of every process of these launches and of the programs standing in for
+  // a component: these tests are about what crosses the wire, and a process that waits a
+  // second for a core (tshark, ddsperf and Fast DDS beside five processes on two) must not
+  // fail them. A peer that dies is still named, later.
+  static constexpr int kStallTimeoutMs = 5000;
+
+  // The launcher's command line into `out`, with a launch file of this test's own (the
+  // test's domain, a 0.8 s residual window, kStallTimeoutMs, no plots).
   std::vector<std::string> launch_argv(const std::string& out, const std::vector<std::string>& args);
   // Waits for a launch started with launch_argv and reads what it wrote.
   static LaunchResult finish(Child& launcher, const std::string& out,
