@@ -8,12 +8,11 @@
 #include <numbers>
 
 #include "quell/plant/analysis.hpp"
+#include "poses.hpp"
 
 namespace quell::plant {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-Vector3 deg(double a, double b, double c) { return {a * kDeg, b * kDeg, c * kDeg}; }
 
 RobotParams undamped() {
   RobotParams p = RobotParams::defaults();

@@ -8,13 +8,12 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include "poses.hpp"
 
 namespace quell::plant {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
-Vector3 deg(double a, double b, double c) { return {a * kDeg, b * kDeg, c * kDeg}; }
 
 const std::vector<Vector3>& configurations() {
   static const std::vector<Vector3> qs{deg(0, 90, 0), deg(0, 57, 36), deg(58.6, 26, 0), deg(-45, 132, 14),

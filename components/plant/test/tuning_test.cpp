@@ -9,11 +9,11 @@
 
 #include "quell/plant/analysis.hpp"
 #include "quell/plant/integrator.hpp"
+#include "quell/units.hpp"
 
 namespace quell::plant {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Trapezoidal velocity move of `distance` in `duration`, accelerating for `ramp` at each end.
 double trapezoid_acceleration(double t, double distance, double duration, double ramp) {

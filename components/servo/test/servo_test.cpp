@@ -11,11 +11,11 @@
 #include "quell/servo/analysis.hpp"
 #include "quell/servo/closed_loop.hpp"
 #include "quell/shaper/shaped_reference.hpp"
+#include "quell/units.hpp"
 
 namespace quell::servo {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 plant::RobotParams with_payload(double kg) {
   auto p = plant::RobotParams::defaults();

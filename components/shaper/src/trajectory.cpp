@@ -5,11 +5,11 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include "quell/units.hpp"
 
 namespace quell::shaper {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 std::string degrees(double rad) {
   std::ostringstream out;
   out.precision(4);

@@ -2,11 +2,11 @@
 
 #include "quell/config.hpp"
 #include "quell/shaper/trajectory.hpp"
+#include "quell/units.hpp"
 
 namespace quell::shaper {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Vector3 per_axis(const std::vector<double>& values) {
   return values.size() == 1 ? Vector3::Constant(values[0]) : Vector3(values[0], values[1], values[2]);

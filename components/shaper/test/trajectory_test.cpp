@@ -7,11 +7,11 @@
 
 #include "process.hpp"
 #include "quell/config.hpp"
+#include "quell/units.hpp"
 
 namespace quell::shaper {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Integrating the sampled acceleration and velocity reproduces the position: the profile is
 // consistent, continuous in position and velocity.

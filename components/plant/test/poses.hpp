@@ -1,0 +1,11 @@
+// Poses of the plant tests, written in degrees.
+#pragma once
+
+#include "quell/plant/model.hpp"
+#include "quell/units.hpp"
+
+namespace quell::plant {
+
+inline Vector3 deg(double a, double b, double c) { return {a * kDeg, b * kDeg, c * kDeg}; }
+
+}  // namespace quell::plant
