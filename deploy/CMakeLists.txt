@@ -5,7 +5,7 @@ target_link_libraries(quell_direct PUBLIC quell_servo quell_accel quell_plant qu
 
 # The launcher: runs a launch in one process or as five supervised processes.
 add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp
-                            launcher/netns.cpp)
+                            launcher/netns.cpp launcher/folder_lock.cpp)
 target_compile_definitions(quell-launch PRIVATE
   QUELL_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/default.toml"
   QUELL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report"

@@ -9,6 +9,7 @@ configure_file(quell_loopback_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generate
 
 add_library(quell_common
   src/error.cpp
+  src/validate.cpp
   src/qos.cpp
   src/participant.cpp
   src/entities.cpp
@@ -29,6 +30,7 @@ add_executable(quell_common_test
   test/errors_test.cpp
   test/entities_test.cpp
   test/tick_sequence_test.cpp
+  test/validate_test.cpp
   test/peer_table_test.cpp
   test/digest_test.cpp
   test/config_test.cpp)

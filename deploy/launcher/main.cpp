@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "direct.hpp"
+#include "folder_lock.hpp"
 #include "processes.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/config.hpp"
@@ -47,8 +49,13 @@ int main(int argc, char** argv) {
   quell::learner::add_launch_flags(app, flags);
   if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;
   quell::learner::LaunchConfig config;
+  std::optional<quell::launch::FolderLock> folder_lock;
   try {
+    // Before anything in the folder is read or removed: --resume names it, else the
+    // configuration does.
+    if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume)) folder_lock.emplace(flags.resume);
     config = quell::learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    if (!folder_lock) folder_lock.emplace(config.out_dir);
     quell::learner::check_output_folder(config);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
     std::cerr << "quell-launch: " << e.what() << "\n";

@@ -48,3 +48,14 @@ target_compile_definitions(fault_test PRIVATE
 add_dependencies(fault_test quell-launch)
 # Alone: 40 processes of 8 robots would starve the tests running beside them.
 gtest_discover_tests(fault_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Topic data from outside: bad samples and an impossible Trial written into a launch.
+add_executable(topic_injector topic_injector.cpp)
+target_link_libraries(topic_injector PRIVATE quell_common CLI11::CLI11 quell_warnings)
+add_executable(topic_input_test topic_input_test.cpp)
+target_link_libraries(topic_input_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(topic_input_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(topic_input_test quell-launch topic_injector)
+gtest_discover_tests(topic_input_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)

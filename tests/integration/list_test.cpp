@@ -229,5 +229,43 @@ TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
   }
 }
 
+// A folder a launch is writing into is refused to a second launch, which changes nothing.
+TEST_F(List, AFolderInUseByAnotherLaunchIsRefused) {
+  const std::string out = dir + "/busy";
+  std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(),    "--out",    out, "--deployment",
+                                "processes",      "--mode",   "none,list", "--trials", "4"};
+  Child first(argv, {}, dir + "/first.log");
+  ASSERT_TRUE(first.wait_for_log("quell: trajectory", 60s)) << first.log();
+  const auto second = launch(out, {"--deployment", "single", "--mode", "none"}, "second");
+  const auto resumed = launch(out, {"--resume", out}, "resumed");
+  EXPECT_EQ(first.wait_for(300s), 0) << first.log();
+  for (const auto* r : {&second, &resumed}) {
+    EXPECT_EQ(r->exit_code, 2) << r->log;
+    EXPECT_NE(r->log.find(out + " is in use by another launch (pid " + std::to_string(first.pid()) + ")"),
+              std::string::npos)
+        << r->log;
+  }
+  const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  EXPECT_EQ(stored_runs(out), static_cast<int>(summary["runs"].size())) << "each run of the first launch, once";
+}
+
+// learning.db held by another program (here an exclusive SQLite lock): a clear error, untouched.
+TEST_F(List, ALockedLearningDbIsRefusedAndLeftUntouched) {
+  const std::string out = dir + "/locked";
+  ASSERT_EQ(launch(out, {"--deployment", "single", "--mode", "none"}, "first").exit_code, 0);
+  const std::string before = bytes_of(out + "/learning.db");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((out + "/learning.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "PRAGMA locking_mode = EXCLUSIVE; BEGIN EXCLUSIVE; SELECT count(*) FROM runs;", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  const auto r = launch(out, {"--deployment", "single", "--mode", "none"}, "refused");
+  sqlite3_exec(db, "COMMIT;", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_EQ(r.exit_code, 2) << r.log;
+  EXPECT_NE(r.log.find("learning.db: cannot read: locked by another process"), std::string::npos) << r.log;
+  EXPECT_EQ(bytes_of(out + "/learning.db"), before);
+}
+
 }  // namespace
 }  // namespace quell::test

@@ -17,6 +17,7 @@
 #include "quell/dds/error.hpp"
 #include "quell/dds/waitset.hpp"
 #include "quell/lockstep/session.hpp"
+#include "quell/lockstep/validate.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 
@@ -50,12 +51,8 @@ int run_coordinator(const Options& o) {
   uint32_t k = 0;
   try {
     for (; k < o.trials; ++k) {
-      quell_Trial trial{};
-      trial.robot = o.robot;
-      trial.number = k;
+      quell_Trial trial = quell::lockstep::hold_trial(o.robot, k, o.ticks, 1e-3);
       trial.seed = o.seed + k;
-      trial.tick_count = o.ticks;
-      trial.dt_s = 1e-3;
       trials.publish(trial);
       session.await_all(quell_STATUS_READY, k, components, std::chrono::milliseconds(o.ready_timeout_ms));
       session.report(quell_STATUS_RUNNING, k, quell::lockstep::join(components));

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
         for (int i = 0; i < 3; ++i) a.specific_force_S_m_s2[i] = y[i];
         accel_out.write(a);
       }
-      session.report(quell_STATUS_DONE, trial.number, {}, tick, state_in.dropped());
+      session.report(quell_STATUS_DONE, trial.number, state_in.drop_note(), tick, state_in.dropped());
     });
   });
 }

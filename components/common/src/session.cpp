@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "quell/dds/error.hpp"
+#include "quell/lockstep/validate.hpp"
 
 namespace quell::lockstep {
 
@@ -83,6 +84,8 @@ void Session::report(quell_StatusState state, uint32_t trial, const std::string&
 
 void Session::service() {
   const auto now = Clock::now();
+  // A Trial is checked as it arrives, also within a trial (the read condition is cheap to ask).
+  if (dds_triggered(trial_condition_.handle()) > 0) drain_trials();
   status_reader_.take_each([&](const quell_Status& status, const dds_sample_info_t& info) {
     if (info.valid_data) {
       if (status.robot == params_.robot) peers_.on_status(status, info.publication_handle);
@@ -119,11 +122,32 @@ void Session::wait_until(Clock::time_point deadline) {
 }
 
 void Session::drain_trials() {
+  std::optional<std::string> rejected;
+  // The coordinator writes the Trials; its peers are the ones to check them (its own come
+  // from a configuration checked before anything started).
+  const bool coordinator = params_.component == params_.coordinator;
   trial_reader_.take_each([&](const quell_Trial& trial, const dds_sample_info_t& info) {
-    if (!info.valid_data || trial.robot != params_.robot) return;
+    if (coordinator || !info.valid_data || trial.robot != params_.robot) return;
     if (last_trial_ && trial.number <= *last_trial_) return;
+    if (auto reason = invalid_reason(trial)) {
+      // Fail safe: a Trial no component could run means the coordinator is broken or someone
+      // else writes Trials; either way this run must not go on driving the robot.
+      if (!rejected)
+        rejected = "Trial " + std::to_string(trial.number) + " from " + writer_name(info) + " rejected: " + *reason;
+      return;
+    }
     pending_trial_ = trial;
   });
+  if (rejected) throw dds::LockstepError(*rejected);
+}
+
+std::string Session::writer_name(const dds_sample_info_t& info) const {
+  dds_builtintopic_endpoint_t* endpoint =
+      dds_get_matched_publication_data(trial_reader_.handle(), info.publication_handle);
+  if (endpoint == nullptr) return "a writer that has left";
+  const auto id = dds::identity_of(endpoint->qos);
+  dds_builtintopic_free_endpoint(endpoint);
+  return id.component.empty() ? "an unnamed writer" : id.component;
 }
 
 std::optional<quell_Trial> Session::await_trial() {

@@ -3,6 +3,7 @@
 // measures; writes summary.json and runs/ as each run completes.
 //
 //   quell-learner [--domain D] [--robot R] [launch flags: --config --out --mode --trajectory ...]
+#include <cstdio>
 #include <iostream>
 
 #include "quell/dds/error.hpp"
@@ -10,8 +11,8 @@
 #include "quell/learner/launch_config.hpp"
 #include "quell/learner/launch_run.hpp"
 #include "quell/learner/list.hpp"
-#include "quell/lockstep/session.hpp"
 #include "quell/learner/progress.hpp"
+#include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 
@@ -91,6 +92,17 @@ int main(int argc, char** argv) {
         }
         bar.clear();
         session.await_all(quell_STATUS_DONE, trial.number, components, session.params().ready_timeout);
+        // Samples refused on the way (from outside, or broken): said here, counted in Status.
+        std::string drops = accel_in.drop_note();
+        for (const auto& name : components) {
+          const auto* peer = session.peers().find(name);
+          if (peer != nullptr && !peer->text.empty()) drops += (drops.empty() ? "" : "; ") + name + ": " + peer->text;
+        }
+        session.report(quell_STATUS_DONE, trial.number, drops, trial.tick_count, accel_in.dropped());
+        if (!drops.empty()) {
+          std::printf("run %u (trial %u): %s\n", trial.run_index, trial.number, drops.c_str());
+          std::fflush(stdout);
+        }
         return samples;
       };
       quell::learner::check_output_folder(config);

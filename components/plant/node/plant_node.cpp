@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
         const auto& torque = torque_in.await(tick);
         simulation.step(Vector3(torque.motor_torque_Nm[0], torque.motor_torque_Nm[1], torque.motor_torque_Nm[2]));
       }
-      session.report(quell_STATUS_DONE, trial.number, {}, tick, torque_in.dropped());
+      session.report(quell_STATUS_DONE, trial.number, torque_in.drop_note(), tick, torque_in.dropped());
     });
   });
 }

@@ -11,6 +11,7 @@
 
 #include "plant_drive.hpp"
 #include "quell/lockstep/session.hpp"
+#include "quell/lockstep/validate.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 
@@ -31,14 +32,10 @@ int coordinator(const Options& o) {
   quell::dds::Participant participant(o.node.domain, "learner");
   quell::lockstep::Session session(participant, quell::session_params(o.node, "learner", 0));
   quell::lockstep::TrialPublisher trials(participant);
-  quell_Trial trial{};
-  trial.robot = o.node.robot;
-  trial.number = 0;
-  trial.dt_s = o.dt_s;
-  trial.tick_count = o.ticks;
+  double pose_rad[3];
+  for (int i = 0; i < 3; ++i) pose_rad[i] = o.start_deg[i] * std::numbers::pi / 180.0;
+  quell_Trial trial = quell::lockstep::hold_trial(o.node.robot, 0, o.ticks, o.dt_s, pose_rad);
   trial.payload_kg = o.payload_kg;
-  trial.point_count = 1;
-  for (int i = 0; i < 3; ++i) trial.points_rad[0][i] = o.start_deg[i] * std::numbers::pi / 180.0;
   const std::vector<std::string> components{"plant", "servo"};
   try {
     trials.publish(trial);

@@ -46,8 +46,10 @@ TEST(PlantNode, OverDdsBitIdenticalToTheLibrary) {
   const auto iso = quell::test::isolate_dds();
   const std::string dir = quell::test::test_dir();
   const std::string domain = std::to_string(iso.domain);
-  for (const auto& [payload, start] : std::vector<std::pair<double, Vector3>>{{120.0, {0, 57, 36}}, {0.0, {58.6, 26, 0}}}) {
-    const std::string start_text = std::to_string(start[0]) + "," + std::to_string(start[1]) + "," + std::to_string(start[2]);
+  for (const auto& [payload, start] :
+       std::vector<std::pair<double, Vector3>>{{120.0, {0, 57, 36}}, {0.0, {58.6, 26, 0}}}) {
+    const std::string start_text =
+        std::to_string(start[0]) + "," + std::to_string(start[1]) + "," + std::to_string(start[2]);
     quell::test::Child coordinator({quell::test::built_program("plant_driver"), "coordinator", "--domain", domain,
                                     "--ticks", "3000", "--payload", std::to_string(payload), "--start-deg", start_text},
                                    {}, dir + "/coordinator.log");
@@ -68,20 +70,25 @@ TEST(PlantNode, AnImpossibleTrialIsRefusedWithItsReason) {
   const auto iso = quell::test::isolate_dds();
   const std::string dir = quell::test::test_dir();
   const std::string domain = std::to_string(iso.domain);
-  quell::test::Child coordinator({quell::test::built_program("plant_driver"), "coordinator", "--domain", domain,
-                                  "--payload", "-5"},
-                                 {}, dir + "/coordinator.log");
-  quell::test::Child plant({quell::test::built_program("quell-plant"), "--domain", domain}, {}, dir + "/plant.log");
-  // The servo may come up after the plant and coordinator have failed and left: then it
-  // hears from nobody and gives up after its ready timeout.
-  quell::test::Child servo({quell::test::built_program("plant_driver"), "servo", "--domain", domain,
-                            "--ready-timeout-ms", "4000"},
-                           {}, dir + "/servo.log");
+  quell::test::Child coordinator(
+      {quell::test::built_program("plant_driver"), "coordinator", "--domain", domain, "--payload", "-5"}, {},
+      dir + "/coordinator.log");
+  // Every component checks a Trial as it arrives (quell/lockstep/validate.hpp): the plant or
+  // the servo refuses it first, and the coordinator fails naming it. One that comes up after
+  // the coordinator has left hears from nobody and gives up after its ready timeout.
+  quell::test::Child plant(
+      {quell::test::built_program("quell-plant"), "--domain", domain, "--ready-timeout-ms", "5000"}, {},
+      dir + "/plant.log");
+  quell::test::Child servo(
+      {quell::test::built_program("plant_driver"), "servo", "--domain", domain, "--ready-timeout-ms", "5000"}, {},
+      dir + "/servo.log");
+  const std::string reason = "Trial 0 from learner rejected: payload_kg = -5 is outside [0, 200] kg";
+  EXPECT_EQ(coordinator.wait_for(30s), 1) << coordinator.log();
+  EXPECT_NE(coordinator.log().find(reason), std::string::npos) << coordinator.log();
   EXPECT_EQ(plant.wait_for(30s), 1) << plant.log();
-  EXPECT_NE(plant.log().find("payload_kg must be in [0, 500] kg"), std::string::npos) << plant.log();
-  EXPECT_EQ(coordinator.wait_for(10s), 1) << coordinator.log();
-  EXPECT_NE(coordinator.log().find("plant failed"), std::string::npos) << coordinator.log();
   EXPECT_TRUE(servo.wait_for(10s).has_value());
+  EXPECT_TRUE(plant.log().find(reason) != std::string::npos || servo.log().find(reason) != std::string::npos)
+      << plant.log() << servo.log();
 }
 
 TEST(PlantNode, ABadConfigurationIsRefusedBeforeAnythingStarts) {

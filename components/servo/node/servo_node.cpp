@@ -53,7 +53,10 @@ int main(int argc, char** argv) {
       }
       quell_DropCounts dropped = command_in.dropped();
       quell::lockstep::accumulate(dropped, state_in.dropped());
-      session.report(quell_STATUS_DONE, trial.number, {}, tick, dropped);
+      const std::string notes[] = {command_in.drop_note(), state_in.drop_note()};
+      session.report(quell_STATUS_DONE, trial.number,
+                     notes[0].empty() || notes[1].empty() ? notes[0] + notes[1] : notes[0] + "; " + notes[1], tick,
+                     dropped);
     });
   });
 }

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
         command_out.write(c);
       }
       state_in.await(trial.tick_count - 1);  // the last state too, so nothing is left over
-      session.report(quell_STATUS_DONE, trial.number, {}, tick, state_in.dropped());
+      session.report(quell_STATUS_DONE, trial.number, state_in.drop_note(), tick, state_in.dropped());
     });
   });
 }

@@ -61,7 +61,9 @@ class Session {
               uint32_t ticks_done = 0, const quell_DropCounts& dropped = {});
 
   // Node side. The next Trial for this robot (number above the last one returned), or
-  // nullopt once the coordinator has FINISHED.
+  // nullopt once the coordinator has FINISHED. A Trial for this robot that fails
+  // invalid_reason (validate.hpp) throws LockstepError naming its writer and the field, here
+  // or from service() when it arrives during a trial.
   std::optional<quell_Trial> await_trial();
   // Node side: returns when the coordinator has started `trial` and every component it
   // listed has reported for it.
@@ -85,6 +87,7 @@ class Session {
 
  private:
   void drain_trials();
+  [[nodiscard]] std::string writer_name(const dds_sample_info_t& info) const;
 
   dds::Participant& participant_;
   SessionParams params_;

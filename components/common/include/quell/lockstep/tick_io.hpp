@@ -38,8 +38,8 @@ class TickInput {
         reader_(session.participant(), topic,
                 dds::qos::for_reader(dds::qos::lockstep_stream())
                     .identity(session.params().component, session.params().robot)),
-        condition_(dds::check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE),
-                              "dds_create_readcondition", topic.name())),
+        condition_(dds::check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE), "dds_create_readcondition",
+                              topic.name())),
         sequence_(session.params().robot, std::string(topic.name())) {
     session_.waitset().attach(condition_.handle(), static_cast<dds_attach_t>(condition_.handle()));
   }
@@ -58,12 +58,15 @@ class TickInput {
           }
           return false;
         },
-        [&] { return "no writer of " + sequence_.stream() + " for robot " + std::to_string(robot) +
-                     " matched within the ready timeout"; });
+        [&] {
+          return "no writer of " + sequence_.stream() + " for robot " + std::to_string(robot) +
+                 " matched within the ready timeout";
+        });
   }
 
   void start_trial(uint32_t trial, uint32_t tick_count) {
     sequence_.start_trial(trial, tick_count);
+    first_invalid_.clear();
     queue_.clear();
     consumed_ = 0;
   }
@@ -97,17 +100,32 @@ class TickInput {
   }
 
   [[nodiscard]] const quell_DropCounts& dropped() const noexcept { return sequence_.dropped(); }
+  // What this trial's drops were, for a DONE Status: empty when none, else the counts and why
+  // the first invalid sample was refused.
+  [[nodiscard]] std::string drop_note() const {
+    const auto& d = sequence_.dropped();
+    if (d.duplicate + d.stale + d.wrong_trial + d.out_of_range + d.invalid + d.foreign == 0) return {};
+    return sequence_.stream() + " dropped " + describe(d) +
+           (first_invalid_.empty() ? "" : " (first invalid: " + first_invalid_ + ")");
+  }
   [[nodiscard]] const dds::Reader<T>& reader() const noexcept { return reader_; }
 
  private:
   void drain() {
     reader_.take_each([&](const T& sample, const dds_sample_info_t& info) {
       if (!info.valid_data) return;
-      const bool valid = !invalid_reason(sample).has_value();
-      switch (sequence_.classify(sample.robot, sample.trial, sample.tick, valid)) {
-        case Verdict::kAccept: queue_.push_back(sample); break;
-        case Verdict::kGap: throw dds::LockstepError(sequence_.gap_message(sample.tick));
-        default: break;  // dropped and counted
+      const auto reason = invalid_reason(sample);
+      switch (sequence_.classify(sample.robot, sample.trial, sample.tick, !reason)) {
+        case Verdict::kAccept:
+          queue_.push_back(sample);
+          break;
+        case Verdict::kGap:
+          throw dds::LockstepError(sequence_.gap_message(sample.tick));
+        case Verdict::kInvalid:
+          if (first_invalid_.empty()) first_invalid_ = "tick " + std::to_string(sample.tick) + ": " + *reason;
+          break;
+        default:
+          break;  // dropped and counted
       }
     });
   }
@@ -126,10 +144,8 @@ class TickInput {
       return names;
     }());
     return "no " + sequence_.stream() + " for tick " + std::to_string(tick) + " of trial " +
-           std::to_string(sequence_.trial()) + " within " +
-           std::to_string(timeout_for(tick).count()) + " ms from " +
-           (writers.empty() ? std::string("any writer (none matched)") : writers) +
-           ": stalled or died";
+           std::to_string(sequence_.trial()) + " within " + std::to_string(timeout_for(tick).count()) + " ms from " +
+           (writers.empty() ? std::string("any writer (none matched)") : writers) + ": stalled or died";
   }
 
   Session& session_;
@@ -137,6 +153,7 @@ class TickInput {
   dds::Entity condition_;
   TickSequence sequence_;
   std::deque<T> queue_;
+  std::string first_invalid_;
   uint32_t consumed_ = 0;
   bool popped_ = false;
 };
@@ -146,8 +163,9 @@ class TickOutput {
  public:
   TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit)
       : session_(session),
-        writer_(session.participant(), topic, dds::qos::lockstep_stream(session.params().liveliness_lease)
-                                                  .identity(session.params().component, session.params().robot)),
+        writer_(session.participant(), topic,
+                dds::qos::lockstep_stream(session.params().liveliness_lease)
+                    .identity(session.params().component, session.params().robot)),
         input_bit_(input_bit),
         stream_(topic.name()) {}
 

@@ -1,8 +1,10 @@
-// Validators of topic samples: every floating-point field finite. (Physical ranges of what
-// comes from outside are the business of the component that uses it.)
+// Validators of topic samples as they arrive from outside the process: every floating-point
+// field finite and within a physical range no Quell robot can leave (so that a NaN, a
+// corrupted or a hostile sample never reaches the physics), and a Trial whose parameters a
+// component could run. Deeper checks that need a component's own model (joint and speed
+// limits of a trajectory, the frequency map) stay with that component.
 #pragma once
 
-#include <cmath>
 #include <optional>
 #include <string>
 
@@ -10,49 +12,41 @@
 
 namespace quell::lockstep {
 
-namespace detail {
-template <std::size_t N>
-std::optional<std::string> finite(const double (&values)[N], const char* field) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (!std::isfinite(values[i])) return std::string(field) + "[" + std::to_string(i) + "] is not finite";
-  }
-  return std::nullopt;
-}
-inline std::optional<std::string> finite(double value, const char* field) {
-  if (!std::isfinite(value)) return std::string(field) + " is not finite";
-  return std::nullopt;
-}
-template <class... Checks>
-std::optional<std::string> first_of(const Checks&... checks) {
-  std::optional<std::string> result;
-  ((result = result ? result : checks), ...);
-  return result;
-}
-}  // namespace detail
+// Ranges of the checks (SI units). Generous on purpose: they refuse what is impossible, not
+// what is unusual.
+namespace limits {
+inline constexpr double kMaxTime_s = 1e5;           // ~28 h: no trial is longer
+inline constexpr double kMaxLinkAngle_rad = 100.0;  // ~16 turns: no joint of a robot arm
+inline constexpr double kMaxLinkRate_rad_s = 1e3;
+inline constexpr double kMaxMotorAngle_rad = 1e5;   // link angle times a gear ratio (< 1000)
+inline constexpr double kMaxMotorRate_rad_s = 1e4;  // ~100 krpm
+inline constexpr double kMaxAngularAccel_rad_s2 = 1e7;
+inline constexpr double kMaxTorque_Nm = 1e4;               // motor side (Quell's servo limits at 150)
+inline constexpr double kMaxPosition_m = 100.0;            // tip position, world frame
+inline constexpr double kMaxAcceleration_m_s2 = 2000.0;    // ~200 g: beyond any accelerometer's range
+inline constexpr double kMinDt_s = 1e-4, kMaxDt_s = 0.01;  // as run.dt_s
+inline constexpr double kMaxTrialDuration_s = kMaxTime_s;
+inline constexpr double kMaxPayload_kg = 200.0;  // as run.payload_kg
+inline constexpr double kMaxImpulseTime_s = 10.0;
+inline constexpr double kMaxSegment_s = 60.0;  // as a trajectory file's durations_s
+inline constexpr double kMaxFrequency_Hz = 1000.0;
+}  // namespace limits
 
-// Why a sample must not be used, or nullopt when it may.
-inline std::optional<std::string> invalid_reason(const quell_JointTorque& s) {
-  return detail::finite(s.motor_torque_Nm, "motor_torque_Nm");
-}
-inline std::optional<std::string> invalid_reason(const quell_JointCommand& s) {
-  using detail::finite;
-  return detail::first_of(finite(s.position_rad, "position_rad"),
-                          finite(s.velocity_rad_s, "velocity_rad_s"),
-                          finite(s.acceleration_rad_s2, "acceleration_rad_s2"));
-}
-inline std::optional<std::string> invalid_reason(const quell_PlantState& s) {
-  using detail::finite;
-  return detail::first_of(finite(s.time_s, "time_s"), finite(s.motor_angle_rad, "motor_angle_rad"),
-                          finite(s.motor_rate_rad_s, "motor_rate_rad_s"),
-                          finite(s.link_angle_rad, "link_angle_rad"),
-                          finite(s.link_rate_rad_s, "link_rate_rad_s"),
-                          finite(s.link_accel_rad_s2, "link_accel_rad_s2"),
-                          finite(s.p_WTip_W_m, "p_WTip_W_m"), finite(s.a_WTip_W_m_s2, "a_WTip_W_m_s2"));
-}
-inline std::optional<std::string> invalid_reason(const quell_Acceleration& s) {
-  using detail::finite;
-  return detail::first_of(finite(s.time_s, "time_s"),
-                          finite(s.specific_force_S_m_s2, "specific_force_S_m_s2"));
-}
+// Why a sample must not be used, or nullopt when it may; the reason names the field and the
+// allowed range.
+std::optional<std::string> invalid_reason(const quell_JointTorque& s);
+std::optional<std::string> invalid_reason(const quell_JointCommand& s);
+std::optional<std::string> invalid_reason(const quell_PlantState& s);
+std::optional<std::string> invalid_reason(const quell_Acceleration& s);
+// A Trial any component could run: period, length and payload in range, 1..8 finite points
+// with positive segment durations, a ramp fraction in (0, 0.5], per axis a known shaper type
+// with 1..5 impulses of finite amplitudes summing to 1 at non-decreasing times from 0 (LIST
+// and IST: A1 in [0.5, 1], T2 > 0), and a residual window inside the trial.
+std::optional<std::string> invalid_reason(const quell_Trial& s);
+
+// A valid Trial that holds `pose_rad` (one point) unshaped for `tick_count` ticks, its whole
+// length the residual window: what tests and tools publish to drive a plant and servo alone.
+quell_Trial hold_trial(uint32_t robot, uint32_t number, uint32_t tick_count, double dt_s,
+                       const double (&pose_rad)[3] = {0, 0, 0});
 
 }  // namespace quell::lockstep

@@ -1,0 +1,164 @@
+#include "quell/lockstep/validate.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+namespace quell::lockstep {
+
+namespace {
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+// `field` = v must be finite and in [lo, hi].
+std::optional<std::string> in_range(double v, double lo, double hi, const std::string& field, const char* unit) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return std::nullopt;
+  if (!std::isfinite(v)) return field + " = " + number(v) + " is not finite";
+  return field + " = " + number(v) + " is outside [" + number(lo) + ", " + number(hi) + "]" +
+         (*unit != '\0' ? std::string(" ") + unit : std::string());
+}
+
+template <std::size_t N>
+std::optional<std::string> all_within(const double (&values)[N], double bound, const char* field, const char* unit) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (auto r = in_range(values[i], -bound, bound, std::string(field) + "[" + std::to_string(i) + "]", unit)) return r;
+  }
+  return std::nullopt;
+}
+
+// The first reason of several, in order.
+template <class... Checks>
+std::optional<std::string> first_of(const Checks&... checks) {
+  std::optional<std::string> result;
+  ((result = result ? result : checks), ...);
+  return result;
+}
+
+std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
+  const std::string at = "shaper[" + std::to_string(axis) + "]";
+  // The enum's bytes as they came off the wire: a value outside the enum must not be loaded as
+  // one (undefined behaviour, and UBSan's abort).
+  int32_t type = 0;
+  static_assert(sizeof type == sizeof a.type);
+  std::memcpy(&type, &a.type, sizeof type);
+  if (type < quell_SHAPER_NONE || type > quell_SHAPER_LIST)
+    return at + ".type = " + std::to_string(type) + " is no known shaper";
+  if (a.impulse_count < 1 || a.impulse_count > quell_MAX_IMPULSES) {
+    return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +
+           std::to_string(quell_MAX_IMPULSES) + "]";
+  }
+  double sum = 0;
+  for (int k = 0; k < a.impulse_count; ++k) {
+    const std::string impulse = "[" + std::to_string(k) + "]";
+    // Amplitudes may be negative (specified-negative shapers), never beyond ±2 with a sum of 1.
+    if (auto r = in_range(a.amplitude[k], -2, 2, at + ".amplitude" + impulse, "")) return r;
+    if (auto r = in_range(a.time_s[k], 0, limits::kMaxImpulseTime_s, at + ".time_s" + impulse, "s")) return r;
+    if (k == 0 && a.time_s[0] != 0) return at + ".time_s[0] = " + number(a.time_s[0]) + ": the first impulse is at 0";
+    if (k > 0 && a.time_s[k] < a.time_s[k - 1]) {
+      return at + ".time_s" + impulse + " = " + number(a.time_s[k]) + " is before the impulse ahead of it";
+    }
+    sum += a.amplitude[k];
+  }
+  if (std::abs(sum - 1) > 1e-9)
+    return at + ": amplitudes sum to " + number(sum) + ", not 1 (the move would end elsewhere)";
+  if (auto r = first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
+                        in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", "")))
+    return r;
+  // The two-impulse shapers of the paper (eqs. 15-17, 21): A1 in [0.5, 1] and T2 > 0.
+  const bool two_impulse = a.type == quell_SHAPER_ZV || a.type == quell_SHAPER_IST || a.type == quell_SHAPER_TVIST ||
+                           a.type == quell_SHAPER_LIST;
+  if (two_impulse) {
+    if (auto r = in_range(a.amplitude[0], 0.5, 1, at + ".amplitude[0] (A1)", "")) return r;
+    if (a.impulse_count == 2 && !(a.time_s[1] > 0))
+      return at + ".time_s[1] (T2) = " + number(a.time_s[1]) + " must be > 0";
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> invalid_reason(const quell_JointTorque& s) {
+  return all_within(s.motor_torque_Nm, limits::kMaxTorque_Nm, "motor_torque_Nm", "N·m");
+}
+
+std::optional<std::string> invalid_reason(const quell_JointCommand& s) {
+  return first_of(all_within(s.position_rad, limits::kMaxLinkAngle_rad, "position_rad", "rad"),
+                  all_within(s.velocity_rad_s, limits::kMaxLinkRate_rad_s, "velocity_rad_s", "rad/s"),
+                  all_within(s.acceleration_rad_s2, limits::kMaxAngularAccel_rad_s2, "acceleration_rad_s2", "rad/s²"));
+}
+
+std::optional<std::string> invalid_reason(const quell_PlantState& s) {
+  return first_of(in_range(s.time_s, 0, limits::kMaxTime_s, "time_s", "s"),
+                  all_within(s.motor_angle_rad, limits::kMaxMotorAngle_rad, "motor_angle_rad", "rad"),
+                  all_within(s.motor_rate_rad_s, limits::kMaxMotorRate_rad_s, "motor_rate_rad_s", "rad/s"),
+                  all_within(s.link_angle_rad, limits::kMaxLinkAngle_rad, "link_angle_rad", "rad"),
+                  all_within(s.link_rate_rad_s, limits::kMaxLinkRate_rad_s, "link_rate_rad_s", "rad/s"),
+                  all_within(s.link_accel_rad_s2, limits::kMaxAngularAccel_rad_s2, "link_accel_rad_s2", "rad/s²"),
+                  all_within(s.p_WTip_W_m, limits::kMaxPosition_m, "p_WTip_W_m", "m"),
+                  all_within(s.a_WTip_W_m_s2, limits::kMaxAcceleration_m_s2, "a_WTip_W_m_s2", "m/s²"));
+}
+
+std::optional<std::string> invalid_reason(const quell_Acceleration& s) {
+  return first_of(in_range(s.time_s, 0, limits::kMaxTime_s, "time_s", "s"),
+                  all_within(s.specific_force_S_m_s2, limits::kMaxAcceleration_m_s2, "specific_force_S_m_s2", "m/s²"));
+}
+
+std::optional<std::string> invalid_reason(const quell_Trial& s) {
+  if (std::memchr(s.mode, '\0', sizeof s.mode) == nullptr || s.mode[0] == '\0') return std::string("mode is empty");
+  if (auto r = first_of(in_range(s.dt_s, limits::kMinDt_s, limits::kMaxDt_s, "dt_s", "s"),
+                        in_range(s.payload_kg, 0, limits::kMaxPayload_kg, "payload_kg", "kg"),
+                        in_range(s.ramp_fraction, 1e-6, 0.5, "ramp_fraction", "")))
+    return r;
+  const double duration = static_cast<double>(s.tick_count) * s.dt_s;
+  if (s.tick_count == 0 || duration > limits::kMaxTrialDuration_s) {
+    return "tick_count = " + std::to_string(s.tick_count) + " at dt_s " + number(s.dt_s) + " is outside (0, " +
+           number(limits::kMaxTrialDuration_s) + "] s of trial";
+  }
+  // One point holds a pose (hold_trial); the shaper needs two, and says so itself.
+  if (s.point_count < 1 || s.point_count > quell_MAX_POINTS) {
+    return "point_count = " + std::to_string(s.point_count) + " is outside [1, " + std::to_string(quell_MAX_POINTS) +
+           "]";
+  }
+  for (int p = 0; p < s.point_count; ++p) {
+    if (auto r = all_within(s.points_rad[p], limits::kMaxLinkAngle_rad,
+                            ("points_rad[" + std::to_string(p) + "]").c_str(), "rad"))
+      return r;
+  }
+  for (int k = 0; k + 1 < s.point_count; ++k) {
+    if (auto r = in_range(s.durations_s[k], 1e-3, limits::kMaxSegment_s, "durations_s[" + std::to_string(k) + "]", "s"))
+      return r;
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (auto r = axis_shaper(s.shaper[axis], axis)) return r;
+  }
+  return first_of(
+      in_range(s.residual_start_s, 0, duration, "residual_start_s", "s (the trial's length)"),
+      in_range(s.residual_window_s, 1e-3, duration - (std::isfinite(s.residual_start_s) ? s.residual_start_s : 0),
+               "residual_window_s", "s (what is left of the trial)"));
+}
+
+quell_Trial hold_trial(uint32_t robot, uint32_t number, uint32_t tick_count, double dt_s, const double (&pose_rad)[3]) {
+  quell_Trial t{};
+  t.robot = robot;
+  t.number = number;
+  std::strncpy(t.mode, "none", sizeof t.mode - 1);
+  t.dt_s = dt_s;
+  t.tick_count = tick_count;
+  t.point_count = 1;
+  for (int i = 0; i < 3; ++i) t.points_rad[0][i] = pose_rad[i];
+  t.ramp_fraction = 0.25;
+  for (auto& axis : t.shaper) {
+    axis.type = quell_SHAPER_NONE;
+    axis.impulse_count = 1;
+    axis.amplitude[0] = 1;
+  }
+  t.residual_window_s = static_cast<double>(tick_count) * dt_s;
+  return t;
+}
+
+}  // namespace quell::lockstep

@@ -1,0 +1,136 @@
+// Writes bad samples into a running launch, as a broken or hostile participant on its domain
+// would (issue #7, "topic data from outside"):
+//   topic_injector --domain D [--robot R] --what acceleration|trial [--after-tick N]
+// acceleration: once the launch's Acceleration passes tick N, Acceleration samples that are
+//   NaN, huge, out of time, stale, of another trial, beyond the trial and of another robot;
+// trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]).
+// Prints what it wrote and exits 0; 1 when the launch never got that far (60 s).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <thread>
+
+#include "quell/dds/error.hpp"
+#include "quell/dds/qos.hpp"
+#include "quell/dds/waitset.hpp"
+#include "quell/lockstep/session.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Options {
+  uint32_t domain = 0;
+  uint32_t robot = 0;
+  std::string what;
+  uint32_t after_tick = 200;
+};
+
+// The (trial, tick) of the launch's newest Acceleration sample for `robot`, once past `tick`.
+std::optional<std::pair<uint32_t, uint32_t>> await_tick(quell::dds::Participant& participant,
+                                                        const quell::dds::Topic<quell_Acceleration>& topic,
+                                                        uint32_t robot, uint32_t tick) {
+  // Keep-last, so that this watcher never holds the lockstep back.
+  quell::dds::Qos qos = quell::dds::qos::for_reader(quell::dds::qos::lockstep_stream());
+  dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 8);
+  quell::dds::Reader<quell_Acceleration> reader(participant, topic, qos);
+  quell::dds::WaitSet waitset(participant);
+  quell::dds::Entity condition(dds_create_readcondition(reader.handle(), DDS_ANY_STATE));
+  waitset.attach(condition.handle(), 1);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  std::optional<std::pair<uint32_t, uint32_t>> seen;
+  while (!seen && std::chrono::steady_clock::now() < deadline) {
+    waitset.wait_until(std::chrono::steady_clock::now() + 50ms);
+    reader.take_each([&](const quell_Acceleration& a, const dds_sample_info_t& info) {
+      if (info.valid_data && a.robot == robot && a.tick >= tick) seen = {a.trial, a.tick};
+    });
+  }
+  waitset.detach(condition.handle());
+  return seen;
+}
+
+int inject_acceleration(const Options& o, quell::dds::Participant& participant) {
+  quell::dds::Topic<quell_Acceleration> topic(participant);
+  quell::dds::Writer<quell_Acceleration> writer(participant, topic,
+                                                quell::dds::qos::lockstep_stream().identity("injector", o.robot));
+  const auto at = await_tick(participant, topic, o.robot, o.after_tick);
+  if (!at) {
+    std::cerr << "topic_injector: the launch never passed tick " << o.after_tick << std::endl;
+    return 1;
+  }
+  const auto [trial, tick] = *at;
+  auto sample = [&](uint32_t robot, uint32_t tr, uint32_t t, double time_s, double f) {
+    quell_Acceleration a{};
+    a.robot = robot;
+    a.trial = tr;
+    a.tick = t;
+    a.time_s = time_s;
+    a.specific_force_S_m_s2[0] = f;
+    a.specific_force_S_m_s2[2] = 9.81;
+    writer.write(a);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const uint32_t ahead = tick + 20;                // a tick the learner has not reached yet
+  sample(o.robot, trial, ahead, 1.0, nan);         // invalid: not finite
+  sample(o.robot, trial, ahead, 1.0, 1e9);         // invalid: beyond any accelerometer
+  sample(o.robot, trial, ahead, -5.0, 0.0);        // invalid: before time began
+  sample(o.robot, trial, 1, 0.001, 0.0);           // stale
+  sample(o.robot, trial + 1000, ahead, 1.0, 0.0);  // another trial
+  sample(o.robot, trial, 4000000000u, 1.0, 0.0);   // beyond the trial
+  sample(o.robot + 1, trial, ahead, 1.0, 0.0);     // another robot
+  std::cout << "topic_injector: wrote 7 bad Acceleration samples in trial " << trial << " at tick " << tick
+            << std::endl;
+  std::this_thread::sleep_for(500ms);  // delivered before the writer goes
+  return 0;
+}
+
+int inject_trial(const Options& o, quell::dds::Participant& participant) {
+  quell::dds::Topic<quell_Acceleration> accel_topic(participant);
+  quell::dds::Topic<quell_Trial> trial_topic(participant);
+  quell::dds::Reader<quell_Trial> trials(participant, trial_topic,
+                                         quell::dds::qos::for_reader(quell::dds::qos::latched_state()));
+  quell::dds::Writer<quell_Trial> writer(participant, trial_topic,
+                                         quell::dds::qos::latched_state().identity("injector", o.robot));
+  const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick);
+  std::optional<quell_Trial> current;
+  trials.take_each([&](const quell_Trial& t, const dds_sample_info_t& info) {
+    if (info.valid_data && t.robot == o.robot) current = t;
+  });
+  if (!at || !current) {
+    std::cerr << "topic_injector: the launch never passed tick " << o.after_tick << std::endl;
+    return 1;
+  }
+  quell_Trial bad = *current;
+  bad.number = current->number + 1;
+  bad.shaper[0].amplitude[0] = 1.7;
+  bad.shaper[0].amplitude[1] = -0.7;
+  bad.shaper[0].impulse_count = 2;
+  bad.shaper[0].type = quell_SHAPER_LIST;
+  bad.shaper[0].time_s[1] = 0.1;
+  writer.write(bad);
+  std::cout << "topic_injector: wrote Trial " << bad.number << " with A1 = 1.7 at tick " << at->second << std::endl;
+  std::this_thread::sleep_for(1s);  // delivered before the writer goes
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Writes bad samples into a running Quell launch (a test tool)"};
+  Options o;
+  app.add_option("--domain", o.domain)->required();
+  app.add_option("--robot", o.robot);
+  app.add_option("--what", o.what)->required()->check(CLI::IsMember({"acceleration", "trial"}));
+  app.add_option("--after-tick", o.after_tick);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    quell::dds::Participant participant(o.domain, "injector");
+    return o.what == "trial" ? inject_trial(o, participant) : inject_acceleration(o, participant);
+  } catch (const std::exception& e) {
+    std::cerr << "topic_injector: " << e.what() << std::endl;
+    return 1;
+  }
+}

@@ -1,0 +1,89 @@
+// Topic data from outside, end to end (issue #7): a participant on the launch's domain writes
+// bad Acceleration samples (refused, counted, reported, the run unchanged) or an impossible
+// Trial (every component refuses it and the run stops, naming the writer).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+
+namespace quell::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+class TopicInput : public ::testing::Test {
+ protected:
+  DdsIsolation iso = isolate_dds();
+  std::string dir = test_dir();
+  int runs_ = 0;
+
+  struct Result {
+    int exit_code;
+    nlohmann::json summary;
+    std::string log;
+  };
+
+  // A five-process launch; with `what`, topic_injector writes into it past tick 300.
+  Result launch(const std::vector<std::string>& args, const std::string& what = "") {
+    const std::string out = dir + "/out-" + std::to_string(++runs_);
+    const std::string config = out + ".toml";
+    write_launch_config(config, iso.domain, QUELL_DEPLOY_DIR, 0.8);
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config, "--out", out, "--deployment", "processes"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::optional<Child> injector;
+    if (!what.empty()) {
+      injector.emplace(std::vector<std::string>{built_program("topic_injector"), "--domain", std::to_string(iso.domain),
+                                                "--what", what, "--after-tick", "300"},
+                       std::map<std::string, std::string>{}, out + "-injector.log");
+    }
+    Child launcher(argv, {}, out + ".log");
+    const auto code = launcher.wait_for(300s);
+    Result r{code.value_or(-1), nullptr, launcher.log()};
+    if (injector) {
+      EXPECT_EQ(injector->wait_for(60s), 0) << injector->log();
+      r.log += injector->log();
+    }
+    if (std::filesystem::exists(out + "/summary.json"))
+      r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    return r;
+  }
+};
+
+std::vector<std::string> digests(const nlohmann::json& summary) {
+  std::vector<std::string> d;
+  if (!summary.is_null())
+    for (const auto& run : summary["runs"]) d.push_back(run["accel_sha256"]);
+  return d;
+}
+
+TEST_F(TopicInput, BadAccelerationSamplesAreRefusedCountedReportedAndChangeNothing) {
+  const std::vector<std::string> args{"--trajectory", "1", "--mode", "none"};
+  const auto clean = launch(args);
+  const auto injected = launch(args, "acceleration");
+  ASSERT_EQ(clean.exit_code, 0) << clean.log;
+  ASSERT_EQ(injected.exit_code, 0) << injected.log;
+  ASSERT_NE(injected.log.find("topic_injector: wrote 7 bad Acceleration samples"), std::string::npos) << injected.log;
+  EXPECT_EQ(digests(injected.summary), digests(clean.summary)) << "a refused sample must change nothing";
+  // The learner's line for the run: what it dropped, and why the first invalid one.
+  for (const char* count : {"Acceleration dropped", "1 stale", "1 wrong trial", "1 out of range", "3 invalid",
+                            "specific_force_S_m_s2[0] = nan is not finite"}) {
+    EXPECT_NE(injected.log.find(count), std::string::npos) << count << "\n" << injected.log;
+  }
+  EXPECT_EQ(clean.log.find("dropped"), std::string::npos) << clean.log;
+}
+
+TEST_F(TopicInput, AnImpossibleTrialStopsTheRunNamingItsWriterAndTheField) {
+  const auto r = launch({"--trajectory", "1", "--mode", "none,ist,tvist"}, "trial");
+  ASSERT_NE(r.log.find("topic_injector: wrote Trial"), std::string::npos) << r.log;
+  EXPECT_EQ(r.exit_code, 1) << r.log;
+  EXPECT_NE(r.log.find("from injector rejected: shaper[0].amplitude[0] (A1) = 1.7 is outside [0.5, 1]"),
+            std::string::npos)
+      << r.log;
+}
+
+}  // namespace
+}  // namespace quell::test
