@@ -37,6 +37,7 @@ struct Component {
   std::string name;
   std::vector<std::string> argv;
   std::string log;  // empty: stdout and stderr are the launcher's
+  std::vector<std::string> env;  // NAME=VALUE over the launcher's environment
   pid_t pid = -1;
   std::optional<int> exit_code;
 };
@@ -59,7 +60,17 @@ void spawn(Component& c) {
   std::vector<char*> args;
   for (auto& a : c.argv) args.push_back(a.data());
   args.push_back(nullptr);
-  const int rc = posix_spawn(&c.pid, args[0], &actions, &attr, args.data(), environ);
+  std::vector<char*> envp;
+  for (auto& e : c.env) envp.push_back(e.data());
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view entry(*e);
+    const bool replaced = std::any_of(c.env.begin(), c.env.end(), [&](const std::string& mine) {
+      return entry.substr(0, entry.find('=') + 1) == std::string_view(mine).substr(0, mine.find('=') + 1);
+    });
+    if (!replaced) envp.push_back(*e);
+  }
+  envp.push_back(nullptr);
+  const int rc = posix_spawn(&c.pid, args[0], &actions, &attr, args.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error("cannot start " + c.name + " (" + c.argv[0] + "): " + std::strerror(rc));
@@ -113,6 +124,21 @@ void stop_all(std::vector<Component>& components, std::chrono::milliseconds grac
       c.exit_code = 137;
     }
   }
+}
+
+// Runs deploy/security/make-credentials into `dir` for `domain`: "" or why it failed.
+std::string make_credentials(const std::string& dir, uint32_t domain, const std::string& log) {
+  Component maker("make-credentials", {QUELL_MAKE_CREDENTIALS, "--force", dir, std::to_string(domain)}, log);
+  try {
+    spawn(maker);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  int status = 0;
+  if (waitpid(maker.pid, &status, 0) != maker.pid) return "make-credentials: " + std::string(std::strerror(errno));
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+  return "make-credentials failed (" + how_it_ended(WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) +
+         "):\n" + tail(log, 6);
 }
 
 }  // namespace
@@ -196,6 +222,23 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
       std::printf("quell: %s on %s (%s)\n", c.name.c_str(), network->host(h).c_str(),
                   NetnsTopology::address(h).c_str());
     }
+  }
+  // --secure: credentials made for this launch (deploy/security/make-credentials), the
+  // security configuration layered over the network's, one identity per process.
+  if (config.secure) {
+    const std::string credentials = std::filesystem::absolute(std::filesystem::path(config.out_dir) / "security");
+    if (const auto why = make_credentials(credentials, config.domain, (logs / "credentials.log").string());
+        !why.empty()) {
+      std::cerr << "quell-launch: --secure: " << why << "\n";
+      return kExitFailure;
+    }
+    const char* network_uri = std::getenv("CYCLONEDDS_URI");
+    const std::string base =
+        network_uri != nullptr && *network_uri != '\0' ? network_uri : "file://" QUELL_LOOPBACK_CONFIG;
+    setenv("CYCLONEDDS_URI", (base + ",file://" QUELL_SECURITY_CONFIG).c_str(), 1);
+    setenv("QUELL_SECURITY_DIR", credentials.c_str(), 1);
+    for (auto& c : components) c.env.push_back("QUELL_DDS_IDENTITY=" + c.name);
+    std::printf("quell: DDS Security on: credentials of this launch in %s (keys 0600)\n", credentials.c_str());
   }
   // Components played from outside (a real sensor, another vendor's DDS program) are not
   // started; the learner's handshake waits for them as for any other.

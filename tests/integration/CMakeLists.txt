@@ -59,3 +59,14 @@ target_compile_definitions(topic_input_test PRIVATE
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(topic_input_test quell-launch topic_injector)
 gtest_discover_tests(topic_input_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+
+# DDS Security: --secure, credentials, intruders, the wire.
+find_program(TSHARK tshark REQUIRED)
+add_executable(security_test security_test.cpp)
+target_link_libraries(security_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(security_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
+  QUELL_TSHARK_BIN="${TSHARK}")
+add_dependencies(security_test quell-launch topic_injector)
+gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)

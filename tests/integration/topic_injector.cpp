@@ -4,7 +4,8 @@
 // acceleration: once the launch's Acceleration passes tick N, Acceleration samples that are
 //   NaN, huge, out of time, stale, of another trial, beyond the trial and of another robot;
 // trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]).
-// Prints what it wrote and exits 0; 1 when the launch never got that far (60 s).
+// Prints what it wrote and exits 0; 1 when it saw no Acceleration that far (--wait-s, 60 s)
+// or DDS refused it an entity (DDS Security: no credentials, no permission).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -27,12 +28,13 @@ struct Options {
   uint32_t robot = 0;
   std::string what;
   uint32_t after_tick = 200;
+  int wait_s = 60;
 };
 
 // The (trial, tick) of the launch's newest Acceleration sample for `robot`, once past `tick`.
 std::optional<std::pair<uint32_t, uint32_t>> await_tick(quell::dds::Participant& participant,
                                                         const quell::dds::Topic<quell_Acceleration>& topic,
-                                                        uint32_t robot, uint32_t tick) {
+                                                        uint32_t robot, uint32_t tick, int wait_s) {
   // Keep-last, so that this watcher never holds the lockstep back.
   quell::dds::Qos qos = quell::dds::qos::for_reader(quell::dds::qos::lockstep_stream());
   dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 8);
@@ -40,7 +42,7 @@ std::optional<std::pair<uint32_t, uint32_t>> await_tick(quell::dds::Participant&
   quell::dds::WaitSet waitset(participant);
   quell::dds::Entity condition(dds_create_readcondition(reader.handle(), DDS_ANY_STATE));
   waitset.attach(condition.handle(), 1);
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(wait_s);
   std::optional<std::pair<uint32_t, uint32_t>> seen;
   while (!seen && std::chrono::steady_clock::now() < deadline) {
     waitset.wait_until(std::chrono::steady_clock::now() + 50ms);
@@ -56,9 +58,10 @@ int inject_acceleration(const Options& o, quell::dds::Participant& participant) 
   quell::dds::Topic<quell_Acceleration> topic(participant);
   quell::dds::Writer<quell_Acceleration> writer(participant, topic,
                                                 quell::dds::qos::lockstep_stream().identity("injector", o.robot));
-  const auto at = await_tick(participant, topic, o.robot, o.after_tick);
+  const auto at = await_tick(participant, topic, o.robot, o.after_tick, o.wait_s);
   if (!at) {
-    std::cerr << "topic_injector: the launch never passed tick " << o.after_tick << std::endl;
+    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
+              << std::endl;
     return 1;
   }
   const auto [trial, tick] = *at;
@@ -94,13 +97,14 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
                                          quell::dds::qos::for_reader(quell::dds::qos::latched_state()));
   quell::dds::Writer<quell_Trial> writer(participant, trial_topic,
                                          quell::dds::qos::latched_state().identity("injector", o.robot));
-  const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick);
+  const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick, o.wait_s);
   std::optional<quell_Trial> current;
   trials.take_each([&](const quell_Trial& t, const dds_sample_info_t& info) {
     if (info.valid_data && t.robot == o.robot) current = t;
   });
   if (!at || !current) {
-    std::cerr << "topic_injector: the launch never passed tick " << o.after_tick << std::endl;
+    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
+              << std::endl;
     return 1;
   }
   quell_Trial bad = *current;
@@ -125,6 +129,7 @@ int main(int argc, char** argv) {
   app.add_option("--robot", o.robot);
   app.add_option("--what", o.what)->required()->check(CLI::IsMember({"acceleration", "trial"}));
   app.add_option("--after-tick", o.after_tick);
+  app.add_option("--wait-s", o.wait_s, "how long to wait for the launch's Acceleration [s]");
   CLI11_PARSE(app, argc, argv);
   try {
     quell::dds::Participant participant(o.domain, "injector");

@@ -268,8 +268,11 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
     config.list_trials = f.trials;
   }
   if (f.secure) config.secure = true;
-  if (config.secure) throw ConfigError("--secure (dds.secure): DDS Security arrives with issue #7");
   finalise(config);
+  if (config.secure && config.campaign.deployment == "single") {
+    throw ConfigError("--secure (dds.secure): a single-process deployment sends nothing over DDS; use --deployment "
+                      "processes or netns");
+  }
   config.campaign.servo = servo::load_servo_config(config.servo_config);
   config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
   config.description = describe(config);

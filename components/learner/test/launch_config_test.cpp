@@ -86,8 +86,10 @@ TEST(LaunchConfig, BadValuesAreNamed) {
   EXPECT_EQ(error_of(f), "--external: the single-process deployment has no processes to leave out (use processes)");
   const std::string path = write("bad.toml", "[report]\nplots = \"yes\"\n");
   EXPECT_EQ(error_of({}, path), path + ":2: report.plots must be true or false");
-  const std::string secure = write("secure.toml", "[dds]\nsecure = true\n");
-  EXPECT_EQ(error_of({}, secure), "--secure (dds.secure): DDS Security arrives with issue #7");
+  const std::string secure = write("secure.toml", "[run]\ndeployment = \"single\"\n[dds]\nsecure = true\n");
+  EXPECT_EQ(error_of({}, secure),
+            "--secure (dds.secure): a single-process deployment sends nothing over DDS; use --deployment processes or "
+            "netns");
   const std::string unknown = write("unknown.toml", "[report]\nplot = true\n");
   EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
 }
