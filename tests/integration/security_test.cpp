@@ -32,8 +32,8 @@ class Security : public ::testing::Test {
   std::vector<std::string> launcher(const std::string& out, std::vector<std::string> args) {
     const std::string config = out + ".toml";
     write_launch_config(config, iso.domain, QUELL_DEPLOY_DIR, 0.8);
-    std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config, "--out", out, "--deployment", "processes",
-                                  "--trajectory", "1"};
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config",  config,         "--out", out,
+                                  "--deployment",   "processes", "--trajectory", "1"};
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
@@ -63,8 +63,15 @@ class Security : public ::testing::Test {
   }
   // topic_injector into this test's domain.
   std::vector<std::string> injector(const std::string& what) const {
-    return {built_program("topic_injector"), "--domain", std::to_string(iso.domain), "--what", what,
-            "--after-tick", "300", "--wait-s", "20"};
+    return {built_program("topic_injector"),
+            "--domain",
+            std::to_string(iso.domain),
+            "--what",
+            what,
+            "--after-tick",
+            "300",
+            "--wait-s",
+            "20"};
   }
 };
 
@@ -93,7 +100,7 @@ TEST_F(Security, ASecureRunGivesTheOpenDigestsWithOwnerOnlyCredentials) {
   EXPECT_EQ(digests(secure.summary).size(), 2u);
   EXPECT_NE(secure.log.find("DDS Security on"), std::string::npos) << secure.log;
   const std::string credentials = dir + "/out-2/security";
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::stat(credentials.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0700u);
   int keys = 0;
@@ -143,8 +150,9 @@ TEST_F(Security, OnTheWireNoTopicTypeOrSampleIsReadable) {
     EXPECT_TRUE(tshark.wait_for(20s).has_value());
     EXPECT_EQ(r.exit_code, 0) << r.log;
     Capture c;
-    Child fields({QUELL_TSHARK_BIN, "-r", file, "-Y", "rtps.param.topicName", "-T", "fields", "-e", "rtps.param.topicName"},
-                 {}, dir + "/" + name + "-topics.txt");
+    Child fields(
+        {QUELL_TSHARK_BIN, "-r", file, "-Y", "rtps.param.topicName", "-T", "fields", "-e", "rtps.param.topicName"}, {},
+        dir + "/" + name + "-topics.txt");
     EXPECT_EQ(fields.wait_for(60s), 0);
     std::ifstream names(dir + "/" + name + "-topics.txt");
     for (std::string line; std::getline(names, line);)

@@ -1,0 +1,24 @@
+# libFuzzer targets (the fuzz preset: clang, ASan, UBSan), run for a bounded time by ctest
+# (label fuzz, under a minute together). Seeds: tests/fuzz/corpus/* and the shipped deploy/
+# files; what a run finds new goes to the build tree, never into the sources.
+add_executable(config_fuzzer config_fuzzer.cpp)
+target_link_libraries(config_fuzzer PRIVATE quell_plant quell_accel quell_motion quell_common quell_warnings)
+add_executable(sample_fuzzer sample_fuzzer.cpp)
+target_link_libraries(sample_fuzzer PRIVATE quell_common quell_warnings)
+foreach(fuzzer config_fuzzer sample_fuzzer)
+  target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+endforeach()
+add_custom_target(quell_fuzzers DEPENDS config_fuzzer sample_fuzzer)
+
+set(QUELL_FUZZ_SECONDS 25 CACHE STRING "How long ctest runs each fuzzer [s]")
+set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+function(fuzz_test name fuzzer)
+  set(found ${CMAKE_CURRENT_BINARY_DIR}/found/${name})
+  file(MAKE_DIRECTORY ${found})
+  # -timeout: one input taking over 5 s is a finding (a hang); -rss_limit_mb: so is 1 GB.
+  add_test(NAME ${name} COMMAND ${fuzzer} -max_total_time=${QUELL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=1024
+                                -print_final_stats=1 ${found} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 120)
+endfunction()
+fuzz_test(Fuzz.ConfigAndTrajectoryFiles $<TARGET_FILE:config_fuzzer> ${corpus}/config ${PROJECT_SOURCE_DIR}/deploy)
+fuzz_test(Fuzz.TopicSamplesAndTheTickRule $<TARGET_FILE:sample_fuzzer> ${corpus}/sample)

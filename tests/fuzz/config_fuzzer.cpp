@@ -1,0 +1,65 @@
+// libFuzzer target: any text as a configuration or trajectory file. Every loader must either
+// return a value or refuse with ConfigError (std::invalid_argument) naming the problem:
+// anything else (another exception, a crash, a sanitizer report) is a finding.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include "quell/accel/config.hpp"
+#include "quell/config.hpp"
+#include "quell/plant/config.hpp"
+#include "quell/shaper/trajectory.hpp"
+
+namespace {
+
+// The loaders read files: the input goes to one in /dev/shm (memory, private to this process).
+const std::string& input_path() {
+  static const std::string path = "/dev/shm/quell-config-fuzz-" + std::to_string(::getpid()) + ".toml";
+  return path;
+}
+
+template <class Load>
+void loads_or_refuses(Load&& load) {
+  try {
+    load();
+  } catch (const std::invalid_argument&) {
+    // ConfigError and the libraries' own range checks: a clear refusal.
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
+  const std::string& path = input_path();
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  }
+  loads_or_refuses([&] { (void)quell::plant::load_plant_config(path); });
+  loads_or_refuses([&] { (void)quell::accel::load_accel_config(path); });
+  loads_or_refuses([&] {
+    auto limits = quell::shaper::JointLimits::defaults();
+    (void)quell::shaper::load_trajectory_file(path, limits);
+  });
+  // The reader itself, with every kind of value a key can hold.
+  loads_or_refuses([&] {
+    quell::ConfigReader r(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.toml");
+    double x = 0;
+    int64_t n = 0;
+    bool b = false;
+    std::string text;
+    std::vector<double> xs;
+    std::vector<std::vector<double>> rows;
+    r.number("a.x", x, -1e3, 1e3, "m");
+    r.integer("a.n", n, 0, 100);
+    r.boolean("a.b", b);
+    r.text("a.text", text, 64);
+    r.numbers("a.xs", xs, 1, 8, -1, 1, "");
+    r.number_rows("a.rows", rows, 1, 8, 3, -360, 360, "deg");
+    r.reject_unknown_keys();
+  });
+  return 0;
+}
