@@ -327,7 +327,9 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
       zeta += identified_[i]->damping_ratio / static_cast<double>(axes.size());
     }
     const auto zv = shaper::design(shaper::ShaperKind::kZv, f, zeta);
-    return ShaperParameters{zv[0].amplitude, zv[1].time_s};
+    // A user's own starting point wins (the group's first axis's, as both axes share one).
+    return ShaperParameters{config_.list_initial_a1[axes[0]].value_or(zv[0].amplitude),
+                            config_.list_initial_t2_s[axes[0]].value_or(zv[1].time_s)};
   };
   auto learns = [&](int i) { return identified_[i].has_value() && !config_.list_fixed_ist[i]; };
   if (learns(0)) groups.push_back({{0}, AxisLearner(initial({0}), config_.list)});

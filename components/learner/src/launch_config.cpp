@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
@@ -47,6 +48,16 @@ LaunchConfig load_launch_config(const std::string& path) {
     if (axis != std::floor(axis))
       throw ConfigError(path + ": list.fixed_ist_axes: axis numbers are 1, 2 or 3, got " + std::to_string(axis));
     c.campaign.list_fixed_ist[static_cast<std::size_t>(axis) - 1] = true;
+  }
+  // A user's own Step 1: one value for every axis, or one per axis.
+  for (auto [key, target, lo, hi, unit] :
+       {std::tuple{"list.initial_a1", &c.campaign.list_initial_a1, 0.5, 1.0, ""},
+        std::tuple{"list.initial_t2_s", &c.campaign.list_initial_t2_s, 0.001, 10.0, "s"}}) {
+    std::vector<double> v;
+    r.numbers(key, v, 1, 3, lo, hi, unit);
+    if (v.size() == 2) throw ConfigError(path + ": " + key + ": one value for every axis, or one per axis (3)");
+    for (std::size_t i = 0; i < v.size() && !v.empty(); ++i) (*target)[i] = v[i];
+    if (v.size() == 1) (*target)[1] = (*target)[2] = v[0];
   }
   r.number("list.improvement", c.campaign.list.improvement, 0, 0.5, "");
   r.number("list.t2_band", c.campaign.list.t2_band, 0.05, 0.9, "");
@@ -181,6 +192,11 @@ std::string describe(const LaunchConfig& c) {
   line("list.trials", std::to_string(k.list_trials));
   line("list.fixed_ist_axes",
        std::to_string(k.list_fixed_ist[0]) + std::to_string(k.list_fixed_ist[1]) + std::to_string(k.list_fixed_ist[2]));
+  // Only when given, so that the fingerprints of launches without them stay as they were.
+  for (int i = 0; i < 3; ++i) {
+    if (k.list_initial_a1[i]) line("list.initial_a1[" + std::to_string(i) + "]", g17(*k.list_initial_a1[i]));
+    if (k.list_initial_t2_s[i]) line("list.initial_t2_s[" + std::to_string(i) + "]", g17(*k.list_initial_t2_s[i]));
+  }
   line("list.improvement", g17(k.list.improvement));
   line("list.t2_band", g17(k.list.t2_band));
   line("plant file sha256", file_digest(c.plant_config));
@@ -270,8 +286,9 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (f.secure) config.secure = true;
   finalise(config);
   if (config.secure && config.campaign.deployment == "single") {
-    throw ConfigError("--secure (dds.secure): a single-process deployment sends nothing over DDS; use --deployment "
-                      "processes or netns");
+    throw ConfigError(
+        "--secure (dds.secure): a single-process deployment sends nothing over DDS; use --deployment "
+        "processes or netns");
   }
   config.campaign.servo = servo::load_servo_config(config.servo_config);
   config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;

@@ -94,5 +94,32 @@ TEST(LaunchConfig, BadValuesAreNamed) {
   EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
 }
 
+// [list] initial_a1, initial_t2_s: a user's own Step 1, checked like every key, and part of
+// the launch's fingerprint.
+TEST(LaunchConfig, AUsersOwnStartingPointIsCheckedAndKept) {
+  const std::string deploy = std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().string();
+  auto file = [&](const std::string& list) {
+    return write("start.toml", "[files]\nplant = \"" + deploy + "/plant.toml\"\nservo = \"" + deploy +
+                                   "/servo.toml\"\naccel = \"" + deploy + "/accel.toml\"\n[list]\n" + list);
+  };
+  const auto plain = resolve_launch({}, file(""));
+  const auto given = resolve_launch({}, file("initial_a1 = 0.6\ninitial_t2_s = [0.08, 0.09, 0.1]\n"));
+  EXPECT_FALSE(plain.campaign.list_initial_a1[0].has_value());
+  EXPECT_EQ(given.campaign.list_initial_a1[2], 0.6);
+  EXPECT_EQ(given.campaign.list_initial_t2_s[1], 0.09);
+  EXPECT_NE(given.fingerprint, plain.fingerprint);
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"initial_a1 = 1.2\n", "list.initial_a1"},
+           {"initial_a1 = 0.4\n", "allowed [0.5, 1]"},
+           {"initial_a1 = nan\n", "list.initial_a1"},
+           {"initial_t2_s = 0\n", "allowed [0.001, 10] s"},
+           {"initial_t2_s = -0.1\n", "list.initial_t2_s"},
+           {"initial_t2_s = \"fast\"\n", "list.initial_t2_s"},
+           {"initial_a1 = [0.6, 0.7]\n", "one value for every axis, or one per axis (3)"}}) {
+    const auto error = error_of({}, file(text));
+    EXPECT_NE(error.find(message), std::string::npos) << text << " -> " << error;
+  }
+}
+
 }  // namespace
 }  // namespace quell::learner

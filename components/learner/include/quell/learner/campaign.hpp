@@ -34,6 +34,8 @@ struct CampaignConfig {
   std::string deployment = "processes";
   uint32_t list_trials = 10;             // LIST's trial budget, its final trial included
   std::array<bool, 3> list_fixed_ist{};  // axes held at conventional IST during LIST
+  // A user's own Step 1 per axis ([list] initial_a1, initial_t2_s), in place of eqs. 16-17.
+  std::array<std::optional<double>, 3> list_initial_a1{}, list_initial_t2_s{};
   ListSettings list;
 };
 
