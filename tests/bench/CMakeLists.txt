@@ -7,3 +7,11 @@ target_link_libraries(quell_plant_bench PRIVATE quell_plant benchmark::benchmark
 add_executable(quell_shaper_floor shaper_floor.cpp)
 target_compile_definitions(quell_shaper_floor PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 target_link_libraries(quell_shaper_floor PRIVATE quell_direct quell_learner CLI11::CLI11 quell_warnings)
+
+# The other hot paths: shaper tick, band-pass, LIST update.
+add_executable(quell_hot_paths_bench hot_paths_bench.cpp)
+target_link_libraries(quell_hot_paths_bench PRIVATE quell_learner quell_shaper benchmark::benchmark quell_warnings)
+
+# Round trip of Quell's DDS layer between two processes (tests/bench/bench.py runs it).
+add_executable(quell_rtt_bench rtt.cpp)
+target_link_libraries(quell_rtt_bench PRIVATE quell_common CLI11::CLI11 quell_warnings)

@@ -12,9 +12,7 @@ namespace {
 
 using quell::plant::Vector3;
 
-Vector3 deg(double a, double b, double c) {
-  return Vector3(a, b, c) * (std::numbers::pi / 180.0);
-}
+Vector3 deg(double a, double b, double c) { return Vector3(a, b, c) * (std::numbers::pi / 180.0); }
 
 void BM_PlantRightHandSide(benchmark::State& state) {
   const quell::plant::RobotModel model(quell::plant::RobotParams::defaults());
@@ -66,9 +64,7 @@ void BM_PlantTick(benchmark::State& state) {
     benchmark::DoNotOptimize(sim.sample());
   }
   const auto stats = sim.integrator().stats();
-  const auto per_tick = [&](long n) {
-    return benchmark::Counter(static_cast<double>(n) / static_cast<double>(ticks));
-  };
+  const auto per_tick = [&](long n) { return benchmark::Counter(static_cast<double>(n) / static_cast<double>(ticks)); };
   state.counters["steps/tick"] = per_tick(stats.steps);
   state.counters["rhs/tick"] = per_tick(stats.rhs_evaluations);
   state.counters["jac/tick"] = per_tick(stats.jacobian_evaluations);
