@@ -6,7 +6,8 @@ in a private network namespace (this script re-executes itself under `unshare -n
 lo up, and uses deploy/cyclonedds-loopback.xml).
 
   (a) round trip of Quell's DDS layer (quell_rtt_bench) and of `ddsperf ping`/`pong`, for a
-      PlantState-sized sample, two processes on loopback;
+      PlantState-sized sample, two processes on loopback (ddsperf prints half the round
+      trip: doubled here, and checked against its ping rate);
   (b) the plant's integration per tick, alone (quell_plant_bench, BM_PlantTick at the
       default tolerances);
   (c), (d) the cost per tick of the single-process and the five-process deployments: the
@@ -175,8 +176,11 @@ def rtt_ddsperf(domain, seconds, size):
         sys.exit("bench: ddsperf printed no latency figures:\n" + out.stdout[-2000:])
     # The first second includes discovery and warm-up.
     medians, means, counts = medians[1:], means[1:], counts[1:]
-    return {"p50_us": statistics.median(medians), "mean_us": sum(m * c for m, c in zip(means, counts)) / sum(counts),
-            "count": sum(counts)}
+    # ddsperf prints half the round trip (a one-way latency): double it. Its ping waits for
+    # each pong, so 1 s / pings per second is the mean round trip too, a check of that reading.
+    return {"p50_us": 2 * statistics.median(medians),
+            "mean_us": 2 * sum(m * c for m, c in zip(means, counts)) / sum(counts),
+            "period_us": 1e6 * len(counts) / sum(counts), "count": sum(counts)}
 
 
 def google_benchmark(binary, extra=()):
@@ -284,9 +288,10 @@ def main():
     ]
     for name, value in rows:
         print("%-52s %12.2f" % (name, value))
-    print("\nround trips: ours %d (mean %.1f us, p90 %.1f, p99 %.1f), ddsperf %d (mean %.1f us); sample %d bytes"
+    print("\nround trips: ours %d (mean %.1f us, p90 %.1f, p99 %.1f), ddsperf %d (mean %.1f us, twice its printed"
+          " one-way latency; 1 s / pings per second = %.1f us); sample %d bytes"
           % (ours["count"], ours["mean_us"], ours["p90_us"], ours["p99_us"], theirs["count"], theirs["mean_us"],
-             ours["sample_bytes"]))
+             theirs["period_us"], ours["sample_bytes"]))
     print("\npeak RSS per process [MB] (VmHWM), and RSS growth over the %d-run LIST launch [MB]"
           % len(summary_long["runs"]))
     for name in sorted(peak):
