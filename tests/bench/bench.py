@@ -14,7 +14,8 @@ lo up, and uses deploy/cyclonedds-loopback.xml).
       wall time between a launch's first and last run lines over the ticks of the runs in
       between (start-up and the first run excluded);
   real-time factors (simulated seconds per wall second), d / (a + b), scaling with trial
-  length and with robots sharing a domain, and the peak RSS of every process.
+  length and with robots sharing a domain, and the peak RSS of every process with its growth
+  over a 100-trial launch.
 """
 import argparse
 import json
@@ -47,12 +48,12 @@ def in_private_network():
     return False
 
 
-def write_config(path, domain, residual_window_s=0.8, robot=0, stall_timeout_ms=1000):
+def write_config(path, domain, residual_window_s=0.8, robot=0, stall_timeout_ms=1000, extra=""):
     with open(path, "w") as f:
         f.write(f"[run]\nresidual_window_s = {residual_window_s}\n[dds]\ndomain = {domain}\nrobot = {robot}\n"
                 f"stall_timeout_ms = {stall_timeout_ms}\n"
                 f"[files]\nplant = \"{DEPLOY}/plant.toml\"\nservo = \"{DEPLOY}/servo.toml\"\n"
-                f"accel = \"{DEPLOY}/accel.toml\"\n[report]\nplots = false\n")
+                f"accel = \"{DEPLOY}/accel.toml\"\n[report]\nplots = false\n{extra}")
 
 
 class RssWatch:
@@ -106,10 +107,11 @@ class LaunchFailed(Exception):
     pass
 
 
-def launch(out, args, domain, env_extra=None, residual_window_s=0.8, robot=0, watch=False, stall_timeout_ms=1000):
+def launch(out, args, domain, env_extra=None, residual_window_s=0.8, robot=0, watch=False, stall_timeout_ms=1000,
+           extra=""):
     """Runs quell-launch; returns the run lines' arrival times, the summary, the RSS watch."""
     config = out + ".toml"
-    write_config(config, domain, residual_window_s, robot, stall_timeout_ms)
+    write_config(config, domain, residual_window_s, robot, stall_timeout_ms, extra)
     env = dict(os.environ, **(env_extra or {}))
     argv = [LAUNCH, "--config", config, "--out", out] + args
     p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
@@ -224,11 +226,13 @@ def main():
         fig["rtf_multi"] = DT_S / (fig["multi_tick_us"] * 1e-6)
         fig["ratio_floor"] = fig["multi_tick_us"] / (fig["rtt_ours_us"] + fig["plant_tick_us"])
         fig["rtt_ratio"] = fig["rtt_ours_us"] / fig["rtt_ddsperf_us"]
-        # Memory over a long launch: LIST with a budget of 100 trials.
+        # Memory over 100 trials (five processes): LIST that never calls itself converged
+        # ([list] improvement = 0) runs its whole trial budget.
         long_out = os.path.join(work, "long")
+        budget = 30 if args.quick else 97  # + none, and the final trial on the best parameters
         times_long, summary_long, rss_long = launch(
-            long_out, ["--trajectory", "1", "--mode", "none,list", "--trials", "100", "--deployment", "processes"],
-            15, watch=True, residual_window_s=0.4)
+            long_out, ["--trajectory", "1", "--mode", "none,list", "--trials", str(budget), "--deployment", "processes"],
+            15, watch=True, residual_window_s=0.4, extra="[list]\nimprovement = 0\n")
         peak = {n: max(rss.peak_kb.get(n, 0), rss_long.peak_kb.get(n, 0)) for n in set(rss.peak_kb) | set(rss_long.peak_kb)}
         fig["rss_max_mb"] = max(peak.values()) / 1024
         growth = {n: (v[-1] - v[min(len(v) - 1, len(v) // 10)]) / 1024 for n, v in rss_long.rss_kb.items() if v}
@@ -292,7 +296,7 @@ def main():
           " one-way latency; 1 s / pings per second = %.1f us); sample %d bytes"
           % (ours["count"], ours["mean_us"], ours["p90_us"], ours["p99_us"], theirs["count"], theirs["mean_us"],
              theirs["period_us"], ours["sample_bytes"]))
-    print("\npeak RSS per process [MB] (VmHWM), and RSS growth over the %d-run LIST launch [MB]"
+    print("\npeak RSS per process [MB] (VmHWM), and RSS growth from the first tenth to the end of a %d-run launch [MB]"
           % len(summary_long["runs"]))
     for name in sorted(peak):
         print("  %-16s %8.1f   %+7.2f" % (name, peak[name] / 1024, growth.get(name, 0.0)))

@@ -19,6 +19,13 @@ constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close:
 // Run `index` of a resumed launch is stored: it is replayed, not executed (the baseline, run 0,
 // is always executed: φ needs its signals).
 bool replays(uint32_t index, const std::vector<RunRecord>& history) { return index > 0 && index < history.size(); }
+
+// Once `on_run` has seen a run (its CSV is written), only the baseline's samples are needed
+// again (φ against it): a long launch keeps its memory flat (tests/bench: +9 MB over 98 runs
+// in the learner before).
+void release_samples(RunRecord& run) {
+  if (run.index > 0) std::vector<Vector3>().swap(run.samples);
+}
 }  // namespace
 
 bool is_mode(const std::string& name) {
@@ -293,6 +300,7 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
     const quell_Trial trial = make_trial(index, mode, design_shapers(mode));
     runs.push_back(run_one(index, mode, trial, execute, history));
     on_run(runs.back(), replays(index, history));
+    release_samples(runs.back());
     ++index;
   }
   return runs;
@@ -371,6 +379,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     r.clipped = clipped;
     runs.push_back(r);
     on_run(runs.back(), replays(index, history));
+    release_samples(runs.back());
     ++index;
     if (final) return;
     for (auto& g : groups) {

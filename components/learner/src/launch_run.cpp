@@ -25,7 +25,7 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
         if (replayed) std::printf("(stored) ");
         print_run(r);
         so_far.push_back(r);
-        so_far.back().samples.clear();  // summary.json holds no samples; the campaign keeps them
+        so_far.back().samples.clear();  // summary.json holds no samples
         write_summary(config.out_dir, config.campaign, campaign, so_far);
         if (published) published(r);
       },

@@ -58,7 +58,7 @@ struct RunRecord {
   std::optional<std::array<UpdateRule, 3>> rule;  // LIST runs: how each axis's A1, T2 were found
   std::array<bool, 3> clipped{};                  // LIST: the update left its band and was clipped
   std::string accel_sha256;
-  std::vector<Vector3> samples;  // raw Acceleration, tick order
+  std::vector<Vector3> samples;  // raw Acceleration, tick order; the campaign keeps only the baseline's after on_run
 };
 
 // Runs one Trial and returns its raw Acceleration samples in tick order (tick_count of them).
