@@ -32,6 +32,7 @@
 #include "StatusPubSubTypes.h"
 #include "TrialPubSubTypes.h"
 #include "fastdds_peer.hpp"
+#include "quell/identity_tag.hpp"
 
 namespace {
 
@@ -64,17 +65,6 @@ struct PeerStatus {
   uint32_t inputs = 0;
   std::string text;
 };
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> names;
-  std::string::size_type start = 0;
-  while (start <= text.size()) {
-    const auto end = std::min(text.find(',', start), text.size());
-    if (end > start) names.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return names;
-}
 
 bool finite(const std::array<double, 3>& v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
@@ -233,7 +223,7 @@ class Accel {
           if (c->state == quell::STATUS_FINISHED)
             throw std::runtime_error(o_.coordinator + " finished before trial " + std::to_string(k));
           if (c->state != quell::STATUS_RUNNING) return false;
-          listed = split(c->text);
+          listed = quell::split_names(c->text);
           for (const auto& name : listed) {
             const auto* p = find(name);
             if (name != kComponent && (p == nullptr || p->trial != k)) return false;

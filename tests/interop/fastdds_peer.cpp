@@ -1,11 +1,12 @@
 #include "fastdds_peer.hpp"
 
+#include "quell/identity_tag.hpp"
+
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <atomic>
-#include <charconv>
 #include <csignal>
 #include <memory>
 #include <stdexcept>
@@ -90,35 +91,15 @@ eprosima::fastrtps::Duration_t duration(std::chrono::nanoseconds d) {
   return {static_cast<int32_t>(seconds.count()), static_cast<uint32_t>((d - seconds).count())};
 }
 
+// The tag's text is Quell's own (quell/identity_tag.hpp); Fast DDS carries it as bytes.
 Identity parse_identity(const std::vector<uint8_t>& user_data) {
-  Identity id;
-  const std::string text(user_data.begin(), user_data.end());
-  constexpr std::string_view kPrefix = "quell:";
-  if (!text.starts_with(kPrefix)) return id;
-  std::string_view rest(text);
-  rest.remove_prefix(kPrefix.size());
-  while (!rest.empty()) {
-    const auto end = rest.find(';');
-    const std::string_view field = rest.substr(0, end);
-    rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
-    const auto eq = field.find('=');
-    if (eq == std::string_view::npos) continue;
-    const auto key = field.substr(0, eq);
-    const auto value = field.substr(eq + 1);
-    if (key == "component") {
-      id.component = std::string(value);
-    } else if (key == "robot") {
-      uint32_t robot = 0;
-      const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), robot);
-      if (ec == std::errc() && ptr == value.data() + value.size()) id.robot = robot;
-    }
-  }
-  return id;
+  const auto tag =
+      parse_identity_tag(std::string_view(reinterpret_cast<const char*>(user_data.data()), user_data.size()));
+  return {tag.component, tag.robot};
 }
 
 std::vector<uint8_t> identity_tag(const std::string& component, std::optional<uint32_t> robot) {
-  std::string text = "quell:component=" + component;
-  if (robot) text += ";robot=" + std::to_string(*robot);
+  const std::string text = identity_tag_text(component, robot);
   return {text.begin(), text.end()};
 }
 

@@ -1,6 +1,7 @@
 #include "quell/dds/entities.hpp"
 
-#include <charconv>
+#include "quell/identity_tag.hpp"
+
 #include <string_view>
 
 namespace quell::dds {
@@ -23,37 +24,18 @@ Identity identity_of(const dds_qos_t* qos) {
   void* data = nullptr;
   size_t size = 0;
   if (qos == nullptr || !dds_qget_userdata(qos, &data, &size) || data == nullptr) return id;
-  const std::string text(static_cast<const char*>(data), size);
+  const auto tag = parse_identity_tag(std::string_view(static_cast<const char*>(data), size));
   dds_free(data);
-  constexpr std::string_view kPrefix = "quell:";
-  if (!text.starts_with(kPrefix)) return id;
-  std::string_view rest(text);
-  rest.remove_prefix(kPrefix.size());
-  while (!rest.empty()) {
-    const auto end = rest.find(';');
-    const std::string_view field = rest.substr(0, end);
-    rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
-    const auto eq = field.find('=');
-    if (eq == std::string_view::npos) continue;
-    const auto key = field.substr(0, eq);
-    const auto value = field.substr(eq + 1);
-    if (key == "component") {
-      id.component = std::string(value);
-    } else if (key == "robot") {
-      uint32_t robot = 0;
-      const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), robot);
-      if (ec == std::errc() && ptr == value.data() + value.size()) id.robot = robot;
-    }
-  }
+  id.component = tag.component;
+  id.robot = tag.robot.value_or(Qos::kAnyRobot);
   return id;
 }
 
 std::vector<Identity> matched_identities(dds_entity_t entity, bool entity_is_reader) {
   std::vector<dds_instance_handle_t> handles(16);
   for (;;) {
-    const dds_return_t n =
-        entity_is_reader ? dds_get_matched_publications(entity, handles.data(), handles.size())
-                         : dds_get_matched_subscriptions(entity, handles.data(), handles.size());
+    const dds_return_t n = entity_is_reader ? dds_get_matched_publications(entity, handles.data(), handles.size())
+                                            : dds_get_matched_subscriptions(entity, handles.data(), handles.size());
     check(n, entity_is_reader ? "dds_get_matched_publications" : "dds_get_matched_subscriptions",
           "entity " + std::to_string(entity));
     if (static_cast<size_t>(n) <= handles.size()) {
@@ -65,9 +47,8 @@ std::vector<Identity> matched_identities(dds_entity_t entity, bool entity_is_rea
   std::vector<Identity> result;
   result.reserve(handles.size());
   for (const auto handle : handles) {
-    dds_builtintopic_endpoint_t* endpoint =
-        entity_is_reader ? dds_get_matched_publication_data(entity, handle)
-                         : dds_get_matched_subscription_data(entity, handle);
+    dds_builtintopic_endpoint_t* endpoint = entity_is_reader ? dds_get_matched_publication_data(entity, handle)
+                                                             : dds_get_matched_subscription_data(entity, handle);
     if (endpoint == nullptr) continue;  // unmatched meanwhile
     result.push_back(identity_of(endpoint->qos));
     dds_builtintopic_free_endpoint(endpoint);

@@ -1,5 +1,7 @@
 #include "quell/dds/qos.hpp"
 
+#include "quell/identity_tag.hpp"
+
 #include <new>
 #include <utility>
 
@@ -27,8 +29,8 @@ Qos::~Qos() {
 }
 
 Qos& Qos::identity(const std::string& component, uint32_t robot) {
-  std::string text = "quell:component=" + component;
-  if (robot != kAnyRobot) text += ";robot=" + std::to_string(robot);
+  const std::string text =
+      identity_tag_text(component, robot == kAnyRobot ? std::nullopt : std::optional<uint32_t>(robot));
   dds_qset_userdata(qos_, text.data(), text.size());
   dds_qset_entity_name(qos_, component.c_str());
   return *this;
@@ -40,8 +42,8 @@ Qos lockstep_stream(std::chrono::milliseconds lease) {
   Qos q;
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, to_dds(kMaxBlockingTime));
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
-  dds_qset_resource_limits(q.get(), kLockstepMaxSamplesPerInstance * kLockstepMaxInstances,
-                           kLockstepMaxInstances, kLockstepMaxSamplesPerInstance);
+  dds_qset_resource_limits(q.get(), kLockstepMaxSamplesPerInstance * kLockstepMaxInstances, kLockstepMaxInstances,
+                           kLockstepMaxSamplesPerInstance);
   dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
   dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, to_dds(lease));
   // In tick order per writer, whatever the instance.

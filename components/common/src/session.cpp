@@ -16,26 +16,6 @@ std::string seconds_text(std::chrono::milliseconds d) {
 }
 }  // namespace
 
-std::string join(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) {
-    if (!text.empty()) text += ",";
-    text += name;
-  }
-  return text;
-}
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> names;
-  std::string::size_type start = 0;
-  while (start <= text.size()) {
-    const auto end = std::min(text.find(',', start), text.size());
-    if (end > start) names.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return names;
-}
-
 Session::Session(dds::Participant& participant, SessionParams params)
     : participant_(participant),
       params_(std::move(params)),

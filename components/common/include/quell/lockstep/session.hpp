@@ -23,6 +23,7 @@
 
 #include "quell/dds/entities.hpp"
 #include "quell/dds/waitset.hpp"
+#include "quell/identity_tag.hpp"
 #include "quell/lockstep/peer_table.hpp"
 
 namespace quell::lockstep {
@@ -31,9 +32,9 @@ using namespace std::chrono_literals;
 
 struct SessionParams {
   uint32_t robot = 0;
-  std::string component;                   // this process's role: plant, servo, ...
-  std::string coordinator = "learner";     // who publishes Trial and RUNNING/FINISHED
-  uint32_t inputs = 0;                     // quell_INPUT_* bits this component reads
+  std::string component;                // this process's role: plant, servo, ...
+  std::string coordinator = "learner";  // who publishes Trial and RUNNING/FINISHED
+  uint32_t inputs = 0;                  // quell_INPUT_* bits this component reads
   // A peer silent this long (no input, no liveliness) has died or stalled. With the 400 ms
   // lease, a dead peer is named about 1 s after it died, in every process.
   std::chrono::milliseconds stall_timeout = 1000ms;
@@ -57,8 +58,8 @@ class Session {
   [[nodiscard]] const PeerTable& peers() const noexcept { return peers_; }
 
   // Publishes this component's Status.
-  void report(quell_StatusState state, uint32_t trial, const std::string& text = {},
-              uint32_t ticks_done = 0, const quell_DropCounts& dropped = {});
+  void report(quell_StatusState state, uint32_t trial, const std::string& text = {}, uint32_t ticks_done = 0,
+              const quell_DropCounts& dropped = {});
 
   // Node side. The next Trial for this robot (number above the last one returned), or
   // nullopt once the coordinator has FINISHED. A Trial for this robot that fails
@@ -116,8 +117,8 @@ class TrialPublisher {
 };
 
 // Joins names with commas (the RUNNING text) and splits them again.
-std::string join(const std::vector<std::string>& names);
-std::vector<std::string> split(const std::string& text);
+inline std::string join(const std::vector<std::string>& names) { return join_names(names); }
+inline std::vector<std::string> split(const std::string& text) { return split_names(text); }
 
 // Copies `text` into a bounded IDL string field, truncating.
 template <std::size_t N>
