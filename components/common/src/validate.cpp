@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 
 namespace quell::lockstep {
 
@@ -15,18 +16,23 @@ std::string number(double v) {
   return text;
 }
 
-// `field` = v must be finite and in [lo, hi].
-std::optional<std::string> in_range(double v, double lo, double hi, const std::string& field, const char* unit) {
-  if (std::isfinite(v) && v >= lo && v <= hi) return std::nullopt;
-  if (!std::isfinite(v)) return field + " = " + number(v) + " is not finite";
-  return field + " = " + number(v) + " is outside [" + number(lo) + ", " + number(hi) + "]" +
+bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+// `field` = v must be finite and in [lo, hi]. Every sample of every stream passes here: text
+// is made only for a refusal.
+std::optional<std::string> in_range(double v, double lo, double hi, std::string_view field, const char* unit) {
+  if (within(v, lo, hi)) return std::nullopt;
+  const std::string name(field);
+  if (!std::isfinite(v)) return name + " = " + number(v) + " is not finite";
+  return name + " = " + number(v) + " is outside [" + number(lo) + ", " + number(hi) + "]" +
          (*unit != '\0' ? std::string(" ") + unit : std::string());
 }
 
 template <std::size_t N>
 std::optional<std::string> all_within(const double (&values)[N], double bound, const char* field, const char* unit) {
   for (std::size_t i = 0; i < N; ++i) {
-    if (auto r = in_range(values[i], -bound, bound, std::string(field) + "[" + std::to_string(i) + "]", unit)) return r;
+    if (!within(values[i], -bound, bound))
+      return in_range(values[i], -bound, bound, std::string(field) + "[" + std::to_string(i) + "]", unit);
   }
   return std::nullopt;
 }
