@@ -108,7 +108,9 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
     return 1;
   }
   quell_Trial bad = *current;
-  bad.number = current->number + 1;
+  // Far ahead: the learner may have published the next Trials meanwhile, and a number not
+  // above a component's last one is ignored rather than checked.
+  bad.number = current->number + 1000;
   bad.shaper[0].amplitude[0] = 1.7;
   bad.shaper[0].amplitude[1] = -0.7;
   bad.shaper[0].impulse_count = 2;
