@@ -10,7 +10,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(QUELL_WERROR "Treat warnings as errors" OFF)
 option(QUELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(QUELL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang) and only their tests" OFF)
+option(QUELL_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang; the debug preset)" OFF)
 
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(SUNDIALS 6.4 REQUIRED)
@@ -28,13 +28,8 @@ if(QUELL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-if(QUELL_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "QUELL_FUZZ needs clang (libFuzzer): use the fuzz preset")
-  endif()
-  # Coverage for libFuzzer in every library the targets link; -fsanitize=fuzzer on the
-  # targets themselves (tests/fuzz).
-  add_compile_options(-fsanitize=fuzzer-no-link)
+if(QUELL_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "QUELL_FUZZ needs clang (libFuzzer): use the debug preset")
 endif()
 
 # Warnings for Quell's own code (not for the C that idlc generates).

@@ -1,8 +1,9 @@
 add_subdirectory(support)
-if(QUELL_FUZZ)
-  add_subdirectory(fuzz)  # the fuzz preset builds and runs only these
-  return()
-endif()
 add_subdirectory(integration)
 add_subdirectory(interop)
-add_subdirectory(bench)
+if(QUELL_FUZZ)
+  add_subdirectory(fuzz)  # the debug preset (clang, sanitizers)
+endif()
+if(NOT QUELL_SANITIZE)
+  add_subdirectory(bench)  # figures of optimised code: nothing to learn from them under ASan
+endif()

@@ -1,11 +1,26 @@
-# libFuzzer targets (the fuzz preset: clang, ASan, UBSan), run for a bounded time by ctest
+# libFuzzer targets (the debug preset: clang, ASan, UBSan), run for a bounded time by ctest
 # (label fuzz, under a minute together). Seeds: tests/fuzz/corpus/* and the shipped deploy/
 # files; what a run finds new goes to the build tree, never into the sources.
+# libFuzzer's coverage (-fsanitize=fuzzer-no-link) only in the code the fuzzers explore: the
+# loaders, the TOML reader, the validators and the tick rule. Everywhere (the plant, the DDS
+# layer) it made the whole sanitized suite about a quarter slower (comparison tracing).
+set(quell_fuzzed_sources
+  components/common/src/config.cpp components/common/src/validate.cpp components/common/src/tick_sequence.cpp
+  components/plant/src/config.cpp components/plant/src/params.cpp components/accel/src/config.cpp
+  components/shaper/src/trajectory.cpp components/shaper/src/trajectory_file.cpp)
+foreach(source ${quell_fuzzed_sources})
+  get_filename_component(directory ${PROJECT_SOURCE_DIR}/${source} DIRECTORY)
+  get_filename_component(directory ${directory} DIRECTORY)  # the component's folder
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/${source} DIRECTORY ${directory}
+                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endforeach()
+
 add_executable(config_fuzzer config_fuzzer.cpp)
 target_link_libraries(config_fuzzer PRIVATE quell_plant quell_accel quell_motion quell_common quell_warnings)
 add_executable(sample_fuzzer sample_fuzzer.cpp)
 target_link_libraries(sample_fuzzer PRIVATE quell_common quell_warnings)
 foreach(fuzzer config_fuzzer sample_fuzzer)
+  target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_custom_target(quell_fuzzers DEPENDS config_fuzzer sample_fuzzer)
