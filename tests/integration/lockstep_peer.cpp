@@ -4,6 +4,9 @@
 //   lockstep_peer coordinator --domain D --trials K --ticks N --components plant,servo
 //   lockstep_peer plant|servo --domain D [--jitter SEED] [--duplicate-every M] [--misstamp-tick T]
 //   lockstep_peer injector --domain D        (writes bad JointTorque samples mid-run)
+//   lockstep_peer monitor --domain D --name NAME --wake batches|every
+//                                            (reads PlantState off the critical path; DONE text:
+//                                             digest of the states, then "waits N")
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -19,6 +22,7 @@
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/validate.hpp"
 #include "quell/lockstep/tick_io.hpp"
+#include "quell/lockstep/ticks_on_arrival.hpp"
 #include "quell/node.hpp"
 
 namespace {
@@ -38,6 +42,8 @@ struct Options {
   uint32_t duplicate_every = 0;
   int64_t misstamp_tick = -1;
   int ready_timeout_ms = 20000;
+  std::string name = "monitor";
+  std::string wake = "every";
 };
 
 void log_line(const std::string& text) { std::cout << text << std::endl; }
@@ -112,6 +118,9 @@ int run_half(const Options& o) {
   Jitter jitter(o.jitter);
   uint32_t trial_number = 0;
   uint32_t tick = 0;
+  // The servo half computes its ticks in the receive thread, as quell-servo does.
+  std::optional<quell::lockstep::TicksOnArrival> on_arrival;
+  if (!is_plant) on_arrival.emplace(session, *state_in);
   try {
     while (auto trial = session.await_trial()) {
       trial_number = trial->number;
@@ -124,32 +133,36 @@ int run_half(const Options& o) {
       log_line(o.role + ": trial " + std::to_string(trial->number) + " started");
       quell::Sha256 digest;
       auto state = quell::test::pingpong_initial(trial->seed);
-      for (; tick < trial->tick_count; ++tick) {
-        if (is_plant) {
-          quell_PlantState out{};
-          out.robot = o.robot;
-          out.trial = trial->number;
-          out.tick = tick;
-          out.time_s = tick * trial->dt_s;
-          std::copy(std::begin(state.x), std::end(state.x), out.link_angle_rad);
-          state_out->write(out);
-          const auto& in = torque_in->await(tick);
-          digest.update(state.x);
-          digest.update(in.motor_torque_Nm);
-          quell::test::pingpong_plant(state, in.motor_torque_Nm);
-        } else {
-          const auto& in = state_in->await(tick);
-          jitter.maybe_sleep();
-          quell_JointTorque out{};
-          out.robot = o.robot;
-          out.trial = trial->number;
-          out.tick = static_cast<int64_t>(tick) == o.misstamp_tick ? tick + 1 : tick;
-          quell::test::pingpong_servo(in.link_angle_rad, tick, out.motor_torque_Nm);
-          digest.update(in.link_angle_rad);
-          digest.update(out.motor_torque_Nm);
-          torque_out->write(out);
-          if (o.duplicate_every != 0 && tick % o.duplicate_every == 0) torque_out->write(out);
-        }
+      const auto servo_tick = [&](uint32_t n) {
+        if (!state_in->has(n)) return false;
+        const auto& in = state_in->await(n);
+        jitter.maybe_sleep();
+        quell_JointTorque out{};
+        out.robot = o.robot;
+        out.trial = trial->number;
+        out.tick = static_cast<int64_t>(n) == o.misstamp_tick ? n + 1 : n;
+        quell::test::pingpong_servo(in.link_angle_rad, n, out.motor_torque_Nm);
+        digest.update(in.link_angle_rad);
+        digest.update(out.motor_torque_Nm);
+        torque_out->write(out);
+        if (o.duplicate_every != 0 && n % o.duplicate_every == 0) torque_out->write(out);
+        return true;
+      };
+      if (!is_plant) {
+        on_arrival->run(tick, trial->tick_count, servo_tick, [&](uint32_t n) { return state_in->stall_message(n); });
+      }
+      for (; is_plant && tick < trial->tick_count; ++tick) {
+        quell_PlantState out{};
+        out.robot = o.robot;
+        out.trial = trial->number;
+        out.tick = static_cast<int64_t>(tick) == o.misstamp_tick ? tick + 1 : tick;
+        out.time_s = tick * trial->dt_s;
+        std::copy(std::begin(state.x), std::end(state.x), out.link_angle_rad);
+        state_out->write(out);
+        const auto& in = torque_in->await(tick);
+        digest.update(state.x);
+        digest.update(in.motor_torque_Nm);
+        quell::test::pingpong_plant(state, in.motor_torque_Nm);
       }
       const auto& dropped = is_plant ? torque_in->dropped() : state_in->dropped();
       log_line(o.role + ": trial " + std::to_string(trial->number) + " dropped " + quell::lockstep::describe(dropped));
@@ -160,6 +173,42 @@ int run_half(const Options& o) {
     const std::string text = "tick " + std::to_string(tick) + ": " + e.what();
     session.report(quell_STATUS_ERROR, trial_number, text);
     std::cerr << o.role << ": " << text << std::endl;
+    return 1;
+  }
+}
+
+// A consumer of PlantState that nobody waits for, as the accelerometer is: digests every
+// state's link angles and reports how often it blocked.
+int run_monitor(const Options& o) {
+  quell::dds::Participant participant(o.domain, o.name);
+  Session session(participant, {.robot = o.robot, .component = o.name, .coordinator = "coordinator",
+                                .inputs = uint32_t{quell_INPUT_PLANT_STATE},
+                                .ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms)});
+  quell::dds::Topic<quell_PlantState> state_topic(participant);
+  quell::lockstep::TickInput<quell_PlantState> state_in(
+      session, state_topic, o.wake == "batches" ? quell::lockstep::Wake::kInBatches : quell::lockstep::Wake::kEverySample);
+  uint32_t trial_number = 0;
+  uint32_t tick = 0;
+  try {
+    while (auto trial = session.await_trial()) {
+      trial_number = trial->number;
+      tick = 0;
+      state_in.await_matched();
+      state_in.start_trial(trial->number, trial->tick_count);
+      session.report(quell_STATUS_READY, trial->number);
+      session.await_start(trial->number);
+      const uint64_t waits_before = state_in.waits();
+      quell::Sha256 digest;
+      for (; tick < trial->tick_count; ++tick) digest.update(state_in.await(tick).link_angle_rad);
+      session.report(quell_STATUS_DONE, trial->number,
+                     digest.hex() + " waits " + std::to_string(state_in.waits() - waits_before), tick,
+                     state_in.dropped());
+    }
+    return 0;
+  } catch (const quell::dds::LockstepError& e) {
+    const std::string text = "tick " + std::to_string(tick) + ": " + e.what();
+    session.report(quell_STATUS_ERROR, trial_number, text);
+    std::cerr << o.name << ": " << text << std::endl;
     return 1;
   }
 }
@@ -222,7 +271,7 @@ int main(int argc, char** argv) {
   quell::dds::ShutdownGuard::install();
   CLI::App app{"Quell lockstep test peer"};
   Options o;
-  app.add_option("role", o.role)->required()->check(CLI::IsMember({"coordinator", "plant", "servo", "injector"}));
+  app.add_option("role", o.role)->required()->check(CLI::IsMember({"coordinator", "plant", "servo", "injector", "monitor"}));
   app.add_option("--domain", o.domain)->required();
   app.add_option("--robot", o.robot);
   app.add_option("--trials", o.trials);
@@ -233,10 +282,13 @@ int main(int argc, char** argv) {
   app.add_option("--duplicate-every", o.duplicate_every);
   app.add_option("--misstamp-tick", o.misstamp_tick);
   app.add_option("--ready-timeout-ms", o.ready_timeout_ms);
+  app.add_option("--name", o.name, "the monitor's component name");
+  app.add_option("--wake", o.wake, "how the monitor is woken")->check(CLI::IsMember({"batches", "every"}));
   CLI11_PARSE(app, argc, argv);
   try {
     if (o.role == "coordinator") return run_coordinator(o);
     if (o.role == "injector") return run_injector(o);
+    if (o.role == "monitor") return run_monitor(o);
     return run_half(o);
   } catch (const quell::dds::ShutdownRequested& e) {
     std::cerr << o.role << ": " << e.what() << std::endl;

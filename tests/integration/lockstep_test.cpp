@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "pingpong_model.hpp"
 #include "process.hpp"
@@ -163,6 +164,56 @@ TEST_F(Lockstep, AGapIsAnErrorNotAGuess) {
   EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
   EXPECT_NE(coordinator.log().find("plant failed"), std::string::npos) << coordinator.log();
   EXPECT_TRUE(servo.wait_for(5s).has_value());
+}
+
+// A consumer off the critical path woken in batches (tick_io.hpp: the accelerometer's and the
+// learner's way) takes every tick in order, the same bits as one woken by every sample, blocks
+// about once per batch, and finishes a trial whose length is no multiple of the batch.
+TEST_F(Lockstep, AReaderWokenInBatchesTakesEveryTickAndBlocksOncePerBatch) {
+  constexpr uint32_t kTicks = 1000;  // 31 batches of 32, then 8 ticks
+  auto coordinator = start("coordinator", {"--ticks", std::to_string(kTicks), "--trials", "2", "--components",
+                                           "plant,servo,batched,unbatched"});
+  auto plant = start("plant");
+  auto servo = start("servo");
+  auto batched = start("monitor", {"--name", "batched", "--wake", "batches"});
+  auto unbatched = start("monitor", {"--name", "unbatched", "--wake", "every"});
+  ASSERT_EQ(coordinator.wait_for(60s), 0) << coordinator.log();
+  for (auto* peer : {&plant, &servo, &batched, &unbatched}) EXPECT_EQ(peer->wait_for(10s), 0) << peer->log();
+  const std::string log = coordinator.log();
+  for (int trial = 0; trial < 2; ++trial) {
+    const auto report = [&](const std::string& name) {
+      std::smatch m;
+      const std::regex re("trial " + std::to_string(trial) + " " + name + " ([0-9a-f]{64}) waits ([0-9]+) ticks ([0-9]+)");
+      EXPECT_TRUE(std::regex_search(log, m, re)) << name << " reported no digest for trial " << trial << ":\n" << log;
+      return m.size() == 4 ? std::make_tuple(m[1].str(), std::stoul(m[2].str()), std::stoul(m[3].str()))
+                           : std::make_tuple(std::string("none"), 0UL, 0UL);
+    };
+    const auto [digest_b, waits_b, ticks_b] = report("batched");
+    const auto [digest_u, waits_u, ticks_u] = report("unbatched");
+    EXPECT_EQ(digest_b, digest_u) << log;
+    EXPECT_EQ(ticks_b, kTicks);
+    EXPECT_EQ(ticks_u, kTicks);
+    // 31 batch ends and the 8 ticks after the last one, plus tick 0's wait for the start.
+    EXPECT_LE(waits_b, 31U + 8U + 2U) << log;
+    std::cout << "trial " << trial << ": batched reader blocked " << waits_b << " times, unbatched " << waits_u
+              << " times in " << kTicks << " ticks\n";
+  }
+}
+
+// The servo half computes its ticks in the receive thread (TicksOnArrival): a gap it meets
+// there ends its trial with the same error, through its own thread, and every peer learns it.
+TEST_F(Lockstep, AGapMetInTheReceiveThreadIsTheSameError) {
+  auto coordinator = start("coordinator", {"--ticks", "2000"});
+  auto plant = start("plant", {"--misstamp-tick", "500"});
+  auto servo = start("servo");
+  const auto code = servo.wait_for(30s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 1);
+  EXPECT_NE(servo.log().find("PlantState: expected tick 500 of trial 0, got 501 (1 missing)"), std::string::npos)
+      << servo.log();
+  EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
+  EXPECT_NE(coordinator.log().find("servo failed"), std::string::npos) << coordinator.log();
+  EXPECT_TRUE(plant.wait_for(5s).has_value());
 }
 
 // Packets sent on `interface`, from /proc/net/dev (per network namespace, unlike /sys here).

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_TrialResult> result_topic(participant);
     // External tools that join late see the last results of this launch (keep-last depth).
     quell::dds::Writer<quell_TrialResult> results(participant, result_topic, quell::dds::qos::event(kResultHistory));
-    quell::lockstep::TickInput<quell_Acceleration> accel_in(session, accel_topic);
+    // The learner uses a trial's samples at its end: woken once per batch of ticks (tick_io.hpp).
+    quell::lockstep::TickInput<quell_Acceleration> accel_in(session, accel_topic, quell::lockstep::Wake::kInBatches);
     const std::vector<std::string> components{"plant", "servo", "shaper", "accel"};
     uint32_t trial_number = 0;
     try {

@@ -1,6 +1,7 @@
-// quell-shaper: the reference trajectory, shaped, as a DDS process. JointCommand(0) at the
-// start, then JointCommand(n) once PlantState(n−1) has arrived (TVIST reads its angles): one
-// tick ahead of the servo, off the plant-servo critical path.
+// quell-shaper: the reference trajectory, shaped, as a DDS process. For TVIST, JointCommand(0)
+// at the start, then JointCommand(n) once PlantState(n−1) has arrived (eq. 21 reads its angles):
+// one tick ahead of the servo, off the plant-servo critical path. Other shapers' commands need
+// no state: they run a batch of ticks ahead (kWakeBatch), paced by the states.
 #include <optional>
 
 #include "quell/dds/error.hpp"
@@ -29,14 +30,21 @@ int main(int argc, char** argv) {
     quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       quell::shaper::TrialShaper shaper(trial, plant.robot, gains);
+      // TVIST's command n needs PlantState(n−1): one tick ahead, woken by every state. Any
+      // other command is a function of the Trial alone; the states only pace the shaper, which
+      // then runs up to a batch of ticks ahead and wakes once per batch.
+      const uint32_t lead = shaper.time_varying() ? 1 : quell::lockstep::kWakeBatch;
+      state_in.set_wake(shaper.time_varying() ? quell::lockstep::Wake::kEverySample
+                                              : quell::lockstep::Wake::kInBatches);
       quell::enter_trial(session, trial, command_out, state_in);
       std::optional<Eigen::Vector3d> previous;
+      uint32_t paced = 0;  // states taken: ticks 0 .. paced−1
       for (; tick < trial.tick_count; ++tick) {
-        if (tick > 0) {
-          const auto& s = state_in.await(tick - 1);
+        if (tick >= lead) {
+          const auto& s = state_in.await(paced++);
           previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
         }
-        const quell::shaper::JointSample r = shaper.command(tick, previous);
+        const quell::shaper::JointSample r = shaper.command(tick, shaper.time_varying() ? previous : std::nullopt);
         quell_JointCommand c{};
         c.robot = options.robot;
         c.trial = trial.number;
@@ -48,7 +56,7 @@ int main(int argc, char** argv) {
         }
         command_out.write(c);
       }
-      state_in.await(trial.tick_count - 1);  // the last state too, so nothing is left over
+      while (paced < trial.tick_count) state_in.await(paced++);  // the last states too: nothing left over
       session.report(quell_STATUS_DONE, trial.number, state_in.drop_note(), tick, state_in.dropped());
     });
   });

@@ -3,6 +3,7 @@
 // every reader of this robot's trial has matched.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <string>
@@ -30,22 +31,36 @@ void await_condition(Session& session, Satisfied&& satisfied, Missing&& what_mis
   }
 }
 
+// How a reader's process is woken. On the plant-servo path every sample matters at once
+// (kEverySample). A consumer off that path (the accelerometer, the learner, a shaper that reads
+// no positions) loses nothing by taking its samples kWakeBatch at a time (kInBatches): a query
+// condition fires only for the last tick of each batch (and, near the trial's end, for every
+// tick), so its process wakes once per batch instead of once per tick, and leaves the cores to
+// the plant and the servo. What it computes is unchanged: it still takes every tick in order.
+// kByListener: the reader's data-available listener does the work (TicksOnArrival); the
+// process's own thread is not woken by samples at all.
+enum class Wake { kEverySample, kInBatches, kByListener };
+inline constexpr uint32_t kWakeBatch = 32;  // ≪ the streams' 256-sample resource limit
+
 template <dds::TickStamped T>
 class TickInput {
  public:
-  TickInput(Session& session, const dds::Topic<T>& topic)
+  TickInput(Session& session, const dds::Topic<T>& topic, Wake wake = Wake::kEverySample)
       : session_(session),
-        reader_(session.participant(), topic,
+        own_topic_(filtered_topic(session, foreign_)),
+        reader_(session.participant(), own_topic_,
                 dds::qos::for_reader(dds::qos::lockstep_stream())
                     .identity(session.params().component, session.params().robot)),
         condition_(dds::check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE), "dds_create_readcondition",
                               topic.name())),
         sequence_(session.params().robot, std::string(topic.name())) {
-    session_.waitset().attach(condition_.handle(), static_cast<dds_attach_t>(condition_.handle()));
+    set_wake(wake);
   }
   TickInput(const TickInput&) = delete;
   TickInput& operator=(const TickInput&) = delete;
-  ~TickInput() { session_.waitset().detach(condition_.handle()); }
+  ~TickInput() {
+    if (attached_ != 0) session_.waitset().detach(attached_);
+  }
 
   // Before READY: a writer for this robot (or an anonymous tool) has matched.
   void await_matched() {
@@ -64,10 +79,24 @@ class TickInput {
         });
   }
 
+  // Between trials: how the next one wakes this reader's process.
+  void set_wake(Wake wake) {
+    batches_ = wake == Wake::kInBatches;
+    if (batches_ && batch_condition_.handle() == 0) {
+      batch_condition_ = dds::Entity(dds::check(
+          dds_create_querycondition(reader_.handle(), DDS_ANY_STATE, &ends_a_batch), "dds_create_querycondition",
+          sequence_.stream()));
+    }
+    attach(wake == Wake::kByListener ? 0 : batches_ ? batch_condition_.handle() : condition_.handle());
+  }
+
   void start_trial(uint32_t trial, uint32_t tick_count) {
     sequence_.start_trial(trial, tick_count);
+    foreign_at_start_ = foreign_.count.load();
+    tick_count_ = tick_count;
     first_invalid_.clear();
     queue_.clear();
+    popped_ = false;
     consumed_ = 0;
   }
 
@@ -88,9 +117,15 @@ class TickInput {
     }
     const auto deadline = Session::Clock::now() + timeout_for(tick);
     drain();
+    if (queue_.empty() && batches_) {
+      // The batch that holds `tick` ends at its last tick, unless the trial ends first.
+      const uint32_t batch_end = tick | (kWakeBatch - 1);
+      attach(batch_end < tick_count_ ? batch_condition_.handle() : condition_.handle());
+    }
     while (queue_.empty()) {
       session_.service();
       if (Session::Clock::now() >= deadline) throw dds::LockstepError(timeout_message(tick));
+      ++waits_;
       session_.wait_until(deadline);
       drain();
     }
@@ -99,11 +134,32 @@ class TickInput {
     return queue_.front();
   }
 
-  [[nodiscard]] const quell_DropCounts& dropped() const noexcept { return sequence_.dropped(); }
+  // Without blocking: whether the sample of `tick` (the next one, as await() would ask) has
+  // arrived; await(tick) then returns it at once. Invalidates what await() returned last.
+  bool has(uint32_t tick) {
+    if (tick != consumed_) return false;
+    if (!queue_.empty() && popped_) {
+      queue_.pop_front();
+      popped_ = false;
+    }
+    if (queue_.empty()) drain();
+    return !queue_.empty();
+  }
+  // What a stall at `tick` is reported as (the writers this reader has, by name).
+  [[nodiscard]] std::string stall_message(uint32_t tick) const { return timeout_message(tick); }
+  [[nodiscard]] dds_entity_t reader_handle() const noexcept { return reader_.handle(); }
+
+  [[nodiscard]] quell_DropCounts dropped() const noexcept {
+    quell_DropCounts d = sequence_.dropped();
+    d.foreign += static_cast<uint32_t>(foreign_.count.load() - foreign_at_start_);
+    return d;
+  }
+  // How often await() blocked since this reader was made (kInBatches: about once per batch).
+  [[nodiscard]] uint64_t waits() const noexcept { return waits_; }
   // What this trial's drops were, for a DONE Status: empty when none, else the counts and why
   // the first invalid sample was refused.
   [[nodiscard]] std::string drop_note() const {
-    const auto& d = sequence_.dropped();
+    const auto d = dropped();
     if (d.duplicate + d.stale + d.wrong_trial + d.out_of_range + d.invalid + d.foreign == 0) return {};
     return sequence_.stream() + " dropped " + describe(d) +
            (first_invalid_.empty() ? "" : " (first invalid: " + first_invalid_ + ")");
@@ -111,6 +167,42 @@ class TickInput {
   [[nodiscard]] const dds::Reader<T>& reader() const noexcept { return reader_; }
 
  private:
+  // Other robots' samples on the shared topic are dropped as they arrive, in the receive
+  // thread (a Cyclone topic filter, on a topic entity of this reader's own): they take no
+  // room in the history, where a robot that has not started its trial yet would let them pile
+  // up and hold the other robot's writer back, and they wake nobody. Counted as foreign.
+  struct ForeignFilter {
+    uint32_t robot = 0;
+    std::atomic<uint64_t> count{0};
+  };
+  static bool same_robot(const void* sample, void* arg) {
+    auto* filter = static_cast<ForeignFilter*>(arg);
+    if (static_cast<const T*>(sample)->robot == filter->robot) return true;
+    filter->count.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  static dds::Topic<T> filtered_topic(Session& session, ForeignFilter& filter) {
+    dds::Topic<T> topic(session.participant());
+    filter.robot = session.params().robot;
+    dds_topic_filter f{};
+    f.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
+    f.f.sample_arg = &same_robot;
+    f.arg = &filter;
+    dds::check(dds_set_topic_filter_extended(topic.handle(), &f), "dds_set_topic_filter_extended", topic.name());
+    return topic;
+  }
+
+  static bool ends_a_batch(const void* sample) {
+    return (static_cast<const T*>(sample)->tick % kWakeBatch) == kWakeBatch - 1;
+  }
+
+  void attach(dds_entity_t condition) {
+    if (condition == attached_) return;
+    if (attached_ != 0) session_.waitset().detach(attached_);
+    if (condition != 0) session_.waitset().attach(condition, static_cast<dds_attach_t>(condition));
+    attached_ = condition;
+  }
+
   void drain() {
     reader_.take_each([&](const T& sample, const dds_sample_info_t& info) {
       if (!info.valid_data) return;
@@ -149,9 +241,17 @@ class TickInput {
   }
 
   Session& session_;
+  ForeignFilter foreign_;
+  uint64_t foreign_at_start_ = 0;
+  dds::Topic<T> own_topic_;  // before reader_: the filter is set before the reader exists
   dds::Reader<T> reader_;
   dds::Entity condition_;
+  dds::Entity batch_condition_;  // made when first asked for
+  bool batches_ = false;
+  dds_entity_t attached_ = 0;    // the one of the two on the session's waitset
   TickSequence sequence_;
+  uint32_t tick_count_ = 0;
+  uint64_t waits_ = 0;
   std::deque<T> queue_;
   std::string first_invalid_;
   uint32_t consumed_ = 0;
