@@ -148,9 +148,10 @@ def per_tick_us(times, ticks):
     return (times[-1] - times[0]) / sum(ticks[1:len(times)]) * 1e6
 
 
-def rtt_ours(domain, count):
+def rtt_ours(domain, count, wake):
+    """Ping woken by a waitset (the plant's way); pong by `wake` (listener: the servo's)."""
     env = dict(os.environ)
-    pong = subprocess.Popen([RTT, "pong", "--domain", str(domain)], env=env)
+    pong = subprocess.Popen([RTT, "pong", "--domain", str(domain), "--wake", wake], env=env)
     out = subprocess.run([RTT, "ping", "--domain", str(domain), "--count", str(count)], env=env,
                          capture_output=True, text=True, timeout=600)
     pong.wait(timeout=30)
@@ -159,8 +160,8 @@ def rtt_ours(domain, count):
     return json.loads(out.stdout)
 
 
-def rtt_ddsperf(domain, seconds, size):
-    pong = subprocess.Popen(["ddsperf", "-i", str(domain), "-D", str(seconds + 3), "pong", "waitset"],
+def rtt_ddsperf(domain, seconds, size, pong_wake):
+    pong = subprocess.Popen(["ddsperf", "-i", str(domain), "-D", str(seconds + 3), "pong", pong_wake],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     time.sleep(0.3)
     out = subprocess.run(["ddsperf", "-i", str(domain), "-D", str(seconds), "ping", "size", str(size), "waitset"],
@@ -207,9 +208,14 @@ def main():
     fig = {}
     try:
         # (a) round trips
-        ours = rtt_ours(11, count)
-        theirs = rtt_ddsperf(12, 3 if args.quick else 10, ours["sample_bytes"])
+        # As the lockstep runs: ping (the plant) on a waitset, pong (the servo) in a listener;
+        # and both on waitsets, for reference.
+        ours = rtt_ours(11, count, "listener")
+        theirs = rtt_ddsperf(12, 3 if args.quick else 10, ours["sample_bytes"], "listener")
+        ours_ws = rtt_ours(18, count, "waitset")
+        theirs_ws = rtt_ddsperf(19, 3 if args.quick else 10, ours["sample_bytes"], "waitset")
         fig["rtt_ours_us"], fig["rtt_ddsperf_us"] = ours["p50_us"], theirs["p50_us"]
+        fig["rtt_ours_waitsets_us"], fig["rtt_ddsperf_waitsets_us"] = ours_ws["p50_us"], theirs_ws["p50_us"]
         # (b) the plant alone, and the other hot paths
         plant = google_benchmark(PLANT_BENCH, ["--benchmark_filter=BM_PlantTick/8$"])
         fig["plant_tick_us"] = plant["BM_PlantTick/8"]["real_time"] / 1e3  # ns -> us
@@ -281,6 +287,8 @@ def main():
     rows = [
         ("(a) round trip, Quell's DDS layer, p50 [us]", fig["rtt_ours_us"]),
         ("(a) round trip, ddsperf ping/pong, p50 [us]", fig["rtt_ddsperf_us"]),
+        ("    the same, both woken by waitsets: Quell [us]", fig["rtt_ours_waitsets_us"]),
+        ("    the same, both woken by waitsets: ddsperf [us]", fig["rtt_ddsperf_waitsets_us"]),
         ("    ours / ddsperf (target <= 1.2)", fig["rtt_ratio"]),
         ("(b) plant integration per tick, alone [us]", fig["plant_tick_us"]),
         ("(c) single-process deployment per tick [us]", fig["single_tick_us"]),

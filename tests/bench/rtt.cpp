@@ -1,13 +1,15 @@
 // The DDS round trip of Quell's own layer between two processes, for a PlantState sample
 // each way (the size the plant sends every tick): the wrappers, the lockstep QoS (reliable,
-// keep-all, liveliness) and a waitset, exactly as a tick of the plant and servo use them.
-//   quell_rtt_bench pong --domain D
+// keep-all, liveliness), ping woken by a waitset as the plant is, pong answering from a
+// data-available listener in the receive thread as the servo does (ticks_on_arrival.hpp).
+//   quell_rtt_bench pong --domain D [--wake listener|waitset]
 //   quell_rtt_bench ping --domain D [--count N] [--warmup W]   prints JSON: rtt percentiles [us]
 // Pings go as robot 0, pongs come back as robot 1 on the same topic; neither side hears its
 // own writes (ignore-local), so each round trip is one delivery each way.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <mutex>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -70,6 +72,44 @@ struct Endpoint {
   quell::dds::WaitSet waitset;
 };
 
+// The servo's way: the answer is written from the listener, in the thread that received.
+struct ListenerPong {
+  explicit ListenerPong(Endpoint& endpoint) : e(endpoint) {}
+  Endpoint& e;
+  std::mutex mutex;
+  uint32_t next = 0;
+  Clock::time_point last = Clock::now();
+  static void on_data_available(dds_entity_t /*reader*/, void* arg) {
+    auto* self = static_cast<ListenerPong*>(arg);
+    const std::lock_guard lock(self->mutex);
+    self->e.reader.take_each([&](const quell_PlantState& s, const dds_sample_info_t& info) {
+      if (!info.valid_data || s.robot != 0 || s.tick != self->next) return;
+      quell_PlantState back = s;
+      back.robot = 1;
+      self->e.writer.write(back);
+      ++self->next;
+      self->last = Clock::now();
+    });
+  }
+};
+
+int pong_from_listener(uint32_t domain, const std::string& variant) {
+  Endpoint e(domain, "pong", variant);
+  ListenerPong pong(e);
+  dds_listener_t* listener = dds_create_listener(&pong);
+  dds_lset_data_available(listener, &ListenerPong::on_data_available);
+  dds_set_listener(e.reader.handle(), listener);
+  dds_delete_listener(listener);
+  const auto started = Clock::now();
+  for (;;) {  // until ping has gone: nothing for 5 s (60 s before the first)
+    std::this_thread::sleep_for(100ms);
+    const std::lock_guard lock(pong.mutex);
+    if (pong.next == 0 ? Clock::now() - started > 60s : Clock::now() - pong.last > 5s) break;
+  }
+  dds_set_listener(e.reader.handle(), nullptr);
+  return pong.next == 0 ? 1 : 0;
+}
+
 int pong(uint32_t domain, const std::string& variant) {
   Endpoint e(domain, "pong", variant);
   quell_PlantState s{};
@@ -128,9 +168,13 @@ int main(int argc, char** argv) {
   std::string variant = "lockstep";
   app.add_option("--qos", variant, "lockstep (Quell's), keep-last (history 1), no-lease (no liveliness)")
       ->check(CLI::IsMember({"lockstep", "keep-last", "no-lease"}));
+  std::string wake = "listener";
+  app.add_option("--wake", wake, "how pong is woken: listener (the servo's way) or waitset")
+      ->check(CLI::IsMember({"listener", "waitset"}));
   CLI11_PARSE(app, argc, argv);
   try {
-    return role == "ping" ? ping(domain, count, warmup, variant) : pong(domain, variant);
+    if (role == "ping") return ping(domain, count, warmup, variant);
+    return wake == "listener" ? pong_from_listener(domain, variant) : pong(domain, variant);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quell_rtt_bench: %s\n", e.what());
     return 1;
