@@ -24,8 +24,11 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
         }
         if (replayed) std::printf("(stored) ");
         print_run(r);
-        so_far.push_back(r);
-        so_far.back().samples.clear();  // summary.json holds no samples
+        // summary.json holds no samples. Not clear(): that keeps the buffer, ~24 B per tick of
+        // every run (the learner grew ~4 MB over a 98-run launch, heaptrack).
+        RunRecord kept = r;
+        std::vector<Vector3>().swap(kept.samples);
+        so_far.push_back(std::move(kept));
         write_summary(config.out_dir, config.campaign, campaign, so_far);
         if (published) published(r);
       },
