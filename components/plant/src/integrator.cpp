@@ -3,8 +3,10 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include <Eigen/LU>
 
 #include <limits>
 #include <stdexcept>
@@ -15,6 +17,89 @@ namespace quell::plant {
 namespace {
 void check_flag(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE ") + call + " failed: " + CVodeGetReturnFlagName(flag));
+}
+
+// CVODE's Newton matrix I − γJ is 12×12. SUNDIALS' dense matrix and solver handle it with
+// generic column loops that took ~40 % of a tick (perf: denseGETRS 12 %, denseGETRF 9 %,
+// SUNMatScaleAddI 7 %, SUNMatCopy 5 %). This matrix (an Eigen fixed-size 12×12) and solver
+// (Eigen's LU with partial pivoting, the algorithm of denseGETRF) plug into CVODE's
+// matrix-based interface, so CVODE decides exactly as before when to evaluate J, form
+// I − γJ and factor it (and scales by the γ ratio between setups); only the kernels differ.
+// (A matrix-embedded solver would bypass that logic: tried, and CVODE 6.4 then skips its setup
+// calls, keeping a stale convergence rate that let Newton stop early; accuracy failed.)
+using Matrix12 = Eigen::Matrix<double, 12, 12>;
+
+Matrix12& matrix_of(SUNMatrix m) { return *static_cast<Matrix12*>(m->content); }
+
+SUNMatrix new_matrix12(SUNContext context);
+
+void destroy_matrix12(SUNMatrix m) {
+  if (m == nullptr) return;
+  delete static_cast<Matrix12*>(m->content);
+  m->content = nullptr;
+  SUNMatFreeEmpty(m);
+}
+
+SUNMatrix new_matrix12(SUNContext context) {
+  SUNMatrix m = SUNMatNewEmpty(context);
+  if (m == nullptr) return nullptr;
+  m->content = new (std::nothrow) Matrix12(Matrix12::Zero());
+  if (m->content == nullptr) {
+    SUNMatFreeEmpty(m);
+    return nullptr;
+  }
+  m->ops->getid = [](SUNMatrix) { return SUNMATRIX_CUSTOM; };
+  m->ops->clone = [](SUNMatrix a) { return new_matrix12(a->sunctx); };
+  m->ops->destroy = &destroy_matrix12;
+  m->ops->zero = [](SUNMatrix a) {
+    matrix_of(a).setZero();
+    return 0;
+  };
+  m->ops->copy = [](SUNMatrix from, SUNMatrix to) {
+    matrix_of(to) = matrix_of(from);
+    return 0;
+  };
+  m->ops->scaleaddi = [](sunrealtype c, SUNMatrix a) {  // A = cA + I
+    Matrix12& x = matrix_of(a);
+    x *= c;
+    x.diagonal().array() += 1.0;
+    return 0;
+  };
+  return m;
+}
+
+using Lu12 = Eigen::PartialPivLU<Matrix12>;
+
+SUNLinearSolver new_lu12(SUNContext context) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(context);
+  if (s == nullptr) return nullptr;
+  s->content = new (std::nothrow) Lu12();
+  if (s->content == nullptr) {
+    SUNLinSolFreeEmpty(s);
+    return nullptr;
+  }
+  s->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  s->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  s->ops->setup = [](SUNLinearSolver self, SUNMatrix a) {
+    Lu12& lu = *static_cast<Lu12*>(self->content);
+    lu.compute(matrix_of(a));
+    // Singular (a zero pivot, as denseGETRF reports): recoverable, CVODE retries smaller.
+    return lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0 ? 0 : 1;
+  };
+  s->ops->solve = [](SUNLinearSolver self, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+    const Lu12& lu = *static_cast<const Lu12*>(self->content);
+    Eigen::Map<Eigen::Matrix<double, 12, 1>>(N_VGetArrayPointer(x)) =
+        lu.solve(Eigen::Map<const Eigen::Matrix<double, 12, 1>>(N_VGetArrayPointer(b)));
+    return 0;
+  };
+  s->ops->free = [](SUNLinearSolver self) {
+    if (self == nullptr) return 0;
+    delete static_cast<Lu12*>(self->content);
+    self->content = nullptr;
+    SUNLinSolFreeEmpty(self);
+    return 0;
+  };
+  return s;
 }
 }  // namespace
 
@@ -47,14 +132,13 @@ struct Integrator::Cvode {
     return dx.allFinite() ? 0 : 1;  // a recoverable error: CVODE retries with a smaller step
   }
 
-  // The analytic Jacobian into CVODE's column-major dense matrix.
+  // The analytic Jacobian, into the 12×12 matrix above.
   static int jac(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user, N_Vector, N_Vector,
                  N_Vector) {
     const auto* self = static_cast<const Cvode*>(user);
     const Eigen::Map<const State> x(N_VGetArrayPointer(y));
-    Eigen::Matrix<double, 12, 12> jacobian;
+    Matrix12& jacobian = matrix_of(J);
     self->model->jacobian(x, self->tau, jacobian);
-    Eigen::Map<Eigen::Matrix<double, 12, 12>>(SUNDenseMatrix_Data(J)) = jacobian;
     return jacobian.allFinite() ? 0 : 1;
   }
 };
@@ -80,8 +164,8 @@ Integrator::Integrator(const RobotModel& model, const State& initial, Tolerances
   check_flag(CVodeInit(c.mem, Cvode::rhs, 0.0, c.y), "CVodeInit");
   check_flag(CVodeSetUserData(c.mem, &c), "CVodeSetUserData");
   check_flag(CVodeSVtolerances(c.mem, tol.relative, c.abstol), "CVodeSVtolerances");
-  c.jacobian = SUNDenseMatrix(12, 12, c.context);
-  c.solver = SUNLinSol_Dense(c.y, c.jacobian, c.context);
+  c.jacobian = new_matrix12(c.context);
+  c.solver = new_lu12(c.context);
   if (c.jacobian == nullptr || c.solver == nullptr) throw std::bad_alloc();
   check_flag(CVodeSetLinearSolver(c.mem, c.solver, c.jacobian), "CVodeSetLinearSolver");
   check_flag(CVodeSetJacFn(c.mem, Cvode::jac), "CVodeSetJacFn");
