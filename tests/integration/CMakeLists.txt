@@ -14,7 +14,8 @@ target_link_libraries(launch_test PRIVATE quell_test_support nlohmann_json::nloh
 target_compile_definitions(launch_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
-  QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py")
+  QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py"
+  $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
 add_dependencies(launch_test quell-launch)
 gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
 

@@ -48,7 +48,10 @@ class Faults : public ::testing::Test {
   // `more` lands in the [dds] table (e.g. "robot = 3\n").
   std::string config(const std::string& more = "") {
     const std::string path = dir + "/launch-" + std::to_string(++runs_) + ".toml";
-    write_launch_config(path, iso.domain, QUELL_DEPLOY_DIR, 0.6, more);
+    // The product's 1 s stall timeout, unless asked otherwise: these tests bound how soon a
+    // dead or stopped component is named.
+    const std::string stall = more.find("stall_timeout_ms") == std::string::npos ? "stall_timeout_ms = 1000\n" : "";
+    write_launch_config(path, iso.domain, QUELL_DEPLOY_DIR, 0.6, stall + more);
     return path;
   }
   std::vector<std::string> launcher(const std::string& out, const std::vector<std::string>& args,

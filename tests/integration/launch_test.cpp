@@ -85,9 +85,17 @@ TEST_F(Launch, TheSeedFixesTheDigests) {
   EXPECT_NE(digests(a.summary)["zv"], digests(c.summary)["zv"]);
 }
 
+// Under the sanitizers (debug preset) one payload per trajectory: they look for memory and
+// undefined behaviour, which the other payloads run through the same code; the ci preset
+// checks all six cases.
 TEST_F(Launch, EveryShaperLowersTheResidualVibration) {
-  for (const auto& [trajectory, payload] : std::vector<std::pair<std::string, std::string>>{
-           {"1", "0"}, {"1", "60"}, {"1", "120"}, {"2", "0"}, {"2", "60"}, {"2", "120"}}) {
+#ifdef QUELL_SANITIZED
+  const std::vector<std::pair<std::string, std::string>> cases{{"1", "120"}, {"2", "60"}};
+#else
+  const std::vector<std::pair<std::string, std::string>> cases{{"1", "0"}, {"1", "60"}, {"1", "120"},
+                                                               {"2", "0"}, {"2", "60"}, {"2", "120"}};
+#endif
+  for (const auto& [trajectory, payload] : cases) {
     const auto r = launch({"--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--mode",
                            "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"});
     ASSERT_EQ(r.exit_code, 0) << r.log;

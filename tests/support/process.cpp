@@ -130,8 +130,12 @@ std::string built_program(const std::string& name) {
 
 void write_launch_config(const std::string& path, uint32_t domain, const std::string& deploy_dir,
                          double residual_window_s, const std::string& more) {
+  // A 3 s stall timeout unless `more` sets one: five processes of several tests at once on two
+  // cores stalled past 1 s now and then (a rerun passed). Tests of how fast a death or a stall
+  // is named (Faults) set their own.
+  const std::string stall = more.find("stall_timeout_ms") == std::string::npos ? "stall_timeout_ms = 3000\n" : "";
   std::ofstream(path) << "[run]\nresidual_window_s = " << residual_window_s << "\n[dds]\ndomain = " << domain << "\n"
-                      << more << "[files]\nplant = \"" << deploy_dir << "/plant.toml\"\nservo = \"" << deploy_dir
+                      << stall << more << "[files]\nplant = \"" << deploy_dir << "/plant.toml\"\nservo = \"" << deploy_dir
                       << "/servo.toml\"\naccel = \"" << deploy_dir << "/accel.toml\"\n"
                       << "[report]\nplots = false\n";  // the report's own test asks for it
 }

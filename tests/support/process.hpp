@@ -49,7 +49,8 @@ DdsIsolation isolate_dds();
 std::string test_dir();
 
 // Writes a launch configuration of a test's own (deploy/default.toml's keys) to `path`: its DDS
-// domain, a residual window, the parameter files in `deploy_dir`, and `more` (TOML sections).
+// domain, a residual window, the parameter files in `deploy_dir`, and `more` (TOML sections),
+// with a 3 s stall timeout unless `more` sets stall_timeout_ms.
 // It draws no report (--plots draws one).
 void write_launch_config(const std::string& path, uint32_t domain, const std::string& deploy_dir,
                          double residual_window_s, const std::string& more = "");
