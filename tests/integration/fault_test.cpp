@@ -127,6 +127,12 @@ TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
     ASSERT_TRUE(launch.wait_for_log(previous, 120s)) << launch.log();
     std::this_thread::sleep_for(delay);
     const auto children = children_of(launch.pid());
+    if (children.empty() && launch.wait_for(20s) == 0) {
+      // The whole launch ended within the delay (a trial takes ~0.3 s now): nothing to kill,
+      // and it must have ended where the reference did.
+      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+      continue;
+    }
     ASSERT_EQ(children.size(), 5u) << launch.log();
     const pid_t victim = child_named(launch.pid(), std::string("quell-") + component);
     ASSERT_GT(victim, 0);

@@ -73,19 +73,27 @@ IirFilter butterworth_bandpass(int order, double low_hz, double high_hz, double 
   return f;
 }
 
-std::vector<double> lfilter(const IirFilter& f, const std::vector<double>& x, std::vector<double> z) {
+namespace {
+// lfilter over `x` in place (y[k] depends on x[0..k] only, so each output can replace its input).
+void lfilter_in_place(const IirFilter& f, std::vector<double>& x, std::vector<double> z) {
   const std::size_t n = std::max(f.a.size(), f.b.size());
   std::vector<double> b = f.b, a = f.a;
   b.resize(n, 0.0);
   a.resize(n, 0.0);
   if (z.empty()) z.assign(n - 1, 0.0);
-  std::vector<double> y(x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const double out = b[0] * x[k] + (n > 1 ? z[0] : 0.0);
-    for (std::size_t i = 0; i + 1 < n - 1; ++i) z[i] = b[i + 1] * x[k] + z[i + 1] - a[i + 1] * out;
-    if (n > 1) z[n - 2] = b[n - 1] * x[k] - a[n - 1] * out;
-    y[k] = out;
+  for (double& xk : x) {
+    const double in = xk;
+    const double out = b[0] * in + (n > 1 ? z[0] : 0.0);
+    for (std::size_t i = 0; i + 1 < n - 1; ++i) z[i] = b[i + 1] * in + z[i + 1] - a[i + 1] * out;
+    if (n > 1) z[n - 2] = b[n - 1] * in - a[n - 1] * out;
+    xk = out;
   }
+}
+}  // namespace
+
+std::vector<double> lfilter(const IirFilter& f, const std::vector<double>& x, std::vector<double> z) {
+  std::vector<double> y = x;
+  lfilter_in_place(f, y, std::move(z));
   return y;
 }
 
@@ -124,12 +132,16 @@ std::vector<double> filtfilt(const IirFilter& f, const std::vector<double>& x) {
     for (double& v : z) v *= s;
     return z;
   };
-  std::vector<double> forward = lfilter(f, ext, scaled(ext.front()));
-  std::reverse(forward.begin(), forward.end());
-  std::vector<double> backward = lfilter(f, forward, scaled(forward.front()));
-  std::reverse(backward.begin(), backward.end());
-  return std::vector<double>(backward.begin() + static_cast<std::ptrdiff_t>(pad),
-                             backward.end() - static_cast<std::ptrdiff_t>(pad));
+  // Both passes in the one buffer: a residual window of 8000 samples made four 64 KB buffers
+  // per call, which glibc gave back to the system and took again each time (page faults: the
+  // 8000-sample band-pass cost 23× the 2000-sample one, tests/bench).
+  lfilter_in_place(f, ext, scaled(ext.front()));
+  std::reverse(ext.begin(), ext.end());
+  lfilter_in_place(f, ext, scaled(ext.front()));
+  std::reverse(ext.begin(), ext.end());
+  ext.erase(ext.end() - static_cast<std::ptrdiff_t>(pad), ext.end());
+  ext.erase(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(pad));
+  return ext;
 }
 
 }  // namespace quell::learner
