@@ -187,28 +187,22 @@ int run_monitor(const Options& o) {
   quell::dds::Topic<quell_PlantState> state_topic(participant);
   quell::lockstep::TickInput<quell_PlantState> state_in(
       session, state_topic, o.wake == "batches" ? quell::lockstep::Wake::kInBatches : quell::lockstep::Wake::kEverySample);
-  uint32_t trial_number = 0;
-  uint32_t tick = 0;
   try {
-    while (auto trial = session.await_trial()) {
-      trial_number = trial->number;
-      tick = 0;
+    // serve_trials reports what ends a trial as ERROR itself; the peer then exits 1.
+    return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       state_in.await_matched();
-      state_in.start_trial(trial->number, trial->tick_count);
-      session.report(quell_STATUS_READY, trial->number);
-      session.await_start(trial->number);
+      state_in.start_trial(trial.number, trial.tick_count);
+      session.report(quell_STATUS_READY, trial.number);
+      session.await_start(trial.number);
       const uint64_t waits_before = state_in.waits();
       quell::Sha256 digest;
-      for (; tick < trial->tick_count; ++tick) digest.update(state_in.await(tick).link_angle_rad);
-      session.report(quell_STATUS_DONE, trial->number,
+      for (; tick < trial.tick_count; ++tick) digest.update(state_in.await(tick).link_angle_rad);
+      session.report(quell_STATUS_DONE, trial.number,
                      digest.hex() + " waits " + std::to_string(state_in.waits() - waits_before), tick,
                      state_in.dropped());
-    }
-    return 0;
+    });
   } catch (const quell::dds::LockstepError& e) {
-    const std::string text = "tick " + std::to_string(tick) + ": " + e.what();
-    session.report(quell_STATUS_ERROR, trial_number, text);
-    std::cerr << o.name << ": " << text << std::endl;
+    std::cerr << o.name << ": " << e.what() << std::endl;
     return 1;
   }
 }

@@ -58,6 +58,22 @@ class Lockstep : public ::testing::Test {
     return std::regex_search(log, m, re) ? m[1].str() : "(no digest in log)";
   }
 
+  // `skipper` stamps its tick 500 as 501: `detector` ends with the gap error on `stream`
+  // (exit 1), the coordinator names it, and `skipper` ends too.
+  void expect_gap_error(const std::string& skipper, const std::string& detector, const std::string& stream) {
+    auto coordinator = start("coordinator", {"--ticks", "2000"});
+    auto skipping = start(skipper, {"--misstamp-tick", "500"});
+    auto detecting = start(detector);
+    const auto code = detecting.wait_for(30s);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 1);
+    EXPECT_NE(detecting.log().find(stream + ": expected tick 500 of trial 0, got 501 (1 missing)"), std::string::npos)
+        << detecting.log();
+    EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
+    EXPECT_NE(coordinator.log().find(detector + " failed"), std::string::npos) << coordinator.log();
+    EXPECT_TRUE(skipping.wait_for(5s).has_value());
+  }
+
   int started_ = 0;
 };
 
@@ -152,19 +168,7 @@ TEST_F(Lockstep, BadSamplesAreDroppedCountedAndReported) {
       << log;
 }
 
-TEST_F(Lockstep, AGapIsAnErrorNotAGuess) {
-  auto coordinator = start("coordinator", {"--ticks", "2000"});
-  auto plant = start("plant");
-  auto servo = start("servo", {"--misstamp-tick", "500"});
-  const auto code = plant.wait_for(30s);
-  ASSERT_TRUE(code.has_value());
-  EXPECT_EQ(*code, 1);
-  EXPECT_NE(plant.log().find("JointTorque: expected tick 500 of trial 0, got 501 (1 missing)"), std::string::npos)
-      << plant.log();
-  EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
-  EXPECT_NE(coordinator.log().find("plant failed"), std::string::npos) << coordinator.log();
-  EXPECT_TRUE(servo.wait_for(5s).has_value());
-}
+TEST_F(Lockstep, AGapIsAnErrorNotAGuess) { expect_gap_error("servo", "plant", "JointTorque"); }
 
 // A consumer off the critical path woken in batches (tick_io.hpp: the accelerometer's and the
 // learner's way) takes every tick in order, the same bits as one woken by every sample, blocks
@@ -202,19 +206,7 @@ TEST_F(Lockstep, AReaderWokenInBatchesTakesEveryTickAndBlocksOncePerBatch) {
 
 // The servo half computes its ticks in the receive thread (TicksOnArrival): a gap it meets
 // there ends its trial with the same error, through its own thread, and every peer learns it.
-TEST_F(Lockstep, AGapMetInTheReceiveThreadIsTheSameError) {
-  auto coordinator = start("coordinator", {"--ticks", "2000"});
-  auto plant = start("plant", {"--misstamp-tick", "500"});
-  auto servo = start("servo");
-  const auto code = servo.wait_for(30s);
-  ASSERT_TRUE(code.has_value());
-  EXPECT_EQ(*code, 1);
-  EXPECT_NE(servo.log().find("PlantState: expected tick 500 of trial 0, got 501 (1 missing)"), std::string::npos)
-      << servo.log();
-  EXPECT_EQ(coordinator.wait_for(5s), 1) << coordinator.log();
-  EXPECT_NE(coordinator.log().find("servo failed"), std::string::npos) << coordinator.log();
-  EXPECT_TRUE(plant.wait_for(5s).has_value());
-}
+TEST_F(Lockstep, AGapMetInTheReceiveThreadIsTheSameError) { expect_gap_error("plant", "servo", "PlantState"); }
 
 // Packets sent on `interface`, from /proc/net/dev (per network namespace, unlike /sys here).
 uint64_t tx_packets(const std::string& interface) {

@@ -31,8 +31,6 @@ using Matrix12 = Eigen::Matrix<double, 12, 12>;
 
 Matrix12& matrix_of(SUNMatrix m) { return *static_cast<Matrix12*>(m->content); }
 
-SUNMatrix new_matrix12(SUNContext context);
-
 void destroy_matrix12(SUNMatrix m) {
   if (m == nullptr) return;
   delete static_cast<Matrix12*>(m->content);

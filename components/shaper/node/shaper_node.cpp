@@ -33,18 +33,18 @@ int main(int argc, char** argv) {
       // TVIST's command n needs PlantState(n−1): one tick ahead, woken by every state. Any
       // other command is a function of the Trial alone; the states only pace the shaper, which
       // then runs up to a batch of ticks ahead and wakes once per batch.
-      const uint32_t lead = shaper.time_varying() ? 1 : quell::lockstep::kWakeBatch;
-      state_in.set_wake(shaper.time_varying() ? quell::lockstep::Wake::kEverySample
-                                              : quell::lockstep::Wake::kInBatches);
+      const bool tvist = shaper.time_varying();
+      const uint32_t lead = tvist ? 1 : quell::lockstep::kWakeBatch;
+      state_in.set_wake(tvist ? quell::lockstep::Wake::kEverySample : quell::lockstep::Wake::kInBatches);
       quell::enter_trial(session, trial, command_out, state_in);
-      std::optional<Eigen::Vector3d> previous;
-      uint32_t paced = 0;  // states taken: ticks 0 .. paced−1
+      std::optional<Eigen::Vector3d> previous;  // TVIST: PlantState(tick−1)'s link angles
+      uint32_t paced = 0;                       // states taken: ticks 0 .. paced−1
       for (; tick < trial.tick_count; ++tick) {
         if (tick >= lead) {
           const auto& s = state_in.await(paced++);
-          previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
+          if (tvist) previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
         }
-        const quell::shaper::JointSample r = shaper.command(tick, shaper.time_varying() ? previous : std::nullopt);
+        const quell::shaper::JointSample r = shaper.command(tick, previous);
         quell_JointCommand c{};
         c.robot = options.robot;
         c.trial = trial.number;
