@@ -21,6 +21,7 @@
 
 #include "netns.hpp"
 #include "quell/dds/waitset.hpp"
+#include "quell/learner/learning_db.hpp"
 #include "quell/node.hpp"
 
 extern char** environ;
@@ -139,6 +140,20 @@ std::string make_credentials(const std::string& dir, uint32_t domain, const std:
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
   return "make-credentials failed (" + how_it_ended(WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) +
          "):\n" + tail(log, 6);
+}
+
+// A component that dies after the learner committed the launch's end (a kill during the
+// teardown) still fails the launch, but its outputs are whole: say so, so that nobody
+// reaches for --resume, which refuses a finished launch.
+void say_if_outputs_complete(const std::string& out_dir) {
+  try {
+    const auto stored = learner::LearningDb::inspect(out_dir);
+    if (stored && stored->finished)
+      std::cerr << "quell-launch: the launch had finished before (all " << stored->runs.size()
+                << " runs stored): the outputs in " << out_dir << " are complete; there is nothing to resume\n";
+  } catch (const learner::LearningDbError&) {
+    // Not readable: the learner's own error, already printed, says why.
+  }
 }
 
 }  // namespace
@@ -268,6 +283,7 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
       std::cerr << "quell-launch: " << c.name << " " << how_it_ended(*c.exit_code)
                 << (last.empty() ? "\n" : "; the end of its log:\n" + last);
       stop_all(components, 3000ms);
+      say_if_outputs_complete(config.out_dir);
       return kExitFailure;
     }
     if (learner.exit_code && *learner.exit_code == 0) {
@@ -282,6 +298,7 @@ int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlag
         if (c.exit_code && *c.exit_code != 0) {
           std::cerr << "quell-launch: " << c.name << " " << how_it_ended(*c.exit_code) << " at the end:\n"
                     << tail(c.log, 6);
+          say_if_outputs_complete(config.out_dir);
           return kExitFailure;
         }
       }

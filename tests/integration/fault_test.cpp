@@ -114,9 +114,10 @@ TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
   components.resize(2);
   for (const auto& component : components) {
     SCOPED_TRACE(component);
-    // Trial k (1 .. runs-1), killed 0-900 ms after the run before it was reported.
+    // Trial k (1 .. runs-1), killed 0-300 ms after the run before it was reported: a trial of
+    // this launch takes ~0.3 s, so most kills land inside trial k (some in k+1 or later).
     const auto k = std::uniform_int_distribution<std::size_t>(1, runs - 1)(random);
-    const auto delay = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 900)(random));
+    const auto delay = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 300)(random));
     std::cout << component << ": kill -9 in run " << k << ", " << delay.count() << " ms after run " << k - 1 << "\n";
     const std::string out = dir + "/killed-" + component;
     std::vector<std::string> args = kLearning;
@@ -156,6 +157,13 @@ TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
         << launch.log();
     for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
     EXPECT_GE(stored_runs(out), static_cast<int>(k)) << "runs 0 .. k-1 were complete";
+    if (launch.log().find("there is nothing to resume") != std::string::npos) {
+      // Killed in the teardown, after the learner had stored the launch's end: a failure, but
+      // the outputs are whole and --resume refuses a finished launch.
+      EXPECT_EQ(stored_runs(out), static_cast<int>(runs));
+      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+      continue;
+    }
 
     Child resume({QUELL_LAUNCH_BIN, "--resume", out, "--deployment", "processes"}, {}, out + "-resume.log");
     ASSERT_EQ(resume.wait_for(300s), 0) << resume.log();
