@@ -17,7 +17,6 @@ add_library(quell_common
   src/tick_sequence.cpp
   src/peer_table.cpp
   src/session.cpp
-  src/ticks_on_arrival.cpp
   src/digest.cpp
   src/node.cpp
   src/config.cpp)

@@ -149,7 +149,7 @@ def per_tick_us(times, ticks):
 
 
 def rtt_ours(domain, count, wake):
-    """Ping woken by a waitset (the plant's way); pong by `wake` (listener: the servo's)."""
+    """Ping woken by a waitset (the plant's way); pong by `wake` (waitset: the servo's)."""
     env = dict(os.environ)
     pong = subprocess.Popen([RTT, "pong", "--domain", str(domain), "--wake", wake], env=env)
     out = subprocess.run([RTT, "ping", "--domain", str(domain), "--count", str(count)], env=env,
@@ -208,14 +208,16 @@ def main():
     fig = {}
     try:
         # (a) round trips
-        # As the lockstep runs: ping (the plant) on a waitset, pong (the servo) in a listener;
-        # and both on waitsets, for reference.
-        ours = rtt_ours(11, count, "listener")
-        theirs = rtt_ddsperf(12, 3 if args.quick else 10, ours["sample_bytes"], "listener")
-        ours_ws = rtt_ours(18, count, "waitset")
-        theirs_ws = rtt_ddsperf(19, 3 if args.quick else 10, ours["sample_bytes"], "waitset")
+        # As the lockstep runs: ping (the plant) and pong (the servo) both woken by waitsets;
+        # and, for reference, pong answering from a listener in the receive thread, which the
+        # servo gave up (a write there that meets back-pressure blocks the very thread that
+        # must take the acknowledgements: README, "Performance").
+        ours = rtt_ours(11, count, "waitset")
+        theirs = rtt_ddsperf(12, 3 if args.quick else 10, ours["sample_bytes"], "waitset")
+        ours_l = rtt_ours(18, count, "listener")
+        theirs_l = rtt_ddsperf(19, 3 if args.quick else 10, ours["sample_bytes"], "listener")
         fig["rtt_ours_us"], fig["rtt_ddsperf_us"] = ours["p50_us"], theirs["p50_us"]
-        fig["rtt_ours_waitsets_us"], fig["rtt_ddsperf_waitsets_us"] = ours_ws["p50_us"], theirs_ws["p50_us"]
+        fig["rtt_ours_listener_us"], fig["rtt_ddsperf_listener_us"] = ours_l["p50_us"], theirs_l["p50_us"]
         # (b) the plant alone, and the other hot paths
         plant = google_benchmark(PLANT_BENCH, ["--benchmark_filter=BM_PlantTick/8$"])
         fig["plant_tick_us"] = plant["BM_PlantTick/8"]["real_time"] / 1e3  # ns -> us
@@ -287,8 +289,8 @@ def main():
     rows = [
         ("(a) round trip, Quell's DDS layer, p50 [us]", fig["rtt_ours_us"]),
         ("(a) round trip, ddsperf ping/pong, p50 [us]", fig["rtt_ddsperf_us"]),
-        ("    the same, both woken by waitsets: Quell [us]", fig["rtt_ours_waitsets_us"]),
-        ("    the same, both woken by waitsets: ddsperf [us]", fig["rtt_ddsperf_waitsets_us"]),
+        ("    the same, pong in a listener: Quell [us]", fig["rtt_ours_listener_us"]),
+        ("    the same, pong in a listener: ddsperf [us]", fig["rtt_ddsperf_listener_us"]),
         ("    ours / ddsperf (target <= 1.2)", fig["rtt_ratio"]),
         ("(b) plant integration per tick, alone [us]", fig["plant_tick_us"]),
         ("(c) single-process deployment per tick [us]", fig["single_tick_us"]),

@@ -1,7 +1,7 @@
 // The DDS round trip of Quell's own layer between two processes, for a PlantState sample
 // each way (the size the plant sends every tick): the wrappers, the lockstep QoS (reliable,
-// keep-all, liveliness), ping woken by a waitset as the plant is, pong answering from a
-// data-available listener in the receive thread as the servo does (ticks_on_arrival.hpp).
+// keep-all, liveliness), ping woken by a waitset as the plant is, pong by a waitset as the
+// servo is, or (for reference) answering from a data-available listener in the receive thread.
 //   quell_rtt_bench pong --domain D [--wake listener|waitset]
 //   quell_rtt_bench ping --domain D [--count N] [--warmup W]   prints JSON: rtt percentiles [us]
 // Pings go as robot 0, pongs come back as robot 1 on the same topic; neither side hears its
@@ -9,9 +9,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <mutex>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 #include <vector>
 

@@ -5,7 +5,9 @@
 // [0.3, 2.2] × the identified half period, then a pattern search from its best point. It
 // prints the best M found and its ratio to M_none: the floor that no learning rule of this
 // shaper family beats on this plant, to weigh LIST's result and the targets against.
-//   quell_shaper_floor --trajectory 2 --payload 120 [--grid 6]
+// --separate-arm then frees θ2 and θ3 from each other (the paper's per-axis shaper: six
+// parameters) and goes on with the pattern search from that best point.
+//   quell_shaper_floor --trajectory 2 --payload 120 [--grid 6] [--separate-arm]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -35,7 +37,7 @@ quell_AxisShaper two_impulse(double A1, double T2) {
 }
 
 struct Point {
-  std::array<double, 4> p;  // swing A1, T2; arm A1, T2
+  std::array<double, 6> p;  // swing A1, T2; θ2 A1, T2; θ3 A1, T2 (θ3 = θ2 unless separate)
   double M = 1e300;
 };
 
@@ -46,7 +48,9 @@ int main(int argc, char** argv) {
   learner::LaunchFlags flags;
   learner::add_launch_flags(app, flags);
   int grid = 6;
+  bool separate_arm = false;
   app.add_option("--grid", grid, "coarse grid points per parameter")->check(CLI::Range(2, 20));
+  app.add_flag("--separate-arm", separate_arm, "then search θ2 and θ3 apart (six parameters)");
   if (const auto code = parse_command_line("quell_shaper_floor", app, argc, argv)) return *code;
   try {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
@@ -71,13 +75,19 @@ int main(int argc, char** argv) {
     const std::array<double, 2> half_period{0.5 / id[0]->natural_hz, 0.5 / id[1]->natural_hz};
     uint32_t index = 1000;
     int trials = 0;
+    bool apart = false;  // θ3 has parameters of its own
     auto evaluate = [&](Point& x) {
-      for (int k : {0, 2}) {
-        x.p[k] = std::clamp(x.p[k], 0.5, 1.0);
-        x.p[k + 1] = std::clamp(x.p[k + 1], 0.3 * half_period[k / 2], 2.2 * half_period[k / 2]);
+      if (!apart) {
+        x.p[4] = x.p[2];
+        x.p[5] = x.p[3];
       }
-      const auto arm = two_impulse(x.p[2], x.p[3]);
-      const quell_Trial trial = campaign.make_trial(index, "list", {two_impulse(x.p[0], x.p[1]), arm, arm});
+      for (int k : {0, 2, 4}) {
+        const double half = half_period[k == 0 ? 0 : 1];
+        x.p[k] = std::clamp(x.p[k], 0.5, 1.0);
+        x.p[k + 1] = std::clamp(x.p[k + 1], 0.3 * half, 2.2 * half);
+      }
+      const quell_Trial trial = campaign.make_trial(
+          index, "list", {two_impulse(x.p[0], x.p[1]), two_impulse(x.p[2], x.p[3]), two_impulse(x.p[4], x.p[5])});
       x.M = campaign.measure_run(index++, "list", trial, execute(trial)).M;
       ++trials;
     };
@@ -88,7 +98,7 @@ int main(int argc, char** argv) {
           for (int d = 0; d < grid; ++d) {
             const double s = 1.0 / (grid - 1);
             Point x{{0.5 + 0.45 * a * s, half_period[0] * (0.3 + 1.9 * b * s), 0.5 + 0.45 * c * s,
-                     half_period[1] * (0.3 + 1.9 * d * s)}};
+                     half_period[1] * (0.3 + 1.9 * d * s), 0, 0}};
             evaluate(x);
             if (x.M < best.M) best = x;
           }
@@ -96,26 +106,39 @@ int main(int argc, char** argv) {
                 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
     // Pattern search: try ± a step on each parameter, keep any improvement, halve the steps
     // when none improves, until they fall below 0.5 % of A1 and 0.5 % of T2.
-    std::array<double, 4> step{0.45 / (grid - 1), 0.5 * half_period[0] / (grid - 1), 0.45 / (grid - 1),
-                               0.5 * half_period[1] / (grid - 1)};
-    while (step[0] > 0.005) {
-      bool improved = false;
-      for (int k = 0; k < 4; ++k) {
-        for (double sign : {1.0, -1.0}) {
-          Point x = best;
-          x.p[k] += sign * step[k];
-          evaluate(x);
-          if (x.M < best.M) {
-            best = x;
-            improved = true;
+    auto pattern_search = [&](int parameters) {
+      std::array<double, 6> step{0.45 / (grid - 1), 0.5 * half_period[0] / (grid - 1),
+                                 0.45 / (grid - 1), 0.5 * half_period[1] / (grid - 1),
+                                 0.45 / (grid - 1), 0.5 * half_period[1] / (grid - 1)};
+      while (step[0] > 0.005) {
+        bool improved = false;
+        for (int k = 0; k < parameters; ++k) {
+          for (double sign : {1.0, -1.0}) {
+            Point x = best;
+            x.p[k] += sign * step[k];
+            evaluate(x);
+            if (x.M < best.M) {
+              best = x;
+              improved = true;
+            }
           }
         }
+        if (!improved)
+          for (auto& s : step) s /= 2;
       }
-      if (!improved)
-        for (auto& s : step) s /= 2;
-    }
+    };
+    pattern_search(4);
     std::printf("floor  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, arm A1 %.3f T2 %.1f ms (%d trials)\n",
                 best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
+    if (separate_arm) {
+      apart = true;
+      pattern_search(6);
+      std::printf(
+          "apart  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 %.3f T2 "
+          "%.1f ms (%d trials)\n",
+          best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], best.p[4], 1e3 * best.p[5],
+          trials);
+    }
     return kExitOk;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "quell_shaper_floor: %s\n", e.what());

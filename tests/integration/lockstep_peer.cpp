@@ -20,9 +20,8 @@
 #include "quell/dds/error.hpp"
 #include "quell/dds/waitset.hpp"
 #include "quell/lockstep/session.hpp"
-#include "quell/lockstep/validate.hpp"
 #include "quell/lockstep/tick_io.hpp"
-#include "quell/lockstep/ticks_on_arrival.hpp"
+#include "quell/lockstep/validate.hpp"
 #include "quell/node.hpp"
 
 namespace {
@@ -50,7 +49,9 @@ void log_line(const std::string& text) { std::cout << text << std::endl; }
 
 int run_coordinator(const Options& o) {
   quell::dds::Participant participant(o.domain, "coordinator");
-  Session session(participant, {.robot = o.robot, .component = "coordinator", .coordinator = "coordinator",
+  Session session(participant, {.robot = o.robot,
+                                .component = "coordinator",
+                                .coordinator = "coordinator",
                                 .ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms)});
   quell::lockstep::TrialPublisher trials(participant);
   const auto components = quell::lockstep::split(o.components);
@@ -99,9 +100,12 @@ struct Jitter {
 int run_half(const Options& o) {
   const bool is_plant = o.role == "plant";
   quell::dds::Participant participant(o.domain, o.role);
-  Session session(participant, {.robot = o.robot, .component = o.role, .coordinator = "coordinator",
-                                .inputs = is_plant ? uint32_t{quell_INPUT_JOINT_TORQUE} : uint32_t{quell_INPUT_PLANT_STATE},
-                                .ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms)});
+  Session session(participant,
+                  {.robot = o.robot,
+                   .component = o.role,
+                   .coordinator = "coordinator",
+                   .inputs = is_plant ? uint32_t{quell_INPUT_JOINT_TORQUE} : uint32_t{quell_INPUT_PLANT_STATE},
+                   .ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms)});
   quell::dds::Topic<quell_PlantState> state_topic(participant);
   quell::dds::Topic<quell_JointTorque> torque_topic(participant);
   std::optional<quell::lockstep::TickInput<quell_JointTorque>> torque_in;
@@ -118,9 +122,6 @@ int run_half(const Options& o) {
   Jitter jitter(o.jitter);
   uint32_t trial_number = 0;
   uint32_t tick = 0;
-  // The servo half computes its ticks in the receive thread, as quell-servo does.
-  std::optional<quell::lockstep::TicksOnArrival> on_arrival;
-  if (!is_plant) on_arrival.emplace(session, *state_in);
   try {
     while (auto trial = session.await_trial()) {
       trial_number = trial->number;
@@ -133,8 +134,8 @@ int run_half(const Options& o) {
       log_line(o.role + ": trial " + std::to_string(trial->number) + " started");
       quell::Sha256 digest;
       auto state = quell::test::pingpong_initial(trial->seed);
-      const auto servo_tick = [&](uint32_t n) {
-        if (!state_in->has(n)) return false;
+      for (; !is_plant && tick < trial->tick_count; ++tick) {
+        const uint32_t n = tick;
         const auto& in = state_in->await(n);
         jitter.maybe_sleep();
         quell_JointTorque out{};
@@ -146,10 +147,6 @@ int run_half(const Options& o) {
         digest.update(out.motor_torque_Nm);
         torque_out->write(out);
         if (o.duplicate_every != 0 && n % o.duplicate_every == 0) torque_out->write(out);
-        return true;
-      };
-      if (!is_plant) {
-        on_arrival->run(tick, trial->tick_count, servo_tick, [&](uint32_t n) { return state_in->stall_message(n); });
       }
       for (; is_plant && tick < trial->tick_count; ++tick) {
         quell_PlantState out{};
@@ -181,12 +178,15 @@ int run_half(const Options& o) {
 // state's link angles and reports how often it blocked.
 int run_monitor(const Options& o) {
   quell::dds::Participant participant(o.domain, o.name);
-  Session session(participant, {.robot = o.robot, .component = o.name, .coordinator = "coordinator",
+  Session session(participant, {.robot = o.robot,
+                                .component = o.name,
+                                .coordinator = "coordinator",
                                 .inputs = uint32_t{quell_INPUT_PLANT_STATE},
                                 .ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms)});
   quell::dds::Topic<quell_PlantState> state_topic(participant);
   quell::lockstep::TickInput<quell_PlantState> state_in(
-      session, state_topic, o.wake == "batches" ? quell::lockstep::Wake::kInBatches : quell::lockstep::Wake::kEverySample);
+      session, state_topic,
+      o.wake == "batches" ? quell::lockstep::Wake::kInBatches : quell::lockstep::Wake::kEverySample);
   try {
     // serve_trials reports what ends a trial as ERROR itself; the peer then exits 1.
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
@@ -265,7 +265,9 @@ int main(int argc, char** argv) {
   quell::dds::ShutdownGuard::install();
   CLI::App app{"Quell lockstep test peer"};
   Options o;
-  app.add_option("role", o.role)->required()->check(CLI::IsMember({"coordinator", "plant", "servo", "injector", "monitor"}));
+  app.add_option("role", o.role)
+      ->required()
+      ->check(CLI::IsMember({"coordinator", "plant", "servo", "injector", "monitor"}));
   app.add_option("--domain", o.domain)->required();
   app.add_option("--robot", o.robot);
   app.add_option("--trials", o.trials);

@@ -187,7 +187,8 @@ TEST_F(Lockstep, AReaderWokenInBatchesTakesEveryTickAndBlocksOncePerBatch) {
   for (int trial = 0; trial < 2; ++trial) {
     const auto report = [&](const std::string& name) {
       std::smatch m;
-      const std::regex re("trial " + std::to_string(trial) + " " + name + " ([0-9a-f]{64}) waits ([0-9]+) ticks ([0-9]+)");
+      const std::regex re("trial " + std::to_string(trial) + " " + name +
+                          " ([0-9a-f]{64}) waits ([0-9]+) ticks ([0-9]+)");
       EXPECT_TRUE(std::regex_search(log, m, re)) << name << " reported no digest for trial " << trial << ":\n" << log;
       return m.size() == 4 ? std::make_tuple(m[1].str(), std::stoul(m[2].str()), std::stoul(m[3].str()))
                            : std::make_tuple(std::string("none"), 0UL, 0UL);
@@ -204,9 +205,9 @@ TEST_F(Lockstep, AReaderWokenInBatchesTakesEveryTickAndBlocksOncePerBatch) {
   }
 }
 
-// The servo half computes its ticks in the receive thread (TicksOnArrival): a gap it meets
-// there ends its trial with the same error, through its own thread, and every peer learns it.
-TEST_F(Lockstep, AGapMetInTheReceiveThreadIsTheSameError) { expect_gap_error("plant", "servo", "PlantState"); }
+// The other way round: a gap the servo half meets ends its trial with the same error, and
+// every peer learns it.
+TEST_F(Lockstep, AGapMetByTheServoIsTheSameError) { expect_gap_error("plant", "servo", "PlantState"); }
 
 // Packets sent on `interface`, from /proc/net/dev (per network namespace, unlike /sys here).
 uint64_t tx_packets(const std::string& interface) {

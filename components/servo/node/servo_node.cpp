@@ -1,9 +1,10 @@
 // quell-servo: the joint servo as a DDS process. Tick n: JointCommand(n) and PlantState(n) in,
-// JointTorque(n) out, computed in the receive thread as soon as both are there
-// (ticks_on_arrival.hpp): its only reader is the plant, which waits for exactly that sample.
+// JointTorque(n) out, on its own thread, woken by a waitset. Not in the readers' listener, which
+// would save a thread wake-up per tick: a write there that meets back-pressure (256
+// unacknowledged samples) blocks Cyclone's receive thread, the very one that must take the
+// plant's acknowledgements, so the tick waits out the 2 s blocking time (seen under load).
 #include "quell/dds/error.hpp"
 #include "quell/lockstep/tick_io.hpp"
-#include "quell/lockstep/ticks_on_arrival.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
@@ -28,16 +29,13 @@ int main(int argc, char** argv) {
     quell::lockstep::TickInput<quell_JointCommand> command_in(session, command_topic);
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
     quell::lockstep::TickOutput<quell_JointTorque> torque_out(session, torque_topic, quell_INPUT_JOINT_TORQUE);
-    // On the critical path: each tick is computed in the receive thread as its inputs arrive.
-    quell::lockstep::TicksOnArrival ticks(session, command_in, state_in);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       auto robot = plant.robot;
       robot.payload_kg = trial.payload_kg;
       const quell::plant::RobotModel model(robot);
       quell::servo::Servo servo(gains, model, trial.dt_s);
       quell::enter_trial(session, trial, torque_out, command_in, state_in);
-      const auto try_tick = [&](uint32_t n) {
-        if (!command_in.has(n) || !state_in.has(n)) return false;
+      const auto do_tick = [&](uint32_t n) {
         const auto& c = command_in.await(n);
         const auto& s = state_in.await(n);
         quell::shaper::JointSample reference;
@@ -55,11 +53,8 @@ int main(int argc, char** argv) {
         t.tick = n;
         for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
         torque_out.write(t);
-        return true;
       };
-      ticks.run(tick, trial.tick_count, try_tick, [&](uint32_t n) {
-        return command_in.has(n) ? state_in.stall_message(n) : command_in.stall_message(n);
-      });
+      for (; tick < trial.tick_count; ++tick) do_tick(tick);
       quell_DropCounts dropped = command_in.dropped();
       quell::lockstep::accumulate(dropped, state_in.dropped());
       const std::string notes[] = {command_in.drop_note(), state_in.drop_note()};

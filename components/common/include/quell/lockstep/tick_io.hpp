@@ -37,9 +37,7 @@ void await_condition(Session& session, Satisfied&& satisfied, Missing&& what_mis
 // condition fires only for the last tick of each batch (and, near the trial's end, for every
 // tick), so its process wakes once per batch instead of once per tick, and leaves the cores to
 // the plant and the servo. What it computes is unchanged: it still takes every tick in order.
-// kByListener: the reader's data-available listener does the work (TicksOnArrival); the
-// process's own thread is not woken by samples at all.
-enum class Wake { kEverySample, kInBatches, kByListener };
+enum class Wake { kEverySample, kInBatches };
 inline constexpr uint32_t kWakeBatch = 32;  // ≪ the streams' 256-sample resource limit
 
 template <dds::TickStamped T>
@@ -83,11 +81,11 @@ class TickInput {
   void set_wake(Wake wake) {
     batches_ = wake == Wake::kInBatches;
     if (batches_ && batch_condition_.handle() == 0) {
-      batch_condition_ = dds::Entity(dds::check(
-          dds_create_querycondition(reader_.handle(), DDS_ANY_STATE, &ends_a_batch), "dds_create_querycondition",
-          sequence_.stream()));
+      batch_condition_ =
+          dds::Entity(dds::check(dds_create_querycondition(reader_.handle(), DDS_ANY_STATE, &ends_a_batch),
+                                 "dds_create_querycondition", sequence_.stream()));
     }
-    attach(wake == Wake::kByListener ? 0 : batches_ ? batch_condition_.handle() : condition_.handle());
+    attach(batches_ ? batch_condition_.handle() : condition_.handle());
   }
 
   void start_trial(uint32_t trial, uint32_t tick_count) {
@@ -133,21 +131,6 @@ class TickInput {
     popped_ = true;  // the returned reference stays valid until the next await()
     return queue_.front();
   }
-
-  // Without blocking: whether the sample of `tick` (the next one, as await() would ask) has
-  // arrived; await(tick) then returns it at once. Invalidates what await() returned last.
-  bool has(uint32_t tick) {
-    if (tick != consumed_) return false;
-    if (!queue_.empty() && popped_) {
-      queue_.pop_front();
-      popped_ = false;
-    }
-    if (queue_.empty()) drain();
-    return !queue_.empty();
-  }
-  // What a stall at `tick` is reported as (the writers this reader has, by name).
-  [[nodiscard]] std::string stall_message(uint32_t tick) const { return timeout_message(tick); }
-  [[nodiscard]] dds_entity_t reader_handle() const noexcept { return reader_.handle(); }
 
   [[nodiscard]] quell_DropCounts dropped() const noexcept {
     quell_DropCounts d = sequence_.dropped();
@@ -248,7 +231,7 @@ class TickInput {
   dds::Entity condition_;
   dds::Entity batch_condition_;  // made when first asked for
   bool batches_ = false;
-  dds_entity_t attached_ = 0;    // the one of the two on the session's waitset
+  dds_entity_t attached_ = 0;  // the one of the two on the session's waitset
   TickSequence sequence_;
   uint32_t tick_count_ = 0;
   uint64_t waits_ = 0;
