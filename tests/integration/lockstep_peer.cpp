@@ -216,8 +216,8 @@ int run_injector(const Options& o) {
   // A keep-all reader that stops taking would hold the run back (back-pressure): it goes as
   // soon as it has seen what it waits for.
   std::optional<quell::dds::Reader<quell_PlantState>> states;
-  states.emplace(participant, state_topic, quell::dds::qos::for_reader(quell::dds::qos::lockstep_stream()));
-  quell::dds::Writer<quell_JointTorque> writer(participant, torque_topic, quell::dds::qos::lockstep_stream());
+  states.emplace(participant, state_topic, quell::dds::qos::lockstep_reader(0));
+  quell::dds::Writer<quell_JointTorque> writer(participant, torque_topic, quell::dds::qos::lockstep_writer(0));
   quell::dds::WaitSet waitset(participant);
   std::optional<quell::dds::Entity> condition;
   condition.emplace(dds_create_readcondition(states->handle(), DDS_ANY_STATE));

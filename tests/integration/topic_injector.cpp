@@ -56,8 +56,8 @@ std::optional<std::pair<uint32_t, uint32_t>> await_tick(quell::dds::Participant&
 
 int inject_acceleration(const Options& o, quell::dds::Participant& participant) {
   quell::dds::Topic<quell_Acceleration> topic(participant);
-  quell::dds::Writer<quell_Acceleration> writer(participant, topic,
-                                                quell::dds::qos::lockstep_stream().identity("injector", o.robot));
+  quell::dds::Writer<quell_Acceleration> writer(
+      participant, topic, quell::dds::qos::lockstep_writer(o.robot).identity("injector", o.robot));
   const auto at = await_tick(participant, topic, o.robot, o.after_tick, o.wait_s);
   if (!at) {
     std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"

@@ -97,7 +97,7 @@ class Accel {
         status_reader_(peer_.reader(status_topic_, qf::latched_reader_qos(me_))),
         trial_reader_(peer_.reader(trial_topic_, qf::latched_reader_qos(me_))),
         state_reader_(peer_.reader(state_topic_, qf::stream_reader_qos(me_))),
-        accel_writer_(peer_.writer(accel_topic_, qf::stream_writer_qos(me_, lease()))) {}
+        accel_writer_(peer_.stream_writer(accel_topic_, qf::stream_writer_qos(me_, lease()), o_.robot)) {}
 
   // The component's life: every Trial until the coordinator's FINISHED.
   int run() {

@@ -251,6 +251,21 @@ fdds::DataWriter* Peer::writer(fdds::Topic* topic, const fdds::DataWriterQos& qo
   return writer;
 }
 
+fdds::DataWriter* Peer::stream_writer(fdds::Topic* topic, const fdds::DataWriterQos& qos, uint32_t robot) {
+  fdds::Publisher*& publisher = robot_publishers_[robot];
+  if (publisher == nullptr) {
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    pq.partition().push_back("");
+    pq.partition().push_back(("quell.robot." + std::to_string(robot)).c_str());
+    publisher = participant_->create_publisher(pq);
+    if (publisher == nullptr)
+      throw std::runtime_error("Fast DDS: cannot create robot " + std::to_string(robot) + "'s publisher");
+  }
+  fdds::DataWriter* writer = publisher->create_datawriter(topic, qos);
+  if (writer == nullptr) throw std::runtime_error("Fast DDS: cannot create a writer of " + topic->get_name());
+  return writer;
+}
+
 fdds::DataReader* Peer::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos) {
   fdds::DataReader* reader = subscriber_->create_datareader(topic, qos);
   if (reader == nullptr) throw std::runtime_error("Fast DDS: cannot create a reader of " + topic->get_name());

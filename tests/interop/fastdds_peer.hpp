@@ -82,6 +82,9 @@ class Peer : private fdds::DomainParticipantListener {
   // Registers `type` (a fastddsgen PubSubType, owned from here on) and makes its topic.
   fdds::Topic* topic(const std::string& topic_name, fdds::TopicDataType* type);
   fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos);
+  // A writer of robot `robot`'s lockstep stream: in the robot's partition, where Quell's
+  // readers are, and in the default one (qos.hpp, robot_partition).
+  fdds::DataWriter* stream_writer(fdds::Topic* topic, const fdds::DataWriterQos& qos, uint32_t robot);
   fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos);
 
   // Identities of the remote readers `writer` has matched, or the remote writers `reader`
@@ -100,9 +103,10 @@ class Peer : private fdds::DomainParticipantListener {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
-  mutable std::mutex mutex_;                         // the maps below: written on Fast DDS's threads
-  std::map<GUID_t, Identity> remote_;                // every remote endpoint discovered
-  std::map<const void*, std::set<GUID_t>> matches_;  // per local entity, the remote ones it matched
+  std::map<uint32_t, fdds::Publisher*> robot_publishers_;  // partition is a publisher's QoS in Fast DDS
+  mutable std::mutex mutex_;                               // the maps below: written on Fast DDS's threads
+  std::map<GUID_t, Identity> remote_;                      // every remote endpoint discovered
+  std::map<const void*, std::set<GUID_t>> matches_;        // per local entity, the remote ones it matched
 };
 
 // SIGINT/SIGTERM set a flag the programs' loops poll (every wait here is short and bounded).

@@ -36,7 +36,29 @@ Qos& Qos::identity(const std::string& component, uint32_t robot) {
   return *this;
 }
 
+Qos& Qos::partitions(const std::vector<std::string>& names) {
+  std::vector<const char*> pointers;
+  pointers.reserve(names.size());
+  for (const auto& n : names) pointers.push_back(n.c_str());
+  dds_qset_partition(qos_, static_cast<uint32_t>(pointers.size()), pointers.data());
+  return *this;
+}
+
 namespace qos {
+
+std::string robot_partition(uint32_t robot) { return "quell.robot." + std::to_string(robot); }
+
+Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease) {
+  Qos q = lockstep_stream(lease);
+  q.partitions({"", robot_partition(robot)});
+  return q;
+}
+
+Qos lockstep_reader(uint32_t robot) {
+  Qos q = for_reader(lockstep_stream());
+  q.partitions({robot_partition(robot)});
+  return q;
+}
 
 Qos lockstep_stream(std::chrono::milliseconds lease) {
   Qos q;

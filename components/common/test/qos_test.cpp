@@ -107,6 +107,30 @@ TEST_F(QosProfiles, IdentityIsVisibleToMatchedPeers) {
   EXPECT_EQ(readers[0].component, "plant");
 }
 
+// Robots on one domain: a robot's lockstep reader matches its own robot's writer and never
+// another's (whose slowness would otherwise hold it back), while a tool with the default
+// partition watches both.
+TEST_F(QosProfiles, ARobotsLockstepReaderMatchesOnlyItsRobotsWritersAndAToolSeesEvery) {
+  Topic<quell_JointTorque> topic(participant);
+  Writer<quell_JointTorque> robot0(participant, topic, qos::lockstep_writer(0).identity("servo", 0));
+  Writer<quell_JointTorque> robot1(participant, topic, qos::lockstep_writer(1).identity("servo", 1));
+  Reader<quell_JointTorque> plant0(participant, topic, qos::lockstep_reader(0).identity("plant", 0));
+  Reader<quell_JointTorque> tool(participant, topic, qos::for_reader(qos::lockstep_stream()));
+  std::vector<Identity> seen_by_tool;
+  for (int i = 0; i < 200 && seen_by_tool.size() < 2; ++i) {
+    seen_by_tool = matched_identities(tool.handle(), true);
+    if (seen_by_tool.size() < 2) dds_sleepfor(DDS_MSECS(10));
+  }
+  EXPECT_EQ(seen_by_tool.size(), 2u);
+  const auto seen_by_plant0 = matched_identities(plant0.handle(), true);
+  ASSERT_EQ(seen_by_plant0.size(), 1u);
+  EXPECT_EQ(seen_by_plant0[0].robot, 0u);
+  const auto readers_of_robot1 = matched_identities(robot1.handle(), false);
+  ASSERT_EQ(readers_of_robot1.size(), 1u) << "only the tool";
+  EXPECT_EQ(readers_of_robot1[0].component, "");
+  EXPECT_EQ(qos::robot_partition(7), "quell.robot.7");
+}
+
 TEST(Identity, ParsesOnlyQuellUserData) {
   Qos qos;
   const std::string other = "somebody else's data";

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace quell::dds {
 
@@ -25,6 +26,8 @@ class Qos {
   // "quell:component=NAME;robot=N"), so that a peer that fails can be named by everyone who
   // sees it fail, and a stream can tell its own robot's readers from other robots'.
   Qos& identity(const std::string& component, uint32_t robot = kAnyRobot);
+  // DDS partitions of the entity ("" is the default partition).
+  Qos& partitions(const std::vector<std::string>& names);
 
   static constexpr uint32_t kAnyRobot = ~0u;
 
@@ -42,6 +45,17 @@ namespace qos {
 // keep-all with bounded resources (back-pressure instead of loss), volatile, automatic
 // liveliness with a short lease so that a dead writer is noticed.
 Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
+
+// Robots that share a domain must not hold each other back. A reliable keep-all writer waits
+// for every matched reader's acknowledgement, whichever robot the reader serves (the robot key
+// does not change what matches), so one robot's slow reader (in discovery, starting, starved
+// of a core) would block another robot's lockstep. Each robot's lockstep streams therefore
+// have a DDS partition of their own: a writer publishes in robot_partition(R) and in the
+// default partition (so that a tool with default QoS still watches every robot), a reader
+// subscribes to robot_partition(R) only, and never matches another robot's writer.
+std::string robot_partition(uint32_t robot);  // "quell.robot.R"
+Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease = kDefaultLivelinessLease);
+Qos lockstep_reader(uint32_t robot);
 
 // The current value of something (Trial, Status): reliable, transient-local, keep-last 1 per
 // instance; a late joiner gets it. Liveliness as above: Status is every component's heartbeat.

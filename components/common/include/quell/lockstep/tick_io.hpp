@@ -47,7 +47,7 @@ class TickInput {
       : session_(session),
         own_topic_(filtered_topic(session, foreign_)),
         reader_(session.participant(), own_topic_,
-                dds::qos::for_reader(dds::qos::lockstep_stream())
+                dds::qos::lockstep_reader(session.params().robot)
                     .identity(session.params().component, session.params().robot)),
         condition_(dds::check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE), "dds_create_readcondition",
                               topic.name())),
@@ -247,7 +247,7 @@ class TickOutput {
   TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit)
       : session_(session),
         writer_(session.participant(), topic,
-                dds::qos::lockstep_stream(session.params().liveliness_lease)
+                dds::qos::lockstep_writer(session.params().robot, session.params().liveliness_lease)
                     .identity(session.params().component, session.params().robot)),
         input_bit_(input_bit),
         stream_(topic.name()) {}
