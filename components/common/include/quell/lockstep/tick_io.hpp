@@ -150,10 +150,11 @@ class TickInput {
   [[nodiscard]] const dds::Reader<T>& reader() const noexcept { return reader_; }
 
  private:
-  // Other robots' samples on the shared topic are dropped as they arrive, in the receive
-  // thread (a Cyclone topic filter, on a topic entity of this reader's own): they take no
-  // room in the history, where a robot that has not started its trial yet would let them pile
-  // up and hold the other robot's writer back, and they wake nobody. Counted as foreign.
+  // Other robots' samples are dropped as they arrive, in the receive thread (a Cyclone topic
+  // filter, on a topic entity of this reader's own): they take no room in the history and
+  // wake nobody. Counted as foreign. Quell's other robots publish in partitions of their own
+  // (qos::robot_partition) and never reach this reader; what the filter still meets is a
+  // tool that writes another robot's samples into this robot's partition.
   struct ForeignFilter {
     uint32_t robot = 0;
     std::atomic<uint64_t> count{0};
