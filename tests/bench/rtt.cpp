@@ -72,7 +72,8 @@ struct Endpoint {
   quell::dds::WaitSet waitset;
 };
 
-// The servo's way: the answer is written from the listener, in the thread that received.
+// For reference (the servo's way until it went back to a waitset): the answer is written from
+// the listener, in the thread that received.
 struct ListenerPong {
   explicit ListenerPong(Endpoint& endpoint) : e(endpoint) {}
   Endpoint& e;
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
   app.add_option("--qos", variant, "lockstep (Quell's), keep-last (history 1), no-lease (no liveliness)")
       ->check(CLI::IsMember({"lockstep", "keep-last", "no-lease"}));
   std::string wake = "listener";
-  app.add_option("--wake", wake, "how pong is woken: listener (the servo's way) or waitset")
+  app.add_option("--wake", wake, "how pong is woken: listener (in the receive thread) or waitset (the servo's way)")
       ->check(CLI::IsMember({"listener", "waitset"}));
   CLI11_PARSE(app, argc, argv);
   try {

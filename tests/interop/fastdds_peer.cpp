@@ -256,6 +256,7 @@ fdds::DataWriter* Peer::stream_writer(fdds::Topic* topic, const fdds::DataWriter
   if (publisher == nullptr) {
     fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
     pq.partition().push_back("");
+    // The name of quell::dds::qos::robot_partition (this program does not link Quell's DDS layer).
     pq.partition().push_back(("quell.robot." + std::to_string(robot)).c_str());
     publisher = participant_->create_publisher(pq);
     if (publisher == nullptr)

@@ -35,9 +35,9 @@ int main(int argc, char** argv) {
       const quell::plant::RobotModel model(robot);
       quell::servo::Servo servo(gains, model, trial.dt_s);
       quell::enter_trial(session, trial, torque_out, command_in, state_in);
-      const auto do_tick = [&](uint32_t n) {
-        const auto& c = command_in.await(n);
-        const auto& s = state_in.await(n);
+      for (; tick < trial.tick_count; ++tick) {
+        const auto& c = command_in.await(tick);
+        const auto& s = state_in.await(tick);
         quell::shaper::JointSample reference;
         for (int i = 0; i < 3; ++i) {
           reference.position_rad[i] = c.position_rad[i];
@@ -50,11 +50,10 @@ int main(int argc, char** argv) {
         quell_JointTorque t{};
         t.robot = options.robot;
         t.trial = trial.number;
-        t.tick = n;
+        t.tick = tick;
         for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
         torque_out.write(t);
-      };
-      for (; tick < trial.tick_count; ++tick) do_tick(tick);
+      }
       quell_DropCounts dropped = command_in.dropped();
       quell::lockstep::accumulate(dropped, state_in.dropped());
       const std::string notes[] = {command_in.drop_note(), state_in.drop_note()};
