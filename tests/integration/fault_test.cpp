@@ -214,6 +214,37 @@ TEST_F(Faults, AStoppedComponentIsAStallAndAShortStopChangesNothing) {
   }
 }
 
+// A component off the plant-servo path that pauses (descheduled on a loaded machine; here
+// SIGSTOP) for less than the stall timeout changes nothing. The learner is the one that
+// deadlocked the lockstep before readers had no sample limit (qos.hpp, lockstep_reader): its
+// pause blocked the accelerometer's Acceleration write while the accelerometer's PlantState
+// reader filled, and the plant's write then waited 2 s for an acknowledgement that the
+// accelerometer's receive thread, retrying the full reader, never sent.
+TEST_F(Faults, PausesOfTheLearnerDoNotStallTheLockstep) {
+  const std::vector<std::string> modes{"--mode", "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"};
+  auto single = modes;
+  single.insert(single.end(), {"--deployment", "single"});
+  const auto reference = run_to_end(dir + "/reference", single);
+  ASSERT_FALSE(reference.is_null());
+  auto processes = modes;
+  processes.insert(processes.end(), {"--deployment", "processes"});
+  const std::string out = dir + "/paused";
+  Child launch(launcher(out, processes), {}, out + ".log");
+  ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
+  const pid_t learner = child_named(launch.pid(), "quell-learner");
+  ASSERT_GT(learner, 0);
+  int pauses = 0;
+  for (; pauses < 20 && ::kill(learner, 0) == 0 && !launch.wait_for(100ms).has_value(); ++pauses) {
+    ::kill(learner, SIGSTOP);
+    std::this_thread::sleep_for(300ms);
+    ::kill(learner, SIGCONT);
+  }
+  std::cout << pauses << " pauses of 300 ms\n";
+  ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
+  EXPECT_GE(pauses, 5) << "the launch ended before the learner was paused much";
+  EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+}
+
 // Robots on one domain and one discovery tag, at the same time: each launch's digests equal
 // its robot's launch alone (the robot key is in the noise seed, so each has its own). Eight
 // robots are 40 processes on the test machine's 2 cores: a tick may wait for a core far

@@ -56,6 +56,8 @@ Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease) {
 
 Qos lockstep_reader(uint32_t robot) {
   Qos q = for_reader(lockstep_stream());
+  // No sample limit: see the header. A trial's tick count bounds what can pile up.
+  dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, kLockstepMaxInstances, DDS_LENGTH_UNLIMITED);
   q.partitions({robot_partition(robot)});
   return q;
 }

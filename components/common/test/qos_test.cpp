@@ -1,6 +1,8 @@
 // The QoS profiles are applied as named: read back from real entities.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "process.hpp"
 #include "quell/dds/entities.hpp"
 #include "quell/dds/qos.hpp"
@@ -129,6 +131,27 @@ TEST_F(QosProfiles, ARobotsLockstepReaderMatchesOnlyItsRobotsWritersAndAToolSees
   ASSERT_EQ(readers_of_robot1.size(), 1u) << "only the tool";
   EXPECT_EQ(readers_of_robot1[0].component, "");
   EXPECT_EQ(qos::robot_partition(7), "quell.robot.7");
+}
+
+// Writers bound what is unacknowledged; Quell's readers have no sample limit, so that Cyclone's
+// receive thread never waits for room in one (qos.hpp; Faults.PausesOfTheLearner...).
+TEST_F(QosProfiles, LockstepWritersAreBoundedAndReadersAreNot) {
+  Topic<quell_PlantState> topic(participant);
+  Writer<quell_PlantState> writer(participant, topic, qos::lockstep_writer(0).identity("plant", 0));
+  Reader<quell_PlantState> reader(participant, topic, qos::lockstep_reader(0).identity("servo", 0));
+  auto limits = [](dds_entity_t entity) {
+    Qos qos;
+    EXPECT_EQ(dds_get_qos(entity, qos.get()), DDS_RETCODE_OK);
+    int32_t samples = 0;
+    int32_t instances = 0;
+    int32_t per_instance = 0;
+    EXPECT_TRUE(dds_qget_resource_limits(qos.get(), &samples, &instances, &per_instance));
+    return std::array<int32_t, 3>{samples, instances, per_instance};
+  };
+  EXPECT_EQ(limits(writer.handle())[2], qos::kLockstepMaxSamplesPerInstance);
+  EXPECT_EQ(limits(reader.handle())[0], DDS_LENGTH_UNLIMITED);
+  EXPECT_EQ(limits(reader.handle())[2], DDS_LENGTH_UNLIMITED);
+  EXPECT_EQ(read_back(reader.handle()).history, DDS_HISTORY_KEEP_ALL);
 }
 
 TEST(Identity, ParsesOnlyQuellUserData) {

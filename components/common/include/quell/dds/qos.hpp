@@ -53,6 +53,18 @@ Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
 // have a DDS partition of their own: a writer publishes in robot_partition(R) and in the
 // default partition (so that a tool with default QoS still watches every robot), a reader
 // subscribes to robot_partition(R) only, and never matches another robot's writer.
+//
+// A lockstep reader's history has no sample limit, and back-pressure is the writers' alone
+// (256 unacknowledged samples, then a block of at most kMaxBlockingTime). Why: Cyclone stores
+// a reliable sample into a full keep-all reader by retrying in the thread that received it,
+// the process's one receive thread, which also handles the acknowledgements for that
+// process's own writers. A process whose main thread blocks on a write (its reader is slow)
+// while its own reader is full could then never see the acknowledgement that would unblock
+// it: a deadlock, broken only by the blocking timeout. Pausing the learner for 300 ms made
+// the accelerometer's Acceleration write block and its PlantState reader fill, and the
+// plant's lockstep stalled for 2 s (test Faults.APausedComponent...). Without a limit the
+// receive thread never waits on a reader. What can pile up is bounded: no component
+// runs past the trial's last tick, so a reader holds at most one trial's samples.
 std::string robot_partition(uint32_t robot);  // "quell.robot.R"
 Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease = kDefaultLivelinessLease);
 Qos lockstep_reader(uint32_t robot);
