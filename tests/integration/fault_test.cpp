@@ -245,6 +245,38 @@ TEST_F(Faults, PausesOfTheLearnerDoNotStallTheLockstep) {
   EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
 }
 
+// Every component in turn paused for 250 ms (less than the stall timeout, more than the
+// slack of Cyclone's liveliness assertions, which go out every 4/5 of the 400 ms lease): no
+// failure, the same digests. A writer whose lease expired is alive again only once it writes
+// (Cyclone revives a writer on DATA alone), so each Session restates its Status every half
+// lease; before that, a pause left a peer "lost" until its next report, which the 600 ms grace
+// did not wait for.
+TEST_F(Faults, PausesOfEveryComponentInTurnChangeNothing) {
+  const std::vector<std::string> modes{"--mode", "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"};
+  auto single = modes;
+  single.insert(single.end(), {"--deployment", "single"});
+  const auto reference = run_to_end(dir + "/reference", single);
+  ASSERT_FALSE(reference.is_null());
+  auto processes = modes;
+  processes.insert(processes.end(), {"--deployment", "processes"});
+  const std::string out = dir + "/paused";
+  Child launch(launcher(out, processes), {}, out + ".log");
+  ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
+  const std::vector<std::string> components{"learner", "accel", "shaper", "plant", "servo"};
+  int pauses = 0;
+  for (; pauses < 20 && !launch.wait_for(100ms).has_value(); ++pauses) {
+    const pid_t victim = child_named(launch.pid(), "quell-" + components[pauses % components.size()]);
+    if (victim <= 0) break;
+    ::kill(victim, SIGSTOP);
+    std::this_thread::sleep_for(250ms);
+    ::kill(victim, SIGCONT);
+  }
+  std::cout << pauses << " pauses of 250 ms\n";
+  ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
+  EXPECT_GE(pauses, 5) << "the launch ended before every component was paused";
+  EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+}
+
 // Robots on one domain and one discovery tag, at the same time: each launch's digests equal
 // its robot's launch alone (the robot key is in the noise seed, so each has its own). Eight
 // robots are 40 processes on the test machine's 2 cores: a tick may wait for a core far

@@ -198,8 +198,10 @@ TEST_F(Lockstep, AReaderWokenInBatchesTakesEveryTickAndBlocksOncePerBatch) {
     EXPECT_EQ(digest_b, digest_u) << log;
     EXPECT_EQ(ticks_b, kTicks);
     EXPECT_EQ(ticks_u, kTicks);
-    // 31 batch ends and the 8 ticks after the last one, plus tick 0's wait for the start.
-    EXPECT_LE(waits_b, 31U + 8U + 2U) << log;
+    // 31 batch ends and the 8 ticks after the last one, plus tick 0's wait for the start;
+    // each of the four peers' Status restatements (every 200 ms, session.hpp) may wake it once
+    // more: at most as many again within a trial, still far fewer than once per tick.
+    EXPECT_LE(waits_b, 2 * (31U + 8U + 2U)) << log;
     std::cout << "trial " << trial << ": batched reader blocked " << waits_b << " times, unbatched " << waits_u
               << " times in " << kTicks << " ticks\n";
   }

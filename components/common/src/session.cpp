@@ -60,10 +60,16 @@ void Session::report(quell_StatusState state, uint32_t trial, const std::string&
   status.dropped = dropped;
   copy_text(status.text, text);
   status_writer_.write(status);
+  last_status_ = status;
+  last_status_at_ = Clock::now();
 }
 
 void Session::service() {
   const auto now = Clock::now();
+  if (last_status_ && now - last_status_at_ >= params_.liveliness_lease / 2) {
+    status_writer_.write(*last_status_);
+    last_status_at_ = now;
+  }
   // A Trial is checked as it arrives, also within a trial (the read condition is cheap to ask).
   if (dds_triggered(trial_condition_.handle()) > 0) drain_trials();
   status_reader_.take_each([&](const quell_Status& status, const dds_sample_info_t& info) {

@@ -57,7 +57,11 @@ class Session {
   [[nodiscard]] dds::WaitSet& waitset() noexcept { return waitset_; }
   [[nodiscard]] const PeerTable& peers() const noexcept { return peers_; }
 
-  // Publishes this component's Status.
+  // Publishes this component's Status. service() writes it again every half of the
+  // liveliness lease: Cyclone revives a writer whose lease expired (a process paused for a few
+  // hundred ms, on a loaded machine or by SIGSTOP) only when that writer sends data, so
+  // without the restatement a Status written once per trial would stay "lost" on its peers
+  // for longer than their grace (Faults.PausesOfEveryComponentInTurnChangeNothing).
   void report(quell_StatusState state, uint32_t trial, const std::string& text = {}, uint32_t ticks_done = 0,
               const quell_DropCounts& dropped = {});
 
@@ -101,6 +105,8 @@ class Session {
   dds::Entity trial_condition_;
   dds::Entity status_condition_;
   dds::WaitSet waitset_;
+  std::optional<quell_Status> last_status_;
+  Clock::time_point last_status_at_{};
   std::optional<quell_Trial> pending_trial_;
   std::optional<uint32_t> last_trial_;
 };
