@@ -138,6 +138,16 @@ class Accel {
     s.dropped(dropped_);
     s.text(text.substr(0, 255));
     if (!status_writer_->write(&s)) throw std::runtime_error("Fast DDS: writing Status failed");
+    last_status_ = s;
+    last_status_at_ = Clock::now();
+  }
+
+  // As Quell's Session does: the last Status again every half lease, for a Cyclone peer to
+  // revive our writer after its lease ran out in a pause (Cyclone revives on data only).
+  void restate_status() {
+    if (!last_status_ || Clock::now() - last_status_at_ < lease() / 2) return;
+    if (!status_writer_->write(&*last_status_)) throw std::runtime_error("Fast DDS: writing Status failed");
+    last_status_at_ = Clock::now();
   }
 
   // Our last Status reaches every reader before this process leaves.
@@ -146,6 +156,7 @@ class Accel {
   // Reads the Status topic; a peer's ERROR ends our trial too, naming it.
   void service() {
     if (const int s = qf::stop_requested(); s != 0) throw Stopped(std::string("stopped by ") + strsignal(s));
+    restate_status();
     quell::Status s;
     fdds::SampleInfo info;
     while (status_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
@@ -330,6 +341,8 @@ class Accel {
   fdds::DataWriter* accel_writer_;
   std::map<std::string, PeerStatus> peers_;
   std::optional<uint32_t> last_trial_;
+  std::optional<quell::Status> last_status_;
+  Clock::time_point last_status_at_{};
   quell::DropCounts dropped_;
 };
 
