@@ -1,11 +1,12 @@
 // Faults survived end to end (issue #7): kill -9 of any component at a random tick of a random
-// trial, then --resume; SIGSTOP longer and shorter than the stall timeout; robots sharing a
-// domain. The random choices come from QUELL_FAULT_SEED, or the clock; the seed is printed so
-// that a failing case can be rerun.
+// trial, then --resume; SIGSTOP longer and shorter than the stall timeout, and short pauses of
+// every component in turn; robots sharing a domain. The random choices come from
+// QUELL_FAULT_SEED, or the clock; the seed is printed so that a failing case can be rerun.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -13,7 +14,6 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <algorithm>
 #include <random>
 #include <thread>
 
