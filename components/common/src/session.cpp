@@ -41,9 +41,12 @@ Session::Session(dds::Participant& participant, SessionParams params)
              "dds_set_status_mask", "Status reader");
   waitset_.attach(status_reader_.handle(), kStatusToken);
   waitset_.attach(trial_condition_.handle(), kTrialToken);
+  restater_ = std::jthread([this](const std::stop_token& stop) { restate_statuses(stop); });
 }
 
 Session::~Session() {
+  restater_.request_stop();
+  if (restater_.joinable()) restater_.join();
   waitset_.detach(status_reader_.handle());
   waitset_.detach(trial_condition_.handle());
 }
@@ -59,17 +62,27 @@ void Session::report(quell_StatusState state, uint32_t trial, const std::string&
   status.ticks_done = ticks_done;
   status.dropped = dropped;
   copy_text(status.text, text);
+  // Under the lock: the restating thread never writes an older Status after this one.
+  std::lock_guard lock(status_mutex_);
   status_writer_.write(status);
   last_status_ = status;
-  last_status_at_ = Clock::now();
+}
+
+void Session::restate_statuses(const std::stop_token& stop) {
+  std::unique_lock lock(status_mutex_);
+  while (!stop.stop_requested()) {
+    restate_timer_.wait_for(lock, stop, params_.liveliness_lease / 2, [] { return false; });
+    if (stop.stop_requested()) return;
+    try {
+      if (last_status_) status_writer_.write(*last_status_);
+    } catch (const dds::DdsError&) {
+      // The restatement only speeds a revival up; a failed write is the next report()'s to meet.
+    }
+  }
 }
 
 void Session::service() {
   const auto now = Clock::now();
-  if (last_status_ && now - last_status_at_ >= params_.liveliness_lease / 2) {
-    status_writer_.write(*last_status_);
-    last_status_at_ = now;
-  }
   // A Trial is checked as it arrives, also within a trial (the read condition is cheap to ask).
   if (dds_triggered(trial_condition_.handle()) > 0) drain_trials();
   status_reader_.take_each([&](const quell_Status& status, const dds_sample_info_t& info) {

@@ -15,10 +15,14 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <stop_token>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "quell/dds/entities.hpp"
@@ -57,11 +61,14 @@ class Session {
   [[nodiscard]] dds::WaitSet& waitset() noexcept { return waitset_; }
   [[nodiscard]] const PeerTable& peers() const noexcept { return peers_; }
 
-  // Publishes this component's Status. service() writes it again every half of the
-  // liveliness lease: Cyclone revives a writer whose lease expired (a process paused for a few
-  // hundred ms, on a loaded machine or by SIGSTOP) only when that writer sends data, so
+  // Publishes this component's Status. A thread of the session writes it again every half of
+  // the liveliness lease: Cyclone revives a writer whose lease expired (a process paused for a
+  // few hundred ms, on a loaded machine or by SIGSTOP) only when that writer sends data, so
   // without the restatement a Status written once per trial would stay "lost" on its peers
-  // for longer than their grace (Faults.PausesOfEveryComponentInTurnChangeNothing).
+  // for longer than their grace (Faults.PausesOf...). A thread, not the node's loop: the
+  // learner computes for a while between trials (IST's frequency map) without waiting. It
+  // asserts no more than Cyclone's AUTOMATIC liveliness already does (also from a thread of
+  // its own): a node whose loop hangs is still caught by its peers' input timeouts.
   void report(quell_StatusState state, uint32_t trial, const std::string& text = {}, uint32_t ticks_done = 0,
               const quell_DropCounts& dropped = {});
 
@@ -105,10 +112,13 @@ class Session {
   dds::Entity trial_condition_;
   dds::Entity status_condition_;
   dds::WaitSet waitset_;
-  std::optional<quell_Status> last_status_;
-  Clock::time_point last_status_at_{};
   std::optional<quell_Trial> pending_trial_;
   std::optional<uint32_t> last_trial_;
+  void restate_statuses(const std::stop_token& stop);
+  std::mutex status_mutex_;  // report() and the restating thread: writes in order
+  std::condition_variable_any restate_timer_;  // never notified: a sleep that a stop ends
+  std::optional<quell_Status> last_status_;
+  std::jthread restater_;  // last: stopped before anything it uses is destroyed
 };
 
 // Coordinator side of the Trial topic.
