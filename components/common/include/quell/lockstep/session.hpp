@@ -115,7 +115,7 @@ class Session {
   std::optional<quell_Trial> pending_trial_;
   std::optional<uint32_t> last_trial_;
   void restate_statuses(const std::stop_token& stop);
-  std::mutex status_mutex_;  // report() and the restating thread: writes in order
+  std::mutex status_mutex_;                    // report() and the restating thread: writes in order
   std::condition_variable_any restate_timer_;  // never notified: a sleep that a stop ends
   std::optional<quell_Status> last_status_;
   std::jthread restater_;  // last: stopped before anything it uses is destroyed
