@@ -47,7 +47,7 @@ class Faults : public ::testing::Test {
 
   // `more` lands in the [dds] table (e.g. "robot = 3\n").
   std::string config(const std::string& more = "") {
-    const std::string path = dir + "/launch-" + std::to_string(++runs_) + ".toml";
+    std::string path = dir + "/launch-" + std::to_string(++runs_) + ".toml";
     // The product's 1 s stall timeout, unless asked otherwise: these tests bound how soon a
     // dead or stopped component is named.
     const std::string stall = more.find("stall_timeout_ms") == std::string::npos ? "stall_timeout_ms = 1000\n" : "";
