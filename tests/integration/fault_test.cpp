@@ -231,16 +231,19 @@ TEST_F(Faults, PausesOfTheLearnerDoNotStallTheLockstep) {
   const std::string out = dir + "/paused";
   Child launch(launcher(out, processes), {}, out + ".log");
   ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
-  const pid_t learner = child_named(launch.pid(), "quell-learner");
-  ASSERT_GT(learner, 0);
+  const auto children = children_of(launch.pid());
   int pauses = 0;
-  for (; pauses < 20 && ::kill(learner, 0) == 0 && !launch.wait_for(100ms).has_value(); ++pauses) {
+  for (; pauses < 20 && !launch.wait_for(100ms).has_value(); ++pauses) {
+    // Looked up each time among the launcher's children: never a reused PID.
+    const pid_t learner = child_named(launch.pid(), "quell-learner");
+    if (learner <= 0) break;
     ::kill(learner, SIGSTOP);
     std::this_thread::sleep_for(300ms);
     ::kill(learner, SIGCONT);
   }
   std::cout << pauses << " pauses of 300 ms\n";
   ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
+  for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
   EXPECT_GE(pauses, 5) << "the launch ended before the learner was paused much";
   EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
 }
@@ -263,6 +266,7 @@ TEST_F(Faults, PausesOfEveryComponentInTurnChangeNothing) {
   Child launch(launcher(out, processes), {}, out + ".log");
   ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
   const std::vector<std::string> components{"learner", "accel", "shaper", "plant", "servo"};
+  const auto children = children_of(launch.pid());
   int pauses = 0;
   for (; pauses < 20 && !launch.wait_for(100ms).has_value(); ++pauses) {
     const pid_t victim = child_named(launch.pid(), "quell-" + components[pauses % components.size()]);
@@ -273,6 +277,7 @@ TEST_F(Faults, PausesOfEveryComponentInTurnChangeNothing) {
   }
   std::cout << pauses << " pauses of 250 ms\n";
   ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
+  for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
   EXPECT_GE(pauses, 5) << "the launch ended before every component was paused";
   EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
 }

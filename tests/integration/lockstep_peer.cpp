@@ -213,8 +213,8 @@ int run_injector(const Options& o) {
   quell::dds::Participant participant(o.domain, "injector");
   quell::dds::Topic<quell_PlantState> state_topic(participant);
   quell::dds::Topic<quell_JointTorque> torque_topic(participant);
-  // A keep-all reader that stops taking would hold the run back (back-pressure): it goes as
-  // soon as it has seen what it waits for.
+  // A reader that is not drained holds every sample of the run: it goes as soon as it has
+  // seen what it waits for.
   std::optional<quell::dds::Reader<quell_PlantState>> states;
   states.emplace(participant, state_topic, quell::dds::qos::lockstep_reader(0));
   quell::dds::Writer<quell_JointTorque> writer(participant, torque_topic, quell::dds::qos::lockstep_writer(0));

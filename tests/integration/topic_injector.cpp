@@ -98,12 +98,23 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
   quell::dds::Writer<quell_Trial> writer(participant, trial_topic,
                                          quell::dds::qos::latched_state().identity("injector", o.robot));
   const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick, o.wait_s);
-  std::optional<quell_Trial> current;
-  trials.take_each([&](const quell_Trial& t, const dds_sample_info_t& info) {
-    if (info.valid_data && t.robot == o.robot) current = t;
-  });
-  if (!at || !current) {
+  if (!at) {
     std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
+              << std::endl;
+    return 1;
+  }
+  // The learner's latched Trial may reach this reader later than the Acceleration stream did
+  // (each endpoint is discovered on its own; on a loaded machine the Trial writer came last).
+  std::optional<quell_Trial> current;
+  const auto trial_deadline = std::chrono::steady_clock::now() + 5s;
+  while (!current && std::chrono::steady_clock::now() < trial_deadline) {
+    trials.take_each([&](const quell_Trial& t, const dds_sample_info_t& info) {
+      if (info.valid_data && t.robot == o.robot) current = t;
+    });
+    if (!current) std::this_thread::sleep_for(5ms);
+  }
+  if (!current) {
+    std::cerr << "topic_injector: saw Acceleration past tick " << o.after_tick << " but no Trial within 5 s"
               << std::endl;
     return 1;
   }

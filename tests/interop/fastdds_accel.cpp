@@ -137,16 +137,16 @@ class Accel {
     s.ticks_done(ticks_done);
     s.dropped(dropped_);
     s.text(text.substr(0, 255));
-    if (!status_writer_->write(&s)) throw std::runtime_error("Fast DDS: writing Status failed");
-    last_status_ = s;
+    last_status_ = s;  // before the write: a failed one is what the restatement retries
     last_status_at_ = Clock::now();
+    if (!status_writer_->write(&s)) throw std::runtime_error("Fast DDS: writing Status failed");
   }
 
   // As Quell's Session does: the last Status again every half lease, for a Cyclone peer to
   // revive our writer after its lease ran out in a pause (Cyclone revives on data only).
   void restate_status() {
     if (!last_status_ || Clock::now() - last_status_at_ < lease() / 2) return;
-    if (!status_writer_->write(&*last_status_)) throw std::runtime_error("Fast DDS: writing Status failed");
+    (void)status_writer_->write(&*last_status_);  // only speeds a revival up: a failure is report()'s to meet
     last_status_at_ = Clock::now();
   }
 

@@ -62,16 +62,20 @@ void Session::report(quell_StatusState state, uint32_t trial, const std::string&
   status.ticks_done = ticks_done;
   status.dropped = dropped;
   copy_text(status.text, text);
-  // Under the lock: the restating thread never writes an older Status after this one.
+  // Under the lock: the restating thread never writes an older Status after this one. Kept
+  // before the write, so that a write that fails (an ERROR that timed out) is retried by the
+  // restatement rather than an older state restated.
   std::lock_guard lock(status_mutex_);
-  status_writer_.write(status);
   last_status_ = status;
+  status_writer_.write(status);
 }
 
 void Session::restate_statuses(const std::stop_token& stop) {
   std::unique_lock lock(status_mutex_);
   while (!stop.stop_requested()) {
-    restate_timer_.wait_for(lock, stop, params_.liveliness_lease / 2, [] { return false; });
+    // At most every half lease, and never in a busy loop (a lease below 20 ms is no config's).
+    const auto period = std::max<std::chrono::milliseconds>(params_.liveliness_lease / 2, 10ms);
+    restate_timer_.wait_for(lock, stop, period, [] { return false; });
     if (stop.stop_requested()) return;
     try {
       if (last_status_) status_writer_.write(*last_status_);

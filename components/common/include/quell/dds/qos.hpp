@@ -42,8 +42,8 @@ inline constexpr std::chrono::milliseconds kDefaultLivelinessLease{400};
 namespace qos {
 
 // Tick-by-tick streams (JointCommand, JointTorque, PlantState, Acceleration): reliable,
-// keep-all with bounded resources (back-pressure instead of loss), volatile, automatic
-// liveliness with a short lease so that a dead writer is noticed.
+// keep-all, a writer bounded to 256 unacknowledged samples per robot (back-pressure instead of
+// loss), volatile, automatic liveliness with a short lease so that a dead writer is noticed.
 Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
 
 // Robots that share a domain must not hold each other back. A reliable keep-all writer waits
@@ -62,9 +62,13 @@ Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
 // while its own reader is full could then never see the acknowledgement that would unblock
 // it: a deadlock, broken only by the blocking timeout. Pausing the learner for 300 ms made
 // the accelerometer's Acceleration write block and its PlantState reader fill, and the
-// plant's lockstep stalled for 2 s (test Faults.APausedComponent...). Without a limit the
-// receive thread never waits on a reader. What can pile up is bounded: no component
-// runs past the trial's last tick, so a reader holds at most one trial's samples.
+// plant's lockstep stalled for 2 s (test Faults.PausesOfTheLearnerDoNotStallTheLockstep).
+// Without a limit the receive thread never waits on a reader. What can pile up is bounded:
+// no component runs past the trial's last tick, and trial k+1 starts only after every
+// component has taken all of trial k, so a Quell reader holds at most one trial's samples
+// (about 0.3 kB per tick of PlantState: 3 MB for a 10 s trial at 1 kHz, when the reader's
+// process falls behind by the whole trial). A tool that writes a stream in a robot's
+// partition is no longer slowed by a Quell reader; it must follow the tick rule anyway.
 std::string robot_partition(uint32_t robot);  // "quell.robot.R"
 Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease = kDefaultLivelinessLease);
 Qos lockstep_reader(uint32_t robot);

@@ -38,7 +38,7 @@ void await_condition(Session& session, Satisfied&& satisfied, Missing&& what_mis
 // tick), so its process wakes once per batch instead of once per tick, and leaves the cores to
 // the plant and the servo. What it computes is unchanged: it still takes every tick in order.
 enum class Wake { kEverySample, kInBatches };
-inline constexpr uint32_t kWakeBatch = 32;  // ≪ the streams' 256-sample resource limit
+inline constexpr uint32_t kWakeBatch = 32;  // ≪ the 256 samples a writer may run ahead
 
 template <dds::TickStamped T>
 class TickInput {
@@ -276,9 +276,10 @@ class TickOutput {
         [&] { return stream_ + " readers of " + join(missing()) + " did not match within the ready timeout"; });
   }
 
-  // Writes one tick. A reader that stops taking (a keep-all tool that does not keep up) holds
-  // a reliable keep-all writer back; after the maximum blocking time that is an error naming
-  // the readers, not a silent stall.
+  // Writes one tick. A reader that does not acknowledge (a keep-all tool with a sample limit
+  // that stops taking, or a process that is stopped) holds a reliable keep-all writer back;
+  // after the maximum blocking time that is an error naming the readers, not a silent stall.
+  // Quell's own readers have no sample limit (qos.hpp) and acknowledge as samples arrive.
   void write(const T& sample) const {
     try {
       writer_.write(sample);
