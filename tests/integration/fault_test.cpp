@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -91,6 +92,37 @@ class Faults : public ::testing::Test {
     for (pid_t c : children_of(parent))
       if (name_of(c) == name) return c;
     return -1;
+  }
+
+  // A five-process launch of every shaper mode while `victim(k)` (a component's name) is
+  // stopped for `pause` before the k-th of up to 20 pauses: it ends as the single-process
+  // launch does, leaving no process behind.
+  void expect_pauses_change_nothing(const std::function<std::string(int)>& victim, std::chrono::milliseconds pause) {
+    const std::vector<std::string> modes{"--mode", "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"};
+    auto single = modes;
+    single.insert(single.end(), {"--deployment", "single"});
+    const auto reference = run_to_end(dir + "/reference", single);
+    ASSERT_FALSE(reference.is_null());
+    auto processes = modes;
+    processes.insert(processes.end(), {"--deployment", "processes"});
+    const std::string out = dir + "/paused";
+    Child launch(launcher(out, processes), {}, out + ".log");
+    ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
+    const auto children = children_of(launch.pid());
+    int pauses = 0;
+    for (; pauses < 20 && !launch.wait_for(100ms).has_value(); ++pauses) {
+      // Looked up each time among the launcher's children: never a reused PID.
+      const pid_t stopped = child_named(launch.pid(), "quell-" + victim(pauses));
+      if (stopped <= 0) break;
+      ::kill(stopped, SIGSTOP);
+      std::this_thread::sleep_for(pause);
+      ::kill(stopped, SIGCONT);
+    }
+    std::cout << pauses << " pauses of " << pause.count() << " ms\n";
+    ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
+    for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
+    EXPECT_GE(pauses, 5) << "the launch ended before it was paused five times";
+    EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
   }
 };
 
@@ -221,31 +253,7 @@ TEST_F(Faults, AStoppedComponentIsAStallAndAShortStopChangesNothing) {
 // reader filled, and the plant's write then waited 2 s for an acknowledgement that the
 // accelerometer's receive thread, retrying the full reader, never sent.
 TEST_F(Faults, PausesOfTheLearnerDoNotStallTheLockstep) {
-  const std::vector<std::string> modes{"--mode", "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"};
-  auto single = modes;
-  single.insert(single.end(), {"--deployment", "single"});
-  const auto reference = run_to_end(dir + "/reference", single);
-  ASSERT_FALSE(reference.is_null());
-  auto processes = modes;
-  processes.insert(processes.end(), {"--deployment", "processes"});
-  const std::string out = dir + "/paused";
-  Child launch(launcher(out, processes), {}, out + ".log");
-  ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
-  const auto children = children_of(launch.pid());
-  int pauses = 0;
-  for (; pauses < 20 && !launch.wait_for(100ms).has_value(); ++pauses) {
-    // Looked up each time among the launcher's children: never a reused PID.
-    const pid_t learner = child_named(launch.pid(), "quell-learner");
-    if (learner <= 0) break;
-    ::kill(learner, SIGSTOP);
-    std::this_thread::sleep_for(300ms);
-    ::kill(learner, SIGCONT);
-  }
-  std::cout << pauses << " pauses of 300 ms\n";
-  ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
-  for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
-  EXPECT_GE(pauses, 5) << "the launch ended before the learner was paused much";
-  EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+  expect_pauses_change_nothing([](int) { return std::string("learner"); }, 300ms);
 }
 
 // Every component in turn paused for 250 ms (less than the stall timeout, more than the
@@ -255,31 +263,8 @@ TEST_F(Faults, PausesOfTheLearnerDoNotStallTheLockstep) {
 // lease; before that, a pause left a peer "lost" until its next report, which the 600 ms grace
 // did not wait for.
 TEST_F(Faults, PausesOfEveryComponentInTurnChangeNothing) {
-  const std::vector<std::string> modes{"--mode", "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"};
-  auto single = modes;
-  single.insert(single.end(), {"--deployment", "single"});
-  const auto reference = run_to_end(dir + "/reference", single);
-  ASSERT_FALSE(reference.is_null());
-  auto processes = modes;
-  processes.insert(processes.end(), {"--deployment", "processes"});
-  const std::string out = dir + "/paused";
-  Child launch(launcher(out, processes), {}, out + ".log");
-  ASSERT_TRUE(launch.wait_for_log("run   0 none", 120s)) << launch.log();
   const std::vector<std::string> components{"learner", "accel", "shaper", "plant", "servo"};
-  const auto children = children_of(launch.pid());
-  int pauses = 0;
-  for (; pauses < 20 && !launch.wait_for(100ms).has_value(); ++pauses) {
-    const pid_t victim = child_named(launch.pid(), "quell-" + components[pauses % components.size()]);
-    if (victim <= 0) break;
-    ::kill(victim, SIGSTOP);
-    std::this_thread::sleep_for(250ms);
-    ::kill(victim, SIGCONT);
-  }
-  std::cout << pauses << " pauses of 250 ms\n";
-  ASSERT_EQ(launch.wait_for(300s), 0) << launch.log();
-  for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
-  EXPECT_GE(pauses, 5) << "the launch ended before every component was paused";
-  EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
+  expect_pauses_change_nothing([&](int k) { return components[k % components.size()]; }, 250ms);
 }
 
 // Robots on one domain and one discovery tag, at the same time: each launch's digests equal

@@ -45,8 +45,7 @@ Session::Session(dds::Participant& participant, SessionParams params)
 }
 
 Session::~Session() {
-  restater_.request_stop();
-  if (restater_.joinable()) restater_.join();
+  // restater_, the last member, is stopped and joined first of all the members.
   waitset_.detach(status_reader_.handle());
   waitset_.detach(trial_condition_.handle());
 }
@@ -71,10 +70,10 @@ void Session::report(quell_StatusState state, uint32_t trial, const std::string&
 }
 
 void Session::restate_statuses(const std::stop_token& stop) {
+  // Every half lease, and never in a busy loop (a lease below 20 ms is no config's).
+  const auto period = std::max<std::chrono::milliseconds>(params_.liveliness_lease / 2, 10ms);
   std::unique_lock lock(status_mutex_);
   while (!stop.stop_requested()) {
-    // At most every half lease, and never in a busy loop (a lease below 20 ms is no config's).
-    const auto period = std::max<std::chrono::milliseconds>(params_.liveliness_lease / 2, 10ms);
     restate_timer_.wait_for(lock, stop, period, [] { return false; });
     if (stop.stop_requested()) return;
     try {
