@@ -106,13 +106,24 @@ TEST_F(List, LearnsToTheTargetsOnTrajectoryOne) {
 // Kill the learner after trial 3, resume: the same runs, digests and final parameters as a
 // launch never interrupted (run in one process: digests do not depend on the placement).
 TEST_F(List, AKilledLearnerResumesToTheUninterruptedEnd) {
-  const std::vector<std::string> flags{"--payload", "60", "--mode", "list", "--trials", "6"};
+  // Trajectory 2 at 60 kg: the arm's upper mode rings, so run 2 tries θ3 on its own shaper and
+  // the resumed launch must replay that decision from learning.db.
+  const std::vector<std::string> flags{"--trajectory", "2", "--payload", "60", "--mode", "list", "--trials", "6"};
   auto with = [&](std::vector<std::string> more) {
     more.insert(more.begin(), flags.begin(), flags.end());
     return more;
   };
   const auto reference = launch(dir + "/reference", with({"--deployment", "single"}), "reference");
   ASSERT_EQ(reference.exit_code, 0) << reference.log;
+  {
+    const auto& split = reference.summary["runs"][2];  // the trial after Step 1
+    ASSERT_EQ(split["mode"], "list");
+    EXPECT_EQ(split["rule"][2], "initial") << "θ3 starts again, at the arm's upper mode";
+    const double t2_elbow = split["shaper"]["theta3"]["T"][1], t2_shoulder = split["shaper"]["theta2"]["T"][1];
+    EXPECT_LT(t2_elbow, 0.8 * t2_shoulder) << reference.log;
+    const auto& later = reference.summary["runs"][3];
+    EXPECT_NE(later["shaper"]["theta2"], later["shaper"]["theta3"]) << "θ2 and θ3 learn apart";
+  }
 
   const std::string out = dir + "/interrupted";
   std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--deployment", "processes"};

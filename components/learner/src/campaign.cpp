@@ -1,5 +1,6 @@
 #include "quell/learner/campaign.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -15,6 +16,15 @@ namespace quell::learner {
 namespace {
 constexpr double kPhaseFrequencyTolerance = 0.15;
 constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
+// θ3 tries its own shaper at the arm's upper mode (run_list) when θ3's baseline spectrum peaks
+// again between 1.15 and 2 times its identified frequency, at least 20 % as high (README
+// "LIST": trajectory 2's final pose, 1.5 times, 24-85 % with a 1.5 s window). Beyond twice
+// (trajectory 1's pose: 14-15 Hz against 5-6 Hz, 9-43 % high) θ3's share of the lower mode is
+// what counts: shaped at the upper one, it let the lower mode ring 7-11 times more.
+constexpr double kElbowUpperModeSeparation = 0.15;
+constexpr double kElbowUpperModeMaxRatio = 2.0;
+constexpr double kElbowUpperModeMinRelative = 0.2;
+constexpr double kElbowSplitMaxGrowth = 1.5;  // see run_list
 
 // Run `index` of a resumed launch is stored: it is replayed, not executed (the baseline, run 0,
 // is always executed: φ needs its signals).
@@ -289,6 +299,12 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
       // No clear vibration on this axis: it stays unshaped.
     }
   }
+  elbow_upper_mode_.reset();
+  if (identified_[2]) {
+    elbow_upper_mode_ = upper_peak(baseline_.joint_accel[2], config_.dt_s, window_, identified_[2]->frequency_hz,
+                                   kElbowUpperModeSeparation, kElbowUpperModeMaxRatio * identified_[2]->frequency_hz);
+    if (elbow_upper_mode_ && elbow_upper_mode_->relative < kElbowUpperModeMinRelative) elbow_upper_mode_.reset();
+  }
   on_run(runs.back(), false);
   uint32_t index = 1;
   for (const auto& mode : config_.modes) {
@@ -349,6 +365,29 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
       if (learns(i)) groups.push_back({{i}, AxisLearner(initial({i}), config_.list)});
     }
   }
+  // The arm's upper mode. One shaper on θ2 and θ3 cancels the lower mode both ring at; where
+  // the upper mode rings clearly too (trajectory 2), it stays. The elbow moves most in it
+  // (θ2/θ3 amplitude 0.4-0.7 there, 1.4-1.7 in the lower mode), so the trial after Step 1
+  // shapes θ3 from eqs. 16-17 at that mode (its peak as the damped frequency, θ3's ζ) with θ2
+  // held, while the other problems go on. θ2 and θ3 then learn apart (θ2's A1 also takes up the
+  // lower mode θ3 no longer cancels) unless the arm's measure grew more than kElbowSplitMaxGrowth
+  // times: out of step, the two joints can excite the lower mode more than no shaping at all
+  // (trajectory 1: 7-11 ×; trajectory 2: 0.88-1.17 ×). The check uses stored results only, so a
+  // resume replays it.
+  enum class ElbowSplit { kNotTried, kTrying, kDecided };
+  const auto arm = static_cast<std::size_t>(
+      std::find_if(groups.begin(), groups.end(), [](const Group& g) { return g.axes.size() == 2; }) - groups.begin());
+  const bool elbow_upper = arm < groups.size() && elbow_upper_mode_;
+  ElbowSplit elbow_split = elbow_upper ? ElbowSplit::kNotTried : ElbowSplit::kDecided;
+  ShaperParameters elbow_start{}, arm_start{};
+  double arm_M_grouped = 0;
+  if (elbow_upper) {
+    const double zeta = identified_[2]->damping_ratio;
+    const auto zv =
+        shaper::design(shaper::ShaperKind::kZv, elbow_upper_mode_->frequency_hz / std::sqrt(1 - zeta * zeta), zeta);
+    elbow_start = {zv[0].amplitude, zv[1].time_s};
+    arm_start = groups[arm].learner.next();
+  }
   struct Best {
     double M;
     std::array<ShaperParameters, 3> params;
@@ -359,15 +398,25 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     for (const auto& g : groups) all_converged = all_converged && g.learner.converged();
     // The last trial runs on the best trial's parameters (M_list is measured there).
     const bool final = best && (k == config_.list_trials || all_converged);
+    const bool trying_split = !final && elbow_split == ElbowSplit::kTrying;
     std::array<quell_AxisShaper, 3> shapers = held;
     std::array<UpdateRule, 3> rules{};
     std::array<bool, 3> clipped{};
     std::array<ShaperParameters, 3> params{};
-    for (const auto& g : groups) {
-      for (int i : g.axes) {
-        params[i] = final ? best->params[i] : g.learner.next();
-        rules[i] = final ? UpdateRule::kBest : g.learner.rule();
-        clipped[i] = !final && g.learner.clipped();
+    for (std::size_t n = 0; n < groups.size(); ++n) {
+      for (int i : groups[n].axes) {
+        const AxisLearner& learner = groups[n].learner;
+        if (final) {
+          params[i] = best->params[i];
+          rules[i] = UpdateRule::kBest;
+        } else if (trying_split && n == arm) {
+          params[i] = i == 2 ? elbow_start : arm_start;
+          rules[i] = UpdateRule::kInitial;
+        } else {
+          params[i] = learner.next();
+          rules[i] = learner.rule();
+          clipped[i] = learner.clipped();
+        }
         const double A1 = params[i].A1, T2 = params[i].T2_s;
         shapers[i] =
             from_impulses(quell_SHAPER_LIST, {{A1, 0.0}, {1 - A1, T2}}, 0.5 / T2, identified_[i]->damping_ratio);
@@ -382,18 +431,35 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     release_samples(runs.back());
     ++index;
     if (final) return;
-    for (auto& g : groups) {
+    auto phi_of = [&](int i) { return r.phi && r.phi_valid[i] ? std::optional<double>((*r.phi)[i]) : std::nullopt; };
+    const double arm_M = r.M_axis[1] + r.M_axis[2];
+    for (std::size_t n = 0; n < groups.size(); ++n) {
+      if (trying_split && n == arm) continue;  // decided below
       // The group's measure is its axes' M_axis together; its phase that of the axis that
       // vibrates most, where trustworthy.
+      Group& g = groups[n];
       double M = 0;
       int loudest = g.axes.front();
       for (int i : g.axes) {
         M += r.M_axis[i];
         if (r.M_axis[i] > r.M_axis[loudest]) loudest = i;
       }
-      std::optional<double> phi;
-      if (r.phi && r.phi_valid[loudest]) phi = (*r.phi)[loudest];
-      g.learner.observe({M, phi});
+      g.learner.observe({M, phi_of(loudest)});
+    }
+    if (elbow_split == ElbowSplit::kNotTried) {  // Step 1's trial: the split is tried next
+      elbow_split = ElbowSplit::kTrying;
+      arm_M_grouped = arm_M;
+    } else if (trying_split) {
+      elbow_split = ElbowSplit::kDecided;
+      if (arm_M <= kElbowSplitMaxGrowth * arm_M_grouped) {
+        // Two problems from this trial on. θ3's φ is against the baseline's lower mode,
+        // meaningless at the upper one: its phases go by trial and error.
+        groups[arm].axes = {1};
+        groups[arm].learner = AxisLearner(arm_start, config_.list);
+        groups[arm].learner.observe({r.M_axis[1], phi_of(1)});
+        groups.push_back({{2}, AxisLearner(elbow_start, config_.list)});
+        groups.back().learner.observe({r.M_axis[2], std::nullopt});
+      }  // else the group goes on from its Step 1, this trial spent
     }
     if (!best || r.M < best->M) best = Best{r.M, params};
   }

@@ -148,6 +148,9 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
     const auto& m = campaign.identified()[i];
     if (m) std::printf("  %s %.3f Hz, zeta %.3f", kAxisNames[i], m->natural_hz, m->damping_ratio);
   }
+  if (const auto& upper = campaign.elbow_upper_mode()) {
+    std::printf("  (theta3's upper mode %.3f Hz at %.0f %%)", upper->frequency_hz, 100 * upper->relative);
+  }
   std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
   for (const auto& r : runs) {
     if (r.mode == "list") continue;  // LIST: its final trial, below

@@ -80,6 +80,32 @@ TEST(Identify, RecoversFrequencyAndDampingFromANoisyDecay) {
   }
 }
 
+TEST(Identify, FindsTheUpperOfTwoModes) {
+  // The arm on trajectory 2: a lower mode and an upper one at about a third of its height.
+  auto x = damped(6.4, 0.03, 1.0, 3000);
+  const auto upper = damped(9.7, 0.03, 1.0, 3000, 0.3, 1.0);
+  for (std::size_t n = 0; n < x.size(); ++n) x[n] += upper[n];
+  const IdentifiedMode lower = identify_mode(x, kDt, {1.0, 1.5});
+  EXPECT_NEAR(lower.frequency_hz, 6.4, 0.05);
+  const auto peak = upper_peak(x, kDt, {1.0, 1.5}, lower.frequency_hz);
+  ASSERT_TRUE(peak.has_value());
+  EXPECT_NEAR(peak->frequency_hz, 9.7, 0.05);
+  // Peak heights go with amplitude over decay rate (ζω): 0.3 × 6.4 / 9.7 ≈ 0.2.
+  EXPECT_NEAR(peak->relative, 0.2, 0.03);
+}
+
+TEST(Identify, ASingleModeHasNoUpperModeOfNote) {
+  const auto x = damped(6.4, 0.03, 1.0, 3000);
+  const auto peak = upper_peak(x, kDt, {1.0, 1.5}, 6.4);
+  // Only the Hann window's side lobes (−31 dB at most) lie above a lone mode.
+  if (peak) {
+    EXPECT_LT(peak->relative, 0.03);
+  }
+  // Nothing above the band's top, and a main frequency outside the spectrum gives nothing.
+  EXPECT_FALSE(upper_peak(x, kDt, {1.0, 1.5}, 6.4, 0.15, 7.0).has_value());
+  EXPECT_FALSE(upper_peak(x, kDt, {1.0, 1.5}, 1e6).has_value());
+}
+
 TEST(Identify, NoVibrationIsAClearError) {
   std::vector<double> flat(3000, 0.0);
   EXPECT_THROW(identify_mode(flat, kDt, {1.0, 1.5}), std::runtime_error);

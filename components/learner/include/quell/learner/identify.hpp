@@ -5,6 +5,7 @@
 // of the extrema.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "quell/learner/measures.hpp"
@@ -27,6 +28,16 @@ IdentifiedMode identify_mode(const std::vector<double>& signal, double dt_s, con
 // parabolic interpolation of the log magnitude). Throws std::runtime_error when there is none.
 double peak_frequency(const std::vector<double>& signal, double dt_s, const ResidualWindow& window, double min_hz = 1.5,
                       double max_hz = 30.0);
+
+// A second mode above the main one: the highest local maximum of the window's spectrum between
+// (1 + separation) × main_hz and max_hz, its frequency refined as peak_frequency's, and its
+// height relative to the spectrum at main_hz. Empty when the spectrum has no local maximum there.
+struct UpperPeak {
+  double frequency_hz = 0;
+  double relative = 0;  // |X(f)| / |X(main_hz)|
+};
+std::optional<UpperPeak> upper_peak(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
+                                    double main_hz, double separation = 0.15, double max_hz = 30.0);
 
 // |X(f)| of the window's samples (Hann), on a grid of `bins` frequencies from 0 to fs/2.
 std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
