@@ -21,10 +21,10 @@ constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close:
 // "LIST": trajectory 2's final pose, 1.5 times, 24-85 % with a 1.5 s window). Beyond twice
 // (trajectory 1's pose: 14-15 Hz against 5-6 Hz, 9-43 % high) θ3's share of the lower mode is
 // what counts: shaped at the upper one, it let the lower mode ring 7-11 times more.
-constexpr double kElbowUpperModeSeparation = 0.15;
-constexpr double kElbowUpperModeMaxRatio = 2.0;
-constexpr double kElbowUpperModeMinRelative = 0.2;
-constexpr double kElbowSplitMaxGrowth = 1.5;  // see run_list
+constexpr double kUpperModeSeparation = 0.15;
+constexpr double kUpperModeMaxRatio = 2.0;
+constexpr double kUpperModeMinRelative = 0.2;
+constexpr double kArmSplitMaxGrowth = 1.5;  // see run_list
 
 // Run `index` of a resumed launch is stored: it is replayed, not executed (the baseline, run 0,
 // is always executed: φ needs its signals).
@@ -299,11 +299,13 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
       // No clear vibration on this axis: it stays unshaped.
     }
   }
+  // The arm's upper mode, above θ3's identified one (run_list).
   elbow_upper_mode_.reset();
-  if (identified_[2]) {
-    elbow_upper_mode_ = upper_peak(baseline_.joint_accel[2], config_.dt_s, window_, identified_[2]->frequency_hz,
-                                   kElbowUpperModeSeparation, kElbowUpperModeMaxRatio * identified_[2]->frequency_hz);
-    if (elbow_upper_mode_ && elbow_upper_mode_->relative < kElbowUpperModeMinRelative) elbow_upper_mode_.reset();
+  if (identified_[1] && identified_[2]) {
+    const double f3 = identified_[2]->frequency_hz;
+    const auto upper = other_peak(baseline_.joint_accel[2], config_.dt_s, window_, f3, (1 + kUpperModeSeparation) * f3,
+                                  kUpperModeMaxRatio * f3);
+    if (upper && upper->relative >= kUpperModeMinRelative) elbow_upper_mode_ = upper;
   }
   on_run(runs.back(), false);
   uint32_t index = 1;
@@ -370,23 +372,24 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   // (θ2/θ3 amplitude 0.4-0.7 there, 1.4-1.7 in the lower mode), so the trial after Step 1
   // shapes θ3 from eqs. 16-17 at that mode (its peak as the damped frequency, θ3's ζ) with θ2
   // held, while the other problems go on. θ2 and θ3 then learn apart (θ2's A1 also takes up the
-  // lower mode θ3 no longer cancels) unless the arm's measure grew more than kElbowSplitMaxGrowth
+  // lower mode θ3 no longer cancels) unless the arm's measure grew more than kArmSplitMaxGrowth
   // times: out of step, the two joints can excite the lower mode more than no shaping at all
   // (trajectory 1: 7-11 ×; trajectory 2: 0.88-1.17 ×). The check uses stored results only, so a
-  // resume replays it.
-  enum class ElbowSplit { kNotTried, kTrying, kDecided };
+  // resume replays it. (θ2 tried at a lower mode where the group sits at the upper one,
+  // trajectory 2 at 100 kg, did worse: 0.82 against 0.71 × M_none; not done.)
+  enum class ArmSplit { kNotTried, kTrying, kDecided };
   const auto arm = static_cast<std::size_t>(
       std::find_if(groups.begin(), groups.end(), [](const Group& g) { return g.axes.size() == 2; }) - groups.begin());
-  const bool elbow_upper = arm < groups.size() && elbow_upper_mode_;
-  ElbowSplit elbow_split = elbow_upper ? ElbowSplit::kNotTried : ElbowSplit::kDecided;
-  ShaperParameters elbow_start{}, arm_start{};
+  const bool try_split = arm < groups.size() && elbow_upper_mode_;
+  ArmSplit arm_split = try_split ? ArmSplit::kNotTried : ArmSplit::kDecided;
+  ShaperParameters elbow_start{}, shoulder_start{};
   double arm_M_grouped = 0;
-  if (elbow_upper) {
+  if (try_split) {
     const double zeta = identified_[2]->damping_ratio;
     const auto zv =
         shaper::design(shaper::ShaperKind::kZv, elbow_upper_mode_->frequency_hz / std::sqrt(1 - zeta * zeta), zeta);
     elbow_start = {zv[0].amplitude, zv[1].time_s};
-    arm_start = groups[arm].learner.next();
+    shoulder_start = groups[arm].learner.next();
   }
   struct Best {
     double M;
@@ -398,7 +401,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     for (const auto& g : groups) all_converged = all_converged && g.learner.converged();
     // The last trial runs on the best trial's parameters (M_list is measured there).
     const bool final = best && (k == config_.list_trials || all_converged);
-    const bool trying_split = !final && elbow_split == ElbowSplit::kTrying;
+    const bool trying_split = !final && arm_split == ArmSplit::kTrying;
     std::array<quell_AxisShaper, 3> shapers = held;
     std::array<UpdateRule, 3> rules{};
     std::array<bool, 3> clipped{};
@@ -410,7 +413,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
           params[i] = best->params[i];
           rules[i] = UpdateRule::kBest;
         } else if (trying_split && n == arm) {
-          params[i] = i == 2 ? elbow_start : arm_start;
+          params[i] = i == 2 ? elbow_start : shoulder_start;
           rules[i] = UpdateRule::kInitial;
         } else {
           params[i] = learner.next();
@@ -446,16 +449,16 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
       }
       g.learner.observe({M, phi_of(loudest)});
     }
-    if (elbow_split == ElbowSplit::kNotTried) {  // Step 1's trial: the split is tried next
-      elbow_split = ElbowSplit::kTrying;
+    if (arm_split == ArmSplit::kNotTried) {  // Step 1's trial: the split is tried next
+      arm_split = ArmSplit::kTrying;
       arm_M_grouped = arm_M;
     } else if (trying_split) {
-      elbow_split = ElbowSplit::kDecided;
-      if (arm_M <= kElbowSplitMaxGrowth * arm_M_grouped) {
+      arm_split = ArmSplit::kDecided;
+      if (arm_M <= kArmSplitMaxGrowth * arm_M_grouped) {
         // Two problems from this trial on. θ3's φ is against the baseline's lower mode,
         // meaningless at the upper one: its phases go by trial and error.
         groups[arm].axes = {1};
-        groups[arm].learner = AxisLearner(arm_start, config_.list);
+        groups[arm].learner = AxisLearner(shoulder_start, config_.list);
         groups[arm].learner.observe({r.M_axis[1], phi_of(1)});
         groups.push_back({{2}, AxisLearner(elbow_start, config_.list)});
         groups.back().learner.observe({r.M_axis[2], std::nullopt});

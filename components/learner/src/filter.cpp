@@ -34,7 +34,8 @@ IirFilter butterworth_bandpass(int order, double low_hz, double high_hz, double 
   }
   // Analog Butterworth prototype (scipy.signal.buttap): poles −exp(jπm/(2N)), m = −N+1, ..., N−1.
   std::vector<Complex> prototype;
-  for (int m = -order + 1; m < order; m += 2) prototype.push_back(-std::exp(Complex(0, std::numbers::pi * m / (2.0 * order))));
+  for (int m = -order + 1; m < order; m += 2)
+    prototype.push_back(-std::exp(Complex(0, std::numbers::pi * m / (2.0 * order))));
   // Pre-warped edges, for the bilinear transform at "fs = 2" on frequencies normalised to Nyquist.
   const double warp_fs = 2.0;
   auto warp = [&](double hz) { return 2 * warp_fs * std::tan(std::numbers::pi * (hz / (fs / 2)) / warp_fs); };

@@ -95,16 +95,16 @@ double peak_frequency(const std::vector<double>& signal, double dt, const Residu
   return (static_cast<double>(peak) + offset) * bin_hz;
 }
 
-std::optional<UpperPeak> upper_peak(const std::vector<double>& signal, double dt, const ResidualWindow& w,
-                                    double main_hz, double separation, double max_hz) {
+std::optional<SpectralPeak> other_peak(const std::vector<double>& signal, double dt, const ResidualWindow& w,
+                                       double main_hz, double lo_hz, double hi_hz) {
   const std::size_t n = window_of(signal, dt, w).size();
   std::size_t padded = 1;
   while (padded < 16 * n) padded *= 2;
   const std::vector<double> spectrum = amplitude_spectrum(signal, dt, w, padded);
   const double bin_hz = 1.0 / (static_cast<double>(padded) * dt);
   const auto main_bin = static_cast<std::size_t>(std::lround(main_hz / bin_hz));
-  const auto lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(main_hz * (1 + separation) / bin_hz)));
-  const auto hi = std::min(spectrum.size() - 2, static_cast<std::size_t>(std::floor(max_hz / bin_hz)));
+  const auto lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::max(0.0, lo_hz) / bin_hz)));
+  const auto hi = std::min(spectrum.size() - 2, static_cast<std::size_t>(std::floor(std::max(0.0, hi_hz) / bin_hz)));
   if (main_bin >= spectrum.size() || !(spectrum[main_bin] > 0)) return std::nullopt;
   std::optional<std::size_t> peak;
   for (std::size_t k = lo; k <= hi; ++k) {
@@ -116,7 +116,7 @@ std::optional<UpperPeak> upper_peak(const std::vector<double>& signal, double dt
   const double l = std::log(spectrum[k - 1]), c = std::log(spectrum[k]), r = std::log(spectrum[k + 1]);
   const double curvature = l - 2 * c + r;
   const double offset = curvature < 0 ? 0.5 * (l - r) / curvature : 0.0;
-  return UpperPeak{(static_cast<double>(k) + offset) * bin_hz, spectrum[k] / spectrum[main_bin]};
+  return SpectralPeak{(static_cast<double>(k) + offset) * bin_hz, spectrum[k] / spectrum[main_bin]};
 }
 
 IdentifiedMode identify_mode(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,

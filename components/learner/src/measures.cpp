@@ -49,7 +49,8 @@ double integrate_window(const std::vector<double>& signal, double dt, const Resi
 
 std::vector<double> norm_of(const Signals& nu) {
   std::vector<double> out(nu[0].size());
-  for (std::size_t n = 0; n < out.size(); ++n) out[n] = std::sqrt(nu[0][n] * nu[0][n] + nu[1][n] * nu[1][n] + nu[2][n] * nu[2][n]);
+  for (std::size_t n = 0; n < out.size(); ++n)
+    out[n] = std::sqrt(nu[0][n] * nu[0][n] + nu[1][n] * nu[1][n] + nu[2][n] * nu[2][n]);
   return out;
 }
 

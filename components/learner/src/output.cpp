@@ -149,7 +149,7 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
     if (m) std::printf("  %s %.3f Hz, zeta %.3f", kAxisNames[i], m->natural_hz, m->damping_ratio);
   }
   if (const auto& upper = campaign.elbow_upper_mode()) {
-    std::printf("  (theta3's upper mode %.3f Hz at %.0f %%)", upper->frequency_hz, 100 * upper->relative);
+    std::printf("  (theta3's upper mode %.3f Hz, %.0f %% as high)", upper->frequency_hz, 100 * upper->relative);
   }
   std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
   for (const auto& r : runs) {

@@ -80,6 +80,19 @@ TEST(Identify, RecoversFrequencyAndDampingFromANoisyDecay) {
   }
 }
 
+TEST(Identify, FindsTheLowerOfTwoModesBelowTheMainPeak) {
+  // Trajectory 2 at 100 kg: the upper mode rings highest, the lower one close behind.
+  auto x = damped(9.2, 0.03, 1.0, 3000);
+  const auto lower = damped(6.0, 0.03, 1.0, 3000, 0.6, 0.5);
+  for (std::size_t n = 0; n < x.size(); ++n) x[n] += lower[n];
+  const IdentifiedMode main = identify_mode(x, kDt, {1.0, 1.5});
+  EXPECT_NEAR(main.frequency_hz, 9.2, 0.05);
+  const auto peak = other_peak(x, kDt, {1.0, 1.5}, main.frequency_hz, 4.6, 8.0);
+  ASSERT_TRUE(peak.has_value());
+  EXPECT_NEAR(peak->frequency_hz, 6.0, 0.05);
+  EXPECT_GT(peak->relative, 0.6);  // 0.6 × 9.2 / 6.0 ≈ 0.9
+}
+
 TEST(Identify, FindsTheUpperOfTwoModes) {
   // The arm on trajectory 2: a lower mode and an upper one at about a third of its height.
   auto x = damped(6.4, 0.03, 1.0, 3000);
@@ -87,7 +100,7 @@ TEST(Identify, FindsTheUpperOfTwoModes) {
   for (std::size_t n = 0; n < x.size(); ++n) x[n] += upper[n];
   const IdentifiedMode lower = identify_mode(x, kDt, {1.0, 1.5});
   EXPECT_NEAR(lower.frequency_hz, 6.4, 0.05);
-  const auto peak = upper_peak(x, kDt, {1.0, 1.5}, lower.frequency_hz);
+  const auto peak = other_peak(x, kDt, {1.0, 1.5}, lower.frequency_hz, 7.4, 12.8);
   ASSERT_TRUE(peak.has_value());
   EXPECT_NEAR(peak->frequency_hz, 9.7, 0.05);
   // Peak heights go with amplitude over decay rate (ζω): 0.3 × 6.4 / 9.7 ≈ 0.2.
@@ -96,14 +109,14 @@ TEST(Identify, FindsTheUpperOfTwoModes) {
 
 TEST(Identify, ASingleModeHasNoUpperModeOfNote) {
   const auto x = damped(6.4, 0.03, 1.0, 3000);
-  const auto peak = upper_peak(x, kDt, {1.0, 1.5}, 6.4);
+  const auto peak = other_peak(x, kDt, {1.0, 1.5}, 6.4, 7.4, 12.8);
   // Only the Hann window's side lobes (−31 dB at most) lie above a lone mode.
   if (peak) {
     EXPECT_LT(peak->relative, 0.03);
   }
   // Nothing above the band's top, and a main frequency outside the spectrum gives nothing.
-  EXPECT_FALSE(upper_peak(x, kDt, {1.0, 1.5}, 6.4, 0.15, 7.0).has_value());
-  EXPECT_FALSE(upper_peak(x, kDt, {1.0, 1.5}, 1e6).has_value());
+  EXPECT_FALSE(other_peak(x, kDt, {1.0, 1.5}, 6.4, 7.4, 7.0).has_value());
+  EXPECT_FALSE(other_peak(x, kDt, {1.0, 1.5}, 1e6, 7.4, 12.8).has_value());
 }
 
 TEST(Identify, NoVibrationIsAClearError) {

@@ -83,7 +83,7 @@ class Campaign {
   // showed no clear vibration).
   [[nodiscard]] const std::array<std::optional<IdentifiedMode>, 3>& identified() const noexcept { return identified_; }
   // The arm's upper mode in θ3's baseline residual, where it rings clearly (campaign.cpp).
-  [[nodiscard]] const std::optional<UpperPeak>& elbow_upper_mode() const noexcept { return elbow_upper_mode_; }
+  [[nodiscard]] const std::optional<SpectralPeak>& elbow_upper_mode() const noexcept { return elbow_upper_mode_; }
   [[nodiscard]] const ResidualWindow& window() const noexcept { return window_; }
   [[nodiscard]] uint32_t tick_count() const noexcept { return tick_count_; }
   // The Trial of run `index` in mode `mode` with these shapers.
@@ -109,7 +109,7 @@ class Campaign {
   double theta1_final_;
   std::array<bool, 3> moving_{};
   std::array<std::optional<IdentifiedMode>, 3> identified_;
-  std::optional<UpperPeak> elbow_upper_mode_;
+  std::optional<SpectralPeak> elbow_upper_mode_;
   AxisVibration baseline_;
 };
 

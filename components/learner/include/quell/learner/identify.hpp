@@ -29,15 +29,15 @@ IdentifiedMode identify_mode(const std::vector<double>& signal, double dt_s, con
 double peak_frequency(const std::vector<double>& signal, double dt_s, const ResidualWindow& window, double min_hz = 1.5,
                       double max_hz = 30.0);
 
-// A second mode above the main one: the highest local maximum of the window's spectrum between
-// (1 + separation) × main_hz and max_hz, its frequency refined as peak_frequency's, and its
-// height relative to the spectrum at main_hz. Empty when the spectrum has no local maximum there.
-struct UpperPeak {
+// Another mode beside the main one: the highest local maximum of the window's spectrum between
+// lo_hz and hi_hz, its frequency refined as peak_frequency's, and its height relative to the
+// spectrum at main_hz. Empty when the spectrum has no local maximum there.
+struct SpectralPeak {
   double frequency_hz = 0;
   double relative = 0;  // |X(f)| / |X(main_hz)|
 };
-std::optional<UpperPeak> upper_peak(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
-                                    double main_hz, double separation = 0.15, double max_hz = 30.0);
+std::optional<SpectralPeak> other_peak(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,
+                                       double main_hz, double lo_hz, double hi_hz);
 
 // |X(f)| of the window's samples (Hann), on a grid of `bins` frequencies from 0 to fs/2.
 std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double dt_s, const ResidualWindow& window,

@@ -56,9 +56,9 @@ struct LaunchFlags {
   double payload = -1;
   int64_t seed = -1, trials = -1;
   bool secure = false;
-  std::string resume;  // DIR of an interrupted launch: continue it (only --deployment may change)
+  std::string resume;    // DIR of an interrupted launch: continue it (only --deployment may change)
   std::string external;  // --external: comma list (run.external)
-  int plots = 0;  // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
+  int plots = 0;         // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);
 // Loads the file (flags.config_file, or `default_config`), applies the flags, finalises.
