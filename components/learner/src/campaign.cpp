@@ -380,7 +380,10 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   enum class ArmSplit { kNotTried, kTrying, kDecided };
   const auto arm = static_cast<std::size_t>(
       std::find_if(groups.begin(), groups.end(), [](const Group& g) { return g.axes.size() == 2; }) - groups.begin());
-  const bool try_split = arm < groups.size() && elbow_upper_mode_;
+  // A user's own starting point for the arm is kept as given.
+  const bool user_start = config_.list_initial_a1[1] || config_.list_initial_a1[2] || config_.list_initial_t2_s[1] ||
+                          config_.list_initial_t2_s[2];
+  const bool try_split = arm < groups.size() && elbow_upper_mode_ && !user_start;
   ArmSplit arm_split = try_split ? ArmSplit::kNotTried : ArmSplit::kDecided;
   ShaperParameters elbow_start{}, shoulder_start{};
   double arm_M_grouped = 0;
