@@ -225,8 +225,16 @@ TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
+  // A Quell database (application_id "QUEL") of an older schema (version 1: runs without M_arm).
+  const std::string older = dir + "/older";
+  std::filesystem::create_directories(older);
+  ASSERT_EQ(sqlite3_open((older + "/learning.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "PRAGMA application_id=1364542796; PRAGMA user_version=1;", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
   for (const auto& [folder, message] :
-       {std::pair{corrupt, "not a database, or corrupt"}, std::pair{foreign, "not a Quell learning database"}}) {
+       {std::pair{corrupt, "not a database, or corrupt"}, std::pair{foreign, "not a Quell learning database"},
+        std::pair{older, "schema version 1, this Quell reads version 2"}}) {
     const std::string before = bytes_of(folder + "/learning.db");
     for (const auto& args :
          std::vector<std::vector<std::string>>{{"--deployment", "single", "--mode", "none"}, {"--resume", folder}}) {

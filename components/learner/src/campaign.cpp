@@ -235,6 +235,7 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
   const Measures m = measure(nu, jacobian_final_, theta1_final_, config_.dt_s, window_);
   r.M = m.M;
   r.M_axis = m.M_axis;
+  r.M_arm = m.M_arm;
   if (index > 0) {
     const AxisVibration axes = split_by_axis(nu, jacobian_final_, theta1_final_);
     Vector3 phi = Vector3::Zero();
@@ -372,9 +373,9 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   // (θ2/θ3 amplitude 0.4-0.7 there, 1.4-1.7 in the lower mode), so the trial after Step 1
   // shapes θ3 from eqs. 16-17 at that mode (its peak as the damped frequency, θ3's ζ) with θ2
   // held, while the other problems go on. θ2 and θ3 then learn apart (θ2's A1 also takes up the
-  // lower mode θ3 no longer cancels) unless the arm's measure grew more than kArmSplitMaxGrowth
+  // lower mode θ3 no longer cancels) unless M_arm grew more than kArmSplitMaxGrowth
   // times: out of step, the two joints can excite the lower mode more than no shaping at all
-  // (trajectory 1: 7-11 ×; trajectory 2: 0.88-1.17 ×). The check uses stored results only, so a
+  // (trajectory 1: 7-11 ×; trajectory 2: 0.83-1.20 ×). The check uses stored results only, so a
   // resume replays it. (θ2 tried at a lower mode where the group sits at the upper one,
   // trajectory 2 at 100 kg, did worse: 0.82 against 0.71 × M_none; not done.)
   enum class ArmSplit { kNotTried, kTrying, kDecided };
@@ -438,19 +439,17 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     ++index;
     if (final) return;
     auto phi_of = [&](int i) { return r.phi && r.phi_valid[i] ? std::optional<double>((*r.phi)[i]) : std::nullopt; };
-    const double arm_M = r.M_axis[1] + r.M_axis[2];
+    const double arm_M = r.M_arm;
     for (std::size_t n = 0; n < groups.size(); ++n) {
       if (trying_split && n == arm) continue;  // decided below
-      // The group's measure is its axes' M_axis together; its phase that of the axis that
-      // vibrates most, where trustworthy.
+      // A single axis's measure is its M_axis; the arm group's is M_arm, the tip vibration of
+      // both joints together. Its phase is that of the axis that vibrates most, where trustworthy.
       Group& g = groups[n];
-      double M = 0;
       int loudest = g.axes.front();
       for (int i : g.axes) {
-        M += r.M_axis[i];
         if (r.M_axis[i] > r.M_axis[loudest]) loudest = i;
       }
-      g.learner.observe({M, phi_of(loudest)});
+      g.learner.observe({g.axes.size() == 2 ? r.M_arm : r.M_axis[loudest], phi_of(loudest)});
     }
     if (arm_split == ArmSplit::kNotTried) {  // Step 1's trial: the split is tried next
       arm_split = ArmSplit::kTrying;

@@ -10,7 +10,7 @@ namespace quell::learner {
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;  // 2: each run's record carries M_arm
 constexpr int kBusyTimeoutMs = 2000;
 
 std::string path_in(const std::string& dir) { return (std::filesystem::path(dir) / LearningDb::kFileName).string(); }
@@ -67,7 +67,7 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
   const int version = pragma_int(db, path, "PRAGMA user_version");
   if (version != kSchemaVersion) {
     throw LearningDbError(path + ": schema version " + std::to_string(version) + ", this Quell reads version " +
-                          std::to_string(kSchemaVersion));
+                          std::to_string(kSchemaVersion) + "; it was left untouched: choose another --out");
   }
   StoredLaunch out;
   {

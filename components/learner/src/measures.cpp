@@ -78,6 +78,10 @@ Measures measure(const Signals& nu, const Matrix3& J, double theta1, double dt, 
   m.M = integrate_window(norm_of(nu), dt, w);
   const AxisVibration axes = split_by_axis(nu, J, theta1);
   for (int i = 0; i < 3; ++i) m.M_axis[i] = integrate_window(axes.tip_share[i], dt, w);
+  std::vector<double> arm(nu[0].size());
+  for (std::size_t n = 0; n < arm.size(); ++n)
+    arm[n] = (J.col(1) * axes.joint_accel[1][n] + J.col(2) * axes.joint_accel[2][n]).norm();
+  m.M_arm = integrate_window(arm, dt, w);
   return m;
 }
 

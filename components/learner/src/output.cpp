@@ -38,6 +38,7 @@ nlohmann::json run_to_json(const RunRecord& r) {
           {"residual_window_s", r.residual_window_s},
           {"M", r.M},
           {"M_axis", vec(r.M_axis)},
+          {"M_arm", r.M_arm},
           {"phi", r.phi ? vec(*r.phi) : json(nullptr)},
           {"phi_valid", r.phi_valid},
           {"peak_hz", vec(r.peak_hz)},
@@ -65,6 +66,7 @@ RunRecord run_from_json(const nlohmann::json& j) {
     return Vector3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
   };
   r.M_axis = v3(j.at("M_axis"));
+  r.M_arm = j.at("M_arm").get<double>();
   if (!j.at("phi").is_null()) r.phi = v3(j.at("phi"));
   r.phi_valid = j.at("phi_valid").get<std::array<bool, 3>>();
   r.peak_hz = v3(j.at("peak_hz"));

@@ -58,6 +58,25 @@ TEST(Measures, SplitByAxisRecoversTheJointAccelerations) {
   }
 }
 
+TEST(Measures, TheArmsMeasureAddsItsJointsSharesAtTheTip) {
+  // θ2 and θ3 ringing against each other: their shares partly cancel at the tip.
+  Matrix3 J;
+  J << 0.0, -1.05, -1.05, 1.73, 0.0, 0.0, 0.0, 0.68, 1.05;
+  Signals nu;
+  for (auto& s : nu) s.resize(3000);
+  for (int n = 0; n < 3000; ++n) {
+    const double v = std::sin(2 * std::numbers::pi * 6.0 * n * kDt);
+    const Vector3 a_W = J * Vector3(0.0, v, -0.8 * v);  // θ1 = 0: world and sensor frames agree
+    for (int k = 0; k < 3; ++k) nu[k][n] = a_W[k];
+  }
+  const ResidualWindow w{1.0, 1.5};
+  const Measures m = measure(nu, J, 0.0, kDt, w);
+  EXPECT_NEAR(m.M_arm, m.M, 1e-9) << "the swing is still: the arm is all of the tip's vibration";
+  const double shares = (J.col(1) - 0.8 * J.col(2)).norm() / (J.col(1).norm() + 0.8 * J.col(2).norm());
+  EXPECT_NEAR(m.M_arm / (m.M_axis[1] + m.M_axis[2]), shares, 1e-6);
+  EXPECT_LT(m.M_arm, 0.5 * (m.M_axis[1] + m.M_axis[2]));
+}
+
 TEST(Measures, PhaseOfAShiftedVibration) {
   const auto base = damped(3.5, 0.03, 1.0, 3000);
   const auto lead = damped(3.5, 0.03, 1.0, 3000, 0.3, 0.8);

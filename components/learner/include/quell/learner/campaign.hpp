@@ -54,6 +54,7 @@ struct RunRecord {
   Vector3 M_axis = Vector3::Zero();
   std::optional<Vector3> phi;                     // null for the baseline
   std::array<bool, 3> phi_valid{};                // φ trustworthy: the residual rings near the identified frequency
+  double M_arm = 0;                               // θ2 and θ3 together (measures.hpp): the arm group's measure
   Vector3 peak_hz = Vector3::Zero();              // spectral peak of each axis's residual vibration
   std::optional<std::array<UpdateRule, 3>> rule;  // LIST runs: how each axis's A1, T2 were found
   std::array<bool, 3> clipped{};                  // LIST: the update left its band and was clipped

@@ -5,6 +5,9 @@
 //   M_axis   the same of the part of ν belonging to axis i: ν rotated into W at the final swing
 //            angle, mapped to joint space with the inverse Jacobian at the final configuration
 //            (a = J q̈ at rest), q̈_i mapped back to the tip: ν_i = J_i q̈_i, M_i = ∫ ‖ν_i‖ dt
+//   M_arm    θ2 and θ3 together: ∫ ‖J_2 q̈_2 + J_3 q̈_3‖ dt, the tip vibration of the arm (its two
+//            shares can oppose at the tip: on trajectory 1, M_arm ≈ M ≈ 0.11 m/s where
+//            M_axis of θ2 and θ3 are 0.18 and 0.21)
 //   φ_i      phase of axis i's vibration q̈_i against the unshaped baseline's, at the axis's
 //            identified frequency, over the residual window (single-bin DFT with a Hann taper),
 //            in (−π, π]
@@ -45,6 +48,7 @@ AxisVibration split_by_axis(const Signals& nu_S, const Matrix3& jacobian_final, 
 struct Measures {
   double M = 0;
   Vector3 M_axis = Vector3::Zero();
+  double M_arm = 0;
 };
 Measures measure(const Signals& nu_S, const Matrix3& jacobian_final, double theta1_final_rad, double dt_s,
                  const ResidualWindow& window);
