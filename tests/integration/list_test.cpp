@@ -249,6 +249,40 @@ TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
 }
 
 // A folder a launch is writing into is refused to a second launch, which changes nothing.
+// A finished launch of an older Quell (schema version 1) is replaced by a new launch; it cannot
+// be resumed, and an unfinished one of that version is refused and left untouched.
+TEST_F(List, AnOlderFinishedLaunchIsReplacedAndAnOlderUnfinishedOneRefused) {
+  auto older = [&](const std::string& folder, const char* state) {
+    std::filesystem::create_directories(folder);
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((folder + "/learning.db").c_str(), &db), SQLITE_OK);
+    const std::string sql = std::string("PRAGMA application_id=1364542796; PRAGMA user_version=1;") +
+                            "CREATE TABLE launch (key TEXT PRIMARY KEY, value TEXT NOT NULL);" +
+                            "INSERT INTO launch VALUES ('fingerprint', 'f'), ('state', '" + state + "');";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  };
+  const std::string unfinished = dir + "/unfinished", finished = dir + "/finished";
+  older(unfinished, "running");
+  older(finished, "finished");
+  const std::string before = bytes_of(unfinished + "/learning.db");
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"--deployment", "single", "--mode", "none"}, {"--resume", unfinished}}) {
+    const auto r = launch(unfinished, args, "unfinished");
+    EXPECT_EQ(r.exit_code, 2) << r.log;
+    EXPECT_NE(r.log.find("schema version 1, this Quell reads version 2"), std::string::npos) << r.log;
+    EXPECT_NE(r.log.find("unfinished"), std::string::npos) << r.log;
+    EXPECT_EQ(bytes_of(unfinished + "/learning.db"), before);
+  }
+  const auto resumed = launch(finished, {"--resume", finished}, "resume-finished");
+  EXPECT_EQ(resumed.exit_code, 2) << resumed.log;
+  EXPECT_NE(resumed.log.find("finished already"), std::string::npos) << resumed.log;
+  const auto fresh = launch(finished, {"--deployment", "single", "--mode", "none"}, "replace");
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.log;
+  EXPECT_EQ(fresh.summary["runs"].size(), 1u);
+  EXPECT_EQ(stored_runs(finished), 1);
+}
+
 TEST_F(List, AFolderInUseByAnotherLaunchIsRefused) {
   const std::string out = dir + "/busy";
   std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(),    "--out",    out, "--deployment",

@@ -10,7 +10,7 @@ namespace quell::learner {
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"
-constexpr int kSchemaVersion = 2;  // 2: each run's record carries M_arm
+constexpr int kSchemaVersion = 2;           // 2: each run's record carries M_arm
 constexpr int kBusyTimeoutMs = 2000;
 
 std::string path_in(const std::string& dir) { return (std::filesystem::path(dir) / LearningDb::kFileName).string(); }
@@ -65,11 +65,25 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
                           "); it was left untouched: choose another --out");
   }
   const int version = pragma_int(db, path, "PRAGMA user_version");
-  if (version != kSchemaVersion) {
-    throw LearningDbError(path + ": schema version " + std::to_string(version) + ", this Quell reads version " +
-                          std::to_string(kSchemaVersion) + "; it was left untouched: choose another --out");
-  }
+  const std::string other_version = path + ": schema version " + std::to_string(version) +
+                                    ", this Quell reads version " + std::to_string(kSchemaVersion) +
+                                    "; it was left untouched: choose another --out";
   StoredLaunch out;
+  out.schema_version = version;
+  if (version > 0 && version < kSchemaVersion) {
+    // An older Quell's launch: its runs are not read, but a finished one may be replaced (its
+    // launch table is the same in every version). An unfinished one cannot be resumed.
+    bool readable = sqlite3_exec(db, "SELECT key, value FROM launch LIMIT 0", nullptr, nullptr, nullptr) == SQLITE_OK;
+    if (readable) {
+      Statement st(db, path, "SELECT value FROM launch WHERE key = 'state'");
+      out.finished = sqlite3_step(st.s) == SQLITE_ROW && text_column(st.s, 0) == "finished";
+    }
+    if (!readable) throw LearningDbError(other_version);
+    if (!out.finished)
+      throw LearningDbError(other_version + " (its launch is unfinished: only that version resumes it)");
+    return out;
+  }
+  if (version != kSchemaVersion) throw LearningDbError(other_version);
   {
     Statement st(db, path, "SELECT key, value FROM launch");
     int rc;
@@ -152,6 +166,9 @@ LearningDb LearningDb::resume(const std::string& dir, const std::string& fingerp
   const std::string path = path_in(dir);
   if (!std::filesystem::exists(path)) throw LearningDbError(path + ": there is no launch to resume in " + dir);
   auto stored = inspect(dir);
+  if (stored->schema_version != kSchemaVersion || stored->finished) {
+    throw LearningDbError(path + ": holds no unfinished launch of this Quell to resume; it was left untouched");
+  }
   if (stored->fingerprint != fingerprint) {
     throw LearningDbError(path + ": from another configuration (the fingerprints differ); it was left untouched");
   }

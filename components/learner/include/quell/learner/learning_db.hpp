@@ -31,6 +31,7 @@ class LearningDbError : public std::runtime_error {
 struct StoredLaunch {
   std::string fingerprint, description, flags;
   bool finished = false;
+  int schema_version = 0;       // older than this Quell's: a finished launch, nothing else read
   std::vector<RunRecord> runs;  // in index order, without samples
 };
 
@@ -39,7 +40,9 @@ class LearningDb {
   static constexpr const char* kFileName = "learning.db";
 
   // Reads DIR/learning.db without writing it; nullopt when there is none. Throws
-  // LearningDbError when it is not Quell's, corrupt, of another schema, or locked.
+  // LearningDbError when it is not Quell's, corrupt, locked, or of another schema, except a
+  // finished launch of an older schema: that is returned finished, without its runs, so that
+  // a new launch may replace it.
   static std::optional<StoredLaunch> inspect(const std::string& dir);
   // Deletes DIR/learning.db and its -wal, -shm files (a finished launch's, being replaced).
   static void remove(const std::string& dir);
