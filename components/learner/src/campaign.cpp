@@ -38,6 +38,21 @@ void release_samples(RunRecord& run) {
 }
 }  // namespace
 
+std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
+                                   const Vector3& baseline_M_axis) {
+  std::array<bool, 3> drowned{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      // Across problems only: the swing against the arm's joints (θ2, θ3 share their mode).
+      if ((i == 0) == (j == 0) || !identified[i] || !identified[j]) continue;
+      const bool near =
+          std::abs(identified[j]->frequency_hz / identified[i]->frequency_hz - 1) <= kPhaseFrequencyTolerance;
+      if (near && baseline_M_axis[j] > baseline_M_axis[i]) drowned[i] = true;
+    }
+  }
+  return drowned;
+}
+
 bool is_mode(const std::string& name) {
   if (name == "none" || name == "ist" || name == "tvist" || name == "list") return true;
   try {
@@ -395,6 +410,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     elbow_start = {zv[0].amplitude, zv[1].time_s};
     shoulder_start = groups[arm].learner.next();
   }
+  const std::array<bool, 3> drowned = phases_drowned(identified_, runs.front().M_axis);
   struct Best {
     double M;
     std::array<ShaperParameters, 3> params;
@@ -438,7 +454,9 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     release_samples(runs.back());
     ++index;
     if (final) return;
-    auto phi_of = [&](int i) { return r.phi && r.phi_valid[i] ? std::optional<double>((*r.phi)[i]) : std::nullopt; };
+    auto phi_of = [&](int i) {
+      return r.phi && r.phi_valid[i] && !drowned[i] ? std::optional<double>((*r.phi)[i]) : std::nullopt;
+    };
     const double arm_M = r.M_arm;
     for (std::size_t n = 0; n < groups.size(); ++n) {
       if (trying_split && n == arm) continue;  // decided below

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "quell/learner/campaign.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/shaper/impulses.hpp"
 
@@ -165,6 +166,28 @@ TEST(ListRules, RuleNamesRoundTrip) {
     EXPECT_EQ(parse_rule(rule_name(r)), r);
   }
   EXPECT_THROW(parse_rule("magic"), std::invalid_argument);
+}
+
+TEST(ListPhase, ALouderNeighbourOfAnotherProblemDrownsAnAxissPhase) {
+  auto mode = [](double hz) {
+    IdentifiedMode m;
+    m.frequency_hz = hz;
+    return std::optional<IdentifiedMode>(m);
+  };
+  // Trajectory 2 at 60 kg: the swing beside the louder arm.
+  const auto near = phases_drowned({mode(6.7), mode(6.4), mode(6.4)}, Vector3(0.73, 1.74, 1.58));
+  EXPECT_TRUE(near[0]);
+  EXPECT_FALSE(near[1]) << "the arm is the louder one";
+  EXPECT_FALSE(near[2]);
+  // Far apart (more than 15 %), or the swing the louder: nothing is drowned.
+  for (const auto& d : {phases_drowned({mode(8.0), mode(6.4), mode(6.4)}, Vector3(0.73, 1.74, 1.58)),
+                        phases_drowned({mode(6.7), mode(6.4), mode(6.4)}, Vector3(2.0, 1.74, 1.58))}) {
+    EXPECT_FALSE(d[0]);
+  }
+  // θ2 and θ3 are one problem: their shared mode does not drown either; a still swing drowns nothing.
+  const auto arm_only = phases_drowned({std::nullopt, mode(6.3), mode(6.3)}, Vector3(0.0, 0.3, 0.4));
+  EXPECT_FALSE(arm_only[1]);
+  EXPECT_FALSE(arm_only[2]);
 }
 
 }  // namespace

@@ -68,6 +68,14 @@ using TrialExecutor = std::function<std::vector<Vector3>(const quell_Trial&)>;
 // were not executed again.
 using RunObserver = std::function<void(const RunRecord&, bool replayed)>;
 
+// Which axes' φ a louder neighbour drowns: another problem's axis (the swing against θ2, θ3)
+// identified within 15 % of the axis's frequency, with a larger M_axis in the baseline. The
+// axis's joint-space vibration then carries the neighbour's mode at its own frequency, and φ
+// reads the mixture (trajectory 2: the swing at 6.7 Hz, M_axis 0.73, beside the arm's lower
+// mode at 6.4 Hz, 1.7): its LIST phases go by trial and error.
+std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
+                                   const Vector3& baseline_M_axis);
+
 class Campaign {
  public:
   explicit Campaign(CampaignConfig config);
