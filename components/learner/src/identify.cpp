@@ -73,15 +73,33 @@ std::vector<double> amplitude_spectrum(const std::vector<double>& signal, double
   return magnitude;
 }
 
-double peak_frequency(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,
-                      double max_hz) {
+namespace {
+// The window's amplitude spectrum, zero-padded to a power of two at least 16 times its length.
+struct PaddedSpectrum {
+  std::vector<double> magnitude;
+  double bin_hz;
+};
+PaddedSpectrum padded_spectrum(const std::vector<double>& signal, double dt, const ResidualWindow& w) {
   const std::size_t n = window_of(signal, dt, w).size();
   std::size_t padded = 1;
   while (padded < 16 * n) padded *= 2;
-  const std::vector<double> spectrum = amplitude_spectrum(signal, dt, w, padded);
-  const double bin_hz = 1.0 / (static_cast<double>(padded) * dt);
-  const auto lo = static_cast<std::size_t>(std::ceil(min_hz / bin_hz));
-  const auto hi = std::min(spectrum.size() - 2, static_cast<std::size_t>(std::floor(max_hz / bin_hz)));
+  return {amplitude_spectrum(signal, dt, w, padded), 1.0 / (static_cast<double>(padded) * dt)};
+}
+
+// The frequency of the maximum at bin k, refined by the parabola through the log magnitudes of
+// bins k − 1, k, k + 1.
+double refined_frequency(const PaddedSpectrum& s, std::size_t k) {
+  const double l = std::log(s.magnitude[k - 1]), c = std::log(s.magnitude[k]), r = std::log(s.magnitude[k + 1]);
+  return (static_cast<double>(k) + 0.5 * (l - r) / (l - 2 * c + r)) * s.bin_hz;
+}
+}  // namespace
+
+double peak_frequency(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,
+                      double max_hz) {
+  const PaddedSpectrum s = padded_spectrum(signal, dt, w);
+  const std::vector<double>& spectrum = s.magnitude;
+  const auto lo = static_cast<std::size_t>(std::ceil(min_hz / s.bin_hz));
+  const auto hi = std::min(spectrum.size() - 2, static_cast<std::size_t>(std::floor(max_hz / s.bin_hz)));
   std::size_t peak = lo;
   for (std::size_t k = lo; k <= hi; ++k) {
     if (spectrum[k] > spectrum[peak]) peak = k;
@@ -90,33 +108,25 @@ double peak_frequency(const std::vector<double>& signal, double dt, const Residu
     throw std::runtime_error("identification: no spectral peak inside " + std::to_string(min_hz) + "-" +
                              std::to_string(max_hz) + " Hz");
   }
-  const double l = std::log(spectrum[peak - 1]), c = std::log(spectrum[peak]), r = std::log(spectrum[peak + 1]);
-  const double offset = 0.5 * (l - r) / (l - 2 * c + r);
-  return (static_cast<double>(peak) + offset) * bin_hz;
+  return refined_frequency(s, peak);
 }
 
 std::optional<SpectralPeak> other_peak(const std::vector<double>& signal, double dt, const ResidualWindow& w,
                                        double main_hz, double lo_hz, double hi_hz) {
-  const std::size_t n = window_of(signal, dt, w).size();
-  std::size_t padded = 1;
-  while (padded < 16 * n) padded *= 2;
-  const std::vector<double> spectrum = amplitude_spectrum(signal, dt, w, padded);
-  const double bin_hz = 1.0 / (static_cast<double>(padded) * dt);
-  const auto main_bin = static_cast<std::size_t>(std::lround(main_hz / bin_hz));
-  const auto lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::max(0.0, lo_hz) / bin_hz)));
-  const auto hi = std::min(spectrum.size() - 2, static_cast<std::size_t>(std::floor(std::max(0.0, hi_hz) / bin_hz)));
+  const PaddedSpectrum s = padded_spectrum(signal, dt, w);
+  const std::vector<double>& spectrum = s.magnitude;
+  const auto main_bin = static_cast<std::size_t>(std::lround(main_hz / s.bin_hz));
+  const auto lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(std::max(0.0, lo_hz) / s.bin_hz)));
+  const auto hi = std::min(spectrum.size() - 2, static_cast<std::size_t>(std::floor(std::max(0.0, hi_hz) / s.bin_hz)));
   if (main_bin >= spectrum.size() || !(spectrum[main_bin] > 0)) return std::nullopt;
   std::optional<std::size_t> peak;
   for (std::size_t k = lo; k <= hi; ++k) {
+    // Strictly above its lower neighbour: the parabola through it is never flat.
     const bool local_max = spectrum[k] > spectrum[k - 1] && spectrum[k] >= spectrum[k + 1];
     if (local_max && (!peak || spectrum[k] > spectrum[*peak])) peak = k;
   }
-  if (!peak || !(spectrum[*peak] > 0)) return std::nullopt;
-  const std::size_t k = *peak;
-  const double l = std::log(spectrum[k - 1]), c = std::log(spectrum[k]), r = std::log(spectrum[k + 1]);
-  const double curvature = l - 2 * c + r;
-  const double offset = curvature < 0 ? 0.5 * (l - r) / curvature : 0.0;
-  return SpectralPeak{(static_cast<double>(k) + offset) * bin_hz, spectrum[k] / spectrum[main_bin]};
+  if (!peak) return std::nullopt;
+  return SpectralPeak{refined_frequency(s, *peak), spectrum[*peak] / spectrum[main_bin]};
 }
 
 IdentifiedMode identify_mode(const std::vector<double>& signal, double dt, const ResidualWindow& w, double min_hz,
