@@ -457,7 +457,6 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     auto phi_of = [&](int i) {
       return r.phi && r.phi_valid[i] && !drowned[i] ? std::optional<double>((*r.phi)[i]) : std::nullopt;
     };
-    const double arm_M = r.M_arm;
     for (std::size_t n = 0; n < groups.size(); ++n) {
       if (trying_split && n == arm) continue;  // decided below
       // A single axis's measure is its M_axis; the arm group's is M_arm, the tip vibration of
@@ -471,10 +470,10 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     }
     if (arm_split == ArmSplit::kNotTried) {  // Step 1's trial: the split is tried next
       arm_split = ArmSplit::kTrying;
-      arm_M_grouped = arm_M;
+      arm_M_grouped = r.M_arm;
     } else if (trying_split) {
       arm_split = ArmSplit::kDecided;
-      if (arm_M <= kArmSplitMaxGrowth * arm_M_grouped) {
+      if (r.M_arm <= kArmSplitMaxGrowth * arm_M_grouped) {
         // Two problems from this trial on. θ3's φ is against the baseline's lower mode,
         // meaningless at the upper one: its phases go by trial and error.
         groups[arm].axes = {1};

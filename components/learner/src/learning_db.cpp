@@ -69,16 +69,13 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
                                     ", this Quell reads version " + std::to_string(kSchemaVersion) +
                                     "; it was left untouched: choose another --out";
   StoredLaunch out;
-  out.schema_version = version;
   if (version > 0 && version < kSchemaVersion) {
     // An older Quell's launch: its runs are not read, but a finished one may be replaced (its
     // launch table is the same in every version). An unfinished one cannot be resumed.
-    bool readable = sqlite3_exec(db, "SELECT key, value FROM launch LIMIT 0", nullptr, nullptr, nullptr) == SQLITE_OK;
-    if (readable) {
-      Statement st(db, path, "SELECT value FROM launch WHERE key = 'state'");
-      out.finished = sqlite3_step(st.s) == SQLITE_ROW && text_column(st.s, 0) == "finished";
-    }
-    if (!readable) throw LearningDbError(other_version);
+    if (sqlite3_exec(db, "SELECT key, value FROM launch LIMIT 0", nullptr, nullptr, nullptr) != SQLITE_OK)
+      throw LearningDbError(other_version);
+    Statement st(db, path, "SELECT value FROM launch WHERE key = 'state'");
+    out.finished = sqlite3_step(st.s) == SQLITE_ROW && text_column(st.s, 0) == "finished";
     if (!out.finished)
       throw LearningDbError(other_version + " (its launch is unfinished: only that version resumes it)");
     return out;
@@ -166,7 +163,7 @@ LearningDb LearningDb::resume(const std::string& dir, const std::string& fingerp
   const std::string path = path_in(dir);
   if (!std::filesystem::exists(path)) throw LearningDbError(path + ": there is no launch to resume in " + dir);
   auto stored = inspect(dir);
-  if (stored->schema_version != kSchemaVersion || stored->finished) {
+  if (stored->finished) {  // inspect() returns an older schema's launch only when finished
     throw LearningDbError(path + ": holds no unfinished launch of this Quell to resume; it was left untouched");
   }
   if (stored->fingerprint != fingerprint) {

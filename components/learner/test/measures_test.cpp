@@ -99,11 +99,17 @@ TEST(Identify, RecoversFrequencyAndDampingFromANoisyDecay) {
   }
 }
 
+// Two damped modes in one window: `main` (amplitude 1), `other` at `amplitude` and `phase`.
+std::vector<double> two_modes(double main_hz, double other_hz, double amplitude, double phase) {
+  auto x = damped(main_hz, 0.03, 1.0, 3000);
+  const auto other = damped(other_hz, 0.03, 1.0, 3000, amplitude, phase);
+  for (std::size_t n = 0; n < x.size(); ++n) x[n] += other[n];
+  return x;
+}
+
 TEST(Identify, FindsTheLowerOfTwoModesBelowTheMainPeak) {
   // Trajectory 2 at 100 kg: the upper mode rings highest, the lower one close behind.
-  auto x = damped(9.2, 0.03, 1.0, 3000);
-  const auto lower = damped(6.0, 0.03, 1.0, 3000, 0.6, 0.5);
-  for (std::size_t n = 0; n < x.size(); ++n) x[n] += lower[n];
+  const auto x = two_modes(9.2, 6.0, 0.6, 0.5);
   const IdentifiedMode main = identify_mode(x, kDt, {1.0, 1.5});
   EXPECT_NEAR(main.frequency_hz, 9.2, 0.05);
   const auto peak = other_peak(x, kDt, {1.0, 1.5}, main.frequency_hz, 4.6, 8.0);
@@ -114,9 +120,7 @@ TEST(Identify, FindsTheLowerOfTwoModesBelowTheMainPeak) {
 
 TEST(Identify, FindsTheUpperOfTwoModes) {
   // The arm on trajectory 2: a lower mode and an upper one at about a third of its height.
-  auto x = damped(6.4, 0.03, 1.0, 3000);
-  const auto upper = damped(9.7, 0.03, 1.0, 3000, 0.3, 1.0);
-  for (std::size_t n = 0; n < x.size(); ++n) x[n] += upper[n];
+  const auto x = two_modes(6.4, 9.7, 0.3, 1.0);
   const IdentifiedMode lower = identify_mode(x, kDt, {1.0, 1.5});
   EXPECT_NEAR(lower.frequency_hz, 6.4, 0.05);
   const auto peak = other_peak(x, kDt, {1.0, 1.5}, lower.frequency_hz, 7.4, 12.8);

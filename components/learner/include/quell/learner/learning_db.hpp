@@ -31,7 +31,6 @@ class LearningDbError : public std::runtime_error {
 struct StoredLaunch {
   std::string fingerprint, description, flags;
   bool finished = false;
-  int schema_version = 0;       // older than this Quell's: a finished launch, nothing else read
   std::vector<RunRecord> runs;  // in index order, without samples
 };
 
