@@ -5,10 +5,13 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "process.hpp"
 
@@ -123,6 +126,48 @@ TEST_F(Launch, TvistNoWorseThanIstOnTrajectoryTwo) {
     const auto m = measures(r.summary);
     EXPECT_LE(m.at("tvist"), m.at("ist")) << payload << " kg\n" << r.log;
   }
+}
+
+// UDP datagrams this network namespace has sent (/proc/net/snmp, Udp OutDatagrams).
+std::optional<long long> udp_datagrams_sent() {
+  std::ifstream snmp("/proc/net/snmp");
+  std::string header, values;
+  while (std::getline(snmp, header) && std::getline(snmp, values)) {
+    if (header.rfind("Udp:", 0) != 0) continue;
+    std::istringstream names(header), numbers(values);
+    std::string name, number;
+    while (names >> name && numbers >> number) {
+      if (name == "OutDatagrams") return std::stoll(number);
+    }
+  }
+  return std::nullopt;
+}
+
+// The samples off the plant-servo path (JointCommand without TVIST, Acceleration) leave a
+// batch of ticks per datagram: a tick costs the PlantState to the servo, the shaper and the
+// accelerometer and the servo's JointTorque, 4 datagrams, plus 2/32 for the batches and a few
+// acknowledgements; one datagram per sample was 6.2. Counted in the test's own network
+// namespace, where nothing else sends.
+TEST_F(Launch, OffPathStreamsSendABatchOfTicksPerDatagram) {
+  if (std::getenv("QUELL_TEST_PRIVATE_NETWORK") == nullptr)
+    GTEST_SKIP() << "needs the test's private network namespace (root)";
+  const auto before = udp_datagrams_sent();
+  ASSERT_TRUE(before.has_value());
+  const auto r = launch({"--trajectory", "1", "--mode", "none,zv,ei", "--deployment", "processes"});
+  ASSERT_EQ(r.exit_code, 0) << r.log;
+  const long long sent = *udp_datagrams_sent() - *before;
+  long long ticks = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(r.out + "/runs")) {
+    std::ifstream csv(entry.path());
+    std::string line;
+    std::getline(csv, line);  // header
+    while (std::getline(csv, line)) ++ticks;
+  }
+  ASSERT_GT(ticks, 6000);
+  const double per_tick = static_cast<double>(sent) / static_cast<double>(ticks);
+  std::cout << sent << " datagrams over " << ticks << " ticks: " << per_tick << " per tick\n";
+  EXPECT_LT(per_tick, 4.6);
+  EXPECT_GT(per_tick, 3.9) << "the plant-servo path sends each tick at once";
 }
 
 TEST_F(Launch, MEqualsAnIndependentComputationFromTheCsv) {

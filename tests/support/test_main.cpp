@@ -41,6 +41,8 @@ void enter_private_network() {
     std::fprintf(stderr, "error: in a private network namespace but could not bring lo up\n");
     std::exit(1);
   }
+  // Tests that count this namespace's traffic look for it.
+  setenv("QUELL_TEST_PRIVATE_NETWORK", "1", 1);
 }
 
 }  // namespace

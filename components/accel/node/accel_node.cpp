@@ -18,9 +18,11 @@ int main(int argc, char** argv) {
     quell::lockstep::Session session(participant, quell::session_params(options, "accel", quell_INPUT_PLANT_STATE));
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_Acceleration> accel_topic(participant);
-    // Off the plant-servo path: woken once per batch of ticks (tick_io.hpp).
+    // Off the plant-servo path: woken once per batch of ticks, and sends each batch as one
+    // datagram (tick_io.hpp).
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic, quell::lockstep::Wake::kInBatches);
-    quell::lockstep::TickOutput<quell_Acceleration> accel_out(session, accel_topic, quell_INPUT_ACCELERATION);
+    quell::lockstep::TickOutput<quell_Acceleration> accel_out(session, accel_topic, quell_INPUT_ACCELERATION,
+                                                              quell::lockstep::Send::kInBatches);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       quell::accel::Accelerometer sensor(params, quell::accel::Accelerometer::trial_seed(trial.seed, trial.robot),
                                          trial.dt_s);

@@ -2,6 +2,7 @@
 
 #include "quell/identity_tag.hpp"
 
+#include <mutex>
 #include <string_view>
 
 namespace quell::dds {
@@ -54,6 +55,18 @@ std::vector<Identity> matched_identities(dds_entity_t entity, bool entity_is_rea
     dds_builtintopic_free_endpoint(endpoint);
   }
   return result;
+}
+
+dds_entity_t create_writer(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* qos, Sending sending,
+                           std::string_view topic_name) {
+  static std::mutex creating;
+  const std::lock_guard lock(creating);
+  if (sending == Sending::kImmediate)
+    return check(dds_create_writer(participant, topic, qos, nullptr), "dds_create_writer", topic_name);
+  dds_write_set_batch(true);
+  const dds_entity_t writer = dds_create_writer(participant, topic, qos, nullptr);
+  dds_write_set_batch(false);
+  return check(writer, "dds_create_writer", topic_name);
 }
 
 }  // namespace quell::dds

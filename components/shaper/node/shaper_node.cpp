@@ -1,7 +1,8 @@
 // quell-shaper: the reference trajectory, shaped, as a DDS process. For TVIST, JointCommand(0)
 // at the start, then JointCommand(n) once PlantState(n−1) has arrived (eq. 21 reads its angles):
 // one tick ahead of the servo, off the plant-servo critical path. Other shapers' commands need
-// no state: they run a batch of ticks ahead (kWakeBatch), paced by the states.
+// no state: they run two batches of ticks ahead (kWakeBatch), paced by the states, and send a
+// batch at a time.
 #include <optional>
 
 #include "quell/dds/error.hpp"
@@ -27,15 +28,19 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_JointCommand> command_topic(participant);
     quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
-    quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND);
+    quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND,
+                                                                quell::lockstep::Send::kInBatches);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       quell::shaper::TrialShaper shaper(trial, plant.robot, gains);
-      // TVIST's command n needs PlantState(n−1): one tick ahead, woken by every state. Any
-      // other command is a function of the Trial alone; the states only pace the shaper, which
-      // then runs up to a batch of ticks ahead and wakes once per batch.
+      // TVIST's command n needs PlantState(n−1): one tick ahead, woken by every state, each
+      // command sent at once. Any other command is a function of the Trial alone; the states
+      // only pace the shaper, which wakes once per batch of states and sends a batch of
+      // commands as one datagram. It runs two batches ahead, so that the servo never waits
+      // for a batch: commands n..n+31 leave some 32 ticks before the servo needs tick n.
       const bool tvist = shaper.time_varying();
-      const uint32_t lead = tvist ? 1 : quell::lockstep::kWakeBatch;
+      const uint32_t lead = tvist ? 1 : 2 * quell::lockstep::kWakeBatch;
       state_in.set_wake(tvist ? quell::lockstep::Wake::kEverySample : quell::lockstep::Wake::kInBatches);
+      command_out.set_send(tvist ? quell::lockstep::Send::kEveryTick : quell::lockstep::Send::kInBatches);
       quell::enter_trial(session, trial, command_out, state_in);
       std::optional<Eigen::Vector3d> previous;  // TVIST: PlantState(tick−1)'s link angles
       uint32_t paced = 0;                       // states taken: ticks 0 .. paced−1

@@ -62,6 +62,7 @@ template <class Output, class... Inputs>
 void enter_trial(lockstep::Session& session, const quell_Trial& trial, Output& output, Inputs&... inputs) {
   (inputs.await_matched(), ...);
   (inputs.start_trial(trial.number, trial.tick_count), ...);
+  output.start_trial(trial.tick_count);
   session.report(quell_STATUS_READY, trial.number);
   session.await_start(trial.number);
   output.await_readers(trial.number);

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <deque>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -242,16 +243,39 @@ class TickInput {
   bool popped_ = false;
 };
 
+// How a TickOutput sends. On the plant-servo path a sample is sent as it is written
+// (kEveryTick). A writer whose readers take kWakeBatch ticks at a time anyway (the
+// accelerometer's Acceleration), or that runs ahead of its reader by more than a batch (a
+// shaper without TVIST), sends each batch's ticks as one datagram (kInBatches): the batch's last
+// tick, or the trial's, sends it. Every datagram costs a send and a receive-thread wake-up on a
+// machine whose cores the plant and the servo need.
+enum class Send { kEveryTick, kInBatches };
+
 template <dds::TickStamped T>
 class TickOutput {
  public:
-  TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit)
+  // `send` kInBatches makes a writer that can gather (set_send switches it per trial); a
+  // kEveryTick one always sends at once.
+  TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit, Send send = Send::kEveryTick)
       : session_(session),
         writer_(session.participant(), topic,
                 dds::qos::lockstep_writer(session.params().robot, session.params().liveliness_lease)
-                    .identity(session.params().component, session.params().robot)),
+                    .identity(session.params().component, session.params().robot),
+                send == Send::kInBatches ? dds::Sending::kUntilFlush : dds::Sending::kImmediate),
         input_bit_(input_bit),
-        stream_(topic.name()) {}
+        stream_(topic.name()),
+        send_(send) {}
+
+  // Between trials, for a writer made with kInBatches: whether the next trial gathers.
+  void set_send(Send send) {
+    if (send == Send::kInBatches && writer_.sending() != dds::Sending::kUntilFlush) {
+      throw std::logic_error(stream_ + ": set_send(kInBatches) on a writer made to send every tick");
+    }
+    send_ = send;
+  }
+
+  // The trial's tick count: its last tick always sends (enter_trial sets it).
+  void start_trial(uint32_t tick_count) noexcept { tick_count_ = tick_count; }
 
   // After RUNNING(trial): every component of the trial that reads this stream has matched.
   void await_readers(uint32_t trial) {
@@ -283,6 +307,8 @@ class TickOutput {
   void write(const T& sample) const {
     try {
       writer_.write(sample);
+      const bool ends_batch = (sample.tick + 1) % kWakeBatch == 0 || sample.tick + 1 >= tick_count_;
+      if (send_ == Send::kEveryTick || ends_batch) writer_.flush();
     } catch (const dds::DdsError& e) {
       if (e.code() != DDS_RETCODE_TIMEOUT) throw;
       std::vector<std::string> readers;
@@ -301,6 +327,8 @@ class TickOutput {
   dds::Writer<T> writer_;
   uint32_t input_bit_;
   std::string stream_;
+  Send send_;
+  uint32_t tick_count_ = 0;  // none known: every tick sends
 };
 
 }  // namespace quell::lockstep
