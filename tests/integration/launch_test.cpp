@@ -143,11 +143,13 @@ std::optional<long long> udp_datagrams_sent() {
   return std::nullopt;
 }
 
-// The samples off the plant-servo path (JointCommand without TVIST, Acceleration) leave a
-// batch of ticks per datagram: a tick costs the PlantState to the servo, the shaper and the
-// accelerometer and the servo's JointTorque, 4 datagrams, plus 2/32 for the batches and a few
-// acknowledgements; one datagram per sample was 6.2. Counted in the test's own network
-// namespace, where nothing else sends.
+// The streams off the plant-servo path (PlantState's batched copy to the accelerometer and a
+// shaper without TVIST, JointCommand without TVIST, Acceleration) leave a batch of ticks per
+// datagram: a tick costs the PlantState to the servo and the servo's JointTorque, 2
+// datagrams, plus 4/32 for the batches and the acknowledgements and heartbeats (measured 2.6,
+// and ~0.25 more under the sanitizers, whose slower ticks see more of the timed ones; one
+// datagram per sample was 6.4, and any one off-path stream sent per tick adds 1). Counted in
+// the test's own network namespace, where nothing else sends.
 TEST_F(Launch, OffPathStreamsSendABatchOfTicksPerDatagram) {
   if (std::getenv("QUELL_TEST_PRIVATE_NETWORK") == nullptr)
     GTEST_SKIP() << "needs the test's private network namespace (root)";
@@ -166,8 +168,8 @@ TEST_F(Launch, OffPathStreamsSendABatchOfTicksPerDatagram) {
   ASSERT_GT(ticks, 6000);
   const double per_tick = static_cast<double>(sent) / static_cast<double>(ticks);
   std::cout << sent << " datagrams over " << ticks << " ticks: " << per_tick << " per tick\n";
-  EXPECT_LT(per_tick, 4.6);
-  EXPECT_GT(per_tick, 3.9) << "the plant-servo path sends each tick at once";
+  EXPECT_LT(per_tick, 3.3);
+  EXPECT_GT(per_tick, 1.9) << "the plant-servo path sends each tick at once";
 }
 
 TEST_F(Launch, MEqualsAnIndependentComputationFromTheCsv) {

@@ -1,4 +1,4 @@
-// quell-accel: the tip accelerometer emulator as a DDS process. PlantState(n) in,
+// quell-accel: the tip accelerometer emulator as a DDS process. PlantState(n) (the batched copy) in,
 // Acceleration(n) out; the noise seeded from the Trial's seed and the robot.
 #include "quell/accel/config.hpp"
 #include "quell/dds/error.hpp"
@@ -15,12 +15,14 @@ int main(int argc, char** argv) {
     // Bad configuration: refused before anything starts (exit 2).
     const quell::accel::AccelParams params = quell::accel::load_accel_config(config_path);
     quell::dds::Participant participant(options.domain, "accel");
-    quell::lockstep::Session session(participant, quell::session_params(options, "accel", quell_INPUT_PLANT_STATE));
+    quell::lockstep::Session session(participant,
+                                     quell::session_params(options, "accel", quell_INPUT_PLANT_STATE_BATCHED));
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_Acceleration> accel_topic(participant);
-    // Off the plant-servo path: woken once per batch of ticks, and sends each batch as one
-    // datagram (tick_io.hpp).
-    quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic, quell::lockstep::Wake::kInBatches);
+    // Off the plant-servo path: reads PlantState's batched copy, is woken once per batch of
+    // ticks, and sends each batch as one datagram (tick_io.hpp, qos.hpp).
+    quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic, quell::lockstep::Wake::kInBatches,
+                                                          quell::dds::qos::Partition::kRobotBatched);
     quell::lockstep::TickOutput<quell_Acceleration> accel_out(session, accel_topic, quell_INPUT_ACCELERATION,
                                                               quell::lockstep::Send::kInBatches);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {

@@ -47,18 +47,23 @@ Qos& Qos::partitions(const std::vector<std::string>& names) {
 namespace qos {
 
 std::string robot_partition(uint32_t robot) { return "quell.robot." + std::to_string(robot); }
+std::string batched_partition(uint32_t robot) { return robot_partition(robot) + ".batched"; }
 
-Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease) {
+Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease, Partition partition) {
   Qos q = lockstep_stream(lease);
-  q.partitions({"", robot_partition(robot)});
+  if (partition == Partition::kRobot) {
+    q.partitions({"", robot_partition(robot)});
+  } else {
+    q.partitions({batched_partition(robot)});
+  }
   return q;
 }
 
-Qos lockstep_reader(uint32_t robot) {
+Qos lockstep_reader(uint32_t robot, Partition partition) {
   Qos q = for_reader(lockstep_stream());
   // No sample limit: see the header. A trial's tick count bounds what can pile up.
   dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, kLockstepMaxInstances, DDS_LENGTH_UNLIMITED);
-  q.partitions({robot_partition(robot)});
+  q.partitions({partition == Partition::kRobot ? robot_partition(robot) : batched_partition(robot)});
   return q;
 }
 

@@ -1,6 +1,7 @@
 // quell-plant: the simulated robot as a DDS process. Per trial: starts at rest in the
 // equilibrium of the trajectory's first point with the trial's payload, then per tick n
-// publishes PlantState(n) and integrates over the tick with JointTorque(n) held.
+// publishes PlantState(n) (at once, and in the batched copy) and integrates over the tick with
+// JointTorque(n) held.
 //
 //   quell-plant [--config deploy/plant.toml] [--domain D] [--robot R] [--stall-timeout-ms MS] ...
 #include <cmath>
@@ -71,6 +72,11 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::lockstep::TickInput<quell_JointTorque> torque_in(session, torque_topic);
     quell::lockstep::TickOutput<quell_PlantState> state_out(session, state_topic, quell_INPUT_PLANT_STATE);
+    // The same samples again, a batch of ticks per datagram, for the readers off the
+    // plant-servo path (qos.hpp): they cost the plant and them one datagram per batch.
+    quell::lockstep::TickOutput<quell_PlantState> state_batched(session, state_topic, quell_INPUT_PLANT_STATE_BATCHED,
+                                                                quell::lockstep::Send::kInBatches,
+                                                                quell::dds::qos::Partition::kRobotBatched);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       if (const auto problem = trial_problem(trial); !problem.empty()) {
         throw quell::dds::LockstepError("invalid Trial " + std::to_string(trial.number) + ": " + problem);
@@ -80,8 +86,12 @@ int main(int argc, char** argv) {
       const Vector3 start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
       quell::plant::PlantSimulation simulation(params, start, trial.dt_s, config.tolerances);
       quell::enter_trial(session, trial, state_out, torque_in);
+      state_batched.start_trial(trial.tick_count);
+      state_batched.await_readers(trial.number);
       for (; tick < trial.tick_count; ++tick) {
-        state_out.write(to_message(simulation.sample(), options.robot, trial.number));
+        const quell_PlantState state = to_message(simulation.sample(), options.robot, trial.number);
+        state_out.write(state);  // first: the servo waits for it
+        state_batched.write(state);
         const auto& torque = torque_in.await(tick);
         simulation.step(Vector3(torque.motor_torque_Nm[0], torque.motor_torque_Nm[1], torque.motor_torque_Nm[2]));
       }

@@ -1,8 +1,8 @@
 // quell-shaper: the reference trajectory, shaped, as a DDS process. For TVIST, JointCommand(0)
 // at the start, then JointCommand(n) once PlantState(n−1) has arrived (eq. 21 reads its angles):
 // one tick ahead of the servo, off the plant-servo critical path. Other shapers' commands need
-// no state: they run two batches of ticks ahead (kWakeBatch), paced by the states, and send a
-// batch at a time.
+// no state: they run two batches of ticks ahead (kWakeBatch), paced by PlantState's batched
+// copy, and send a batch at a time.
 #include <optional>
 
 #include "quell/dds/error.hpp"
@@ -24,10 +24,16 @@ int main(int argc, char** argv) {
     const quell::plant::PlantConfig plant = quell::plant::load_plant_config(plant_config);
     const quell::servo::ServoParams gains = quell::servo::load_servo_config(servo_config);
     quell::dds::Participant participant(options.domain, "shaper");
-    quell::lockstep::Session session(participant, quell::session_params(options, "shaper", quell_INPUT_PLANT_STATE));
+    quell::lockstep::Session session(participant,
+                                     quell::session_params(options, "shaper", quell_INPUT_PLANT_STATE_BATCHED));
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_JointCommand> command_topic(participant);
-    quell::lockstep::TickInput<quell_PlantState> state_in(session, state_topic);
+    // Every trial takes PlantState's batched copy (qos.hpp), a batch of ticks per datagram.
+    quell::lockstep::TickInput<quell_PlantState> batched_in(session, state_topic, quell::lockstep::Wake::kInBatches,
+                                                            quell::dds::qos::Partition::kRobotBatched);
+    // Only a TVIST trial reads the primary stream, each tick at once: its reader exists for
+    // such trials alone, so that other trials are not sent a datagram per tick.
+    std::optional<quell::lockstep::TickInput<quell_PlantState>> state_in;
     quell::lockstep::TickOutput<quell_JointCommand> command_out(session, command_topic, quell_INPUT_JOINT_COMMAND,
                                                                 quell::lockstep::Send::kInBatches);
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
@@ -38,16 +44,27 @@ int main(int argc, char** argv) {
       // commands as one datagram. It runs two batches ahead, so that the servo never waits
       // for a batch: commands n..n+31 leave some 32 ticks before the servo needs tick n.
       const bool tvist = shaper.time_varying();
-      const uint32_t lead = tvist ? 1 : 2 * quell::lockstep::kWakeBatch;
-      state_in.set_wake(tvist ? quell::lockstep::Wake::kEverySample : quell::lockstep::Wake::kInBatches);
+      if (tvist && !state_in) state_in.emplace(session, state_topic);
+      if (!tvist) state_in.reset();
+      session.set_inputs(quell_INPUT_PLANT_STATE_BATCHED | (tvist ? quell_INPUT_PLANT_STATE : 0U));
       command_out.set_send(tvist ? quell::lockstep::Send::kEveryTick : quell::lockstep::Send::kInBatches);
-      quell::enter_trial(session, trial, command_out, state_in);
+      if (tvist) {
+        quell::enter_trial(session, trial, command_out, batched_in, *state_in);
+        batched_in.pause_wakes();  // taken at the end
+      } else {
+        quell::enter_trial(session, trial, command_out, batched_in);
+      }
+      const uint32_t lead = tvist ? 1 : 2 * quell::lockstep::kWakeBatch;
       std::optional<Eigen::Vector3d> previous;  // TVIST: PlantState(tick−1)'s link angles
       uint32_t paced = 0;                       // states taken: ticks 0 .. paced−1
       for (; tick < trial.tick_count; ++tick) {
         if (tick >= lead) {
-          const auto& s = state_in.await(paced++);
-          if (tvist) previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
+          if (tvist) {
+            const auto& s = state_in->await(paced++);
+            previous = Eigen::Vector3d(s.link_angle_rad[0], s.link_angle_rad[1], s.link_angle_rad[2]);
+          } else {
+            batched_in.await(paced++);
+          }
         }
         const quell::shaper::JointSample r = shaper.command(tick, previous);
         quell_JointCommand c{};
@@ -61,8 +78,20 @@ int main(int argc, char** argv) {
         }
         command_out.write(c);
       }
-      while (paced < trial.tick_count) state_in.await(paced++);  // the last states too: nothing left over
-      session.report(quell_STATUS_DONE, trial.number, state_in.drop_note(), tick, state_in.dropped());
+      // The last states too, of every stream read: nothing left over for the next trial.
+      if (tvist) {
+        while (paced < trial.tick_count) state_in->await(paced++);
+        paced = 0;
+      }
+      while (paced < trial.tick_count) batched_in.await(paced++);
+      quell_DropCounts dropped = batched_in.dropped();
+      std::string note = batched_in.drop_note();
+      if (tvist) {
+        quell::lockstep::accumulate(dropped, state_in->dropped());
+        const std::string more = state_in->drop_note();
+        note = note.empty() || more.empty() ? note + more : note + "; " + more;
+      }
+      session.report(quell_STATUS_DONE, trial.number, note, tick, dropped);
     });
   });
 }

@@ -70,8 +70,17 @@ Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
 // process falls behind by the whole trial). A tool that writes a stream in a robot's
 // partition is no longer slowed by a Quell reader; it must follow the tick rule anyway.
 std::string robot_partition(uint32_t robot);  // "quell.robot.R"
-Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease = kDefaultLivelinessLease);
-Qos lockstep_reader(uint32_t robot);
+//
+// PlantState also goes out as a batched copy (the plant writes each sample twice), in
+// batched_partition(R) alone: the samples, a batch of ticks per datagram, for the readers that
+// take them a batch at a time anyway (the accelerometer, a shaper without TVIST). The primary
+// stream stays as it was, every tick sent at once, for the servo and for any tool; neither the
+// copy's partition nor the default one holds both, so no reader sees a sample twice.
+enum class Partition { kRobot, kRobotBatched };
+std::string batched_partition(uint32_t robot);  // "quell.robot.R.batched"
+Qos lockstep_writer(uint32_t robot, std::chrono::milliseconds lease = kDefaultLivelinessLease,
+                    Partition partition = Partition::kRobot);
+Qos lockstep_reader(uint32_t robot, Partition partition = Partition::kRobot);
 
 // The current value of something (Trial, Status): reliable, transient-local, keep-last 1 per
 // instance; a late joiner gets it. Liveliness as above: Status is every component's heartbeat.

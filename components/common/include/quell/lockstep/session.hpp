@@ -57,6 +57,9 @@ class Session {
   ~Session();
 
   [[nodiscard]] const SessionParams& params() const noexcept { return params_; }
+  // Between trials: the quell_INPUT_* bits the next report() publishes (a shaper reads the
+  // primary PlantState stream only under TVIST).
+  void set_inputs(uint32_t inputs) noexcept { params_.inputs = inputs; }
   [[nodiscard]] dds::Participant& participant() noexcept { return participant_; }
   [[nodiscard]] dds::WaitSet& waitset() noexcept { return waitset_; }
   [[nodiscard]] const PeerTable& peers() const noexcept { return peers_; }

@@ -39,20 +39,26 @@ void await_condition(Session& session, Satisfied&& satisfied, Missing&& what_mis
 // tick), so its process wakes once per batch instead of once per tick, and leaves the cores to
 // the plant and the servo. What it computes is unchanged: it still takes every tick in order.
 enum class Wake { kEverySample, kInBatches };
+
+// The stream's name in messages: the topic, and which copy of it.
+inline std::string stream_name(std::string_view topic, dds::qos::Partition partition) {
+  return std::string(topic) + (partition == dds::qos::Partition::kRobotBatched ? " (batched copy)" : "");
+}
 inline constexpr uint32_t kWakeBatch = 32;  // ≪ the 256 samples a writer may run ahead
 
 template <dds::TickStamped T>
 class TickInput {
  public:
-  TickInput(Session& session, const dds::Topic<T>& topic, Wake wake = Wake::kEverySample)
+  TickInput(Session& session, const dds::Topic<T>& topic, Wake wake = Wake::kEverySample,
+            dds::qos::Partition partition = dds::qos::Partition::kRobot)
       : session_(session),
         own_topic_(filtered_topic(session, foreign_)),
         reader_(session.participant(), own_topic_,
-                dds::qos::lockstep_reader(session.params().robot)
+                dds::qos::lockstep_reader(session.params().robot, partition)
                     .identity(session.params().component, session.params().robot)),
         condition_(dds::check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE), "dds_create_readcondition",
                               topic.name())),
-        sequence_(session.params().robot, std::string(topic.name())) {
+        sequence_(session.params().robot, stream_name(topic.name(), partition)) {
     set_wake(wake);
   }
   TickInput(const TickInput&) = delete;
@@ -89,6 +95,10 @@ class TickInput {
     attach(batches_ ? batch_condition_.handle() : condition_.handle());
   }
 
+  // Until the next await(): this reader wakes nobody, however many samples wait in it (a
+  // shaper under TVIST takes the batched PlantState copy only at the trial's end).
+  void pause_wakes() { attach(0); }
+
   void start_trial(uint32_t trial, uint32_t tick_count) {
     sequence_.start_trial(trial, tick_count);
     foreign_at_start_ = foreign_.count.load();
@@ -116,6 +126,7 @@ class TickInput {
     }
     const auto deadline = Session::Clock::now() + timeout_for(tick);
     drain();
+    if (attached_ == 0) attach(condition_.handle());  // after pause_wakes()
     if (queue_.empty() && batches_) {
       // The batch that holds `tick` ends at its last tick, unless the trial ends first.
       const uint32_t batch_end = tick | (kWakeBatch - 1);
@@ -256,14 +267,15 @@ class TickOutput {
  public:
   // `send` kInBatches makes a writer that can gather (set_send switches it per trial); a
   // kEveryTick one always sends at once.
-  TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit, Send send = Send::kEveryTick)
+  TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit, Send send = Send::kEveryTick,
+             dds::qos::Partition partition = dds::qos::Partition::kRobot)
       : session_(session),
         writer_(session.participant(), topic,
-                dds::qos::lockstep_writer(session.params().robot, session.params().liveliness_lease)
+                dds::qos::lockstep_writer(session.params().robot, session.params().liveliness_lease, partition)
                     .identity(session.params().component, session.params().robot),
                 send == Send::kInBatches ? dds::Sending::kUntilFlush : dds::Sending::kImmediate),
         input_bit_(input_bit),
-        stream_(topic.name()),
+        stream_(stream_name(topic.name(), partition)),
         send_(send) {}
 
   // Between trials, for a writer made with kInBatches: whether the next trial gathers.
