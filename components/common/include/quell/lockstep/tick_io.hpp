@@ -109,6 +109,31 @@ class TickInput {
     consumed_ = 0;
   }
 
+  // The sample stamped with `tick` if it has arrived, else nullptr; never waits (ticks in
+  // order, as for await). For a caller that is woken by the reader's data-available listener
+  // and takes its ticks there: the same checks, drops and gap errors as await(), without the
+  // stall timeout, which that caller keeps itself (timeout_for, stall_message).
+  const T* try_take(uint32_t tick) {
+    if (tick != consumed_) {
+      throw dds::LockstepError(sequence_.stream() + ": tick " + std::to_string(tick) +
+                               " asked for out of order (next is " + std::to_string(consumed_) + ")");
+    }
+    if (!queue_.empty() && popped_) {
+      queue_.pop_front();
+      popped_ = false;
+    }
+    drain();
+    if (queue_.empty()) return nullptr;
+    ++consumed_;
+    popped_ = true;
+    return &queue_.front();
+  }
+  // The error for no `tick` within timeout_for(tick): names the writers.
+  [[nodiscard]] std::string stall_message(uint32_t tick) const { return timeout_message(tick); }
+  [[nodiscard]] std::chrono::milliseconds timeout_for(uint32_t tick) const {
+    return tick == 0 ? session_.params().ready_timeout : session_.params().stall_timeout;
+  }
+
   // The sample stamped with `tick` (ticks are asked for in order 0, 1, ...). Throws
   // LockstepError on a gap, on no input within the stall timeout (naming the writers), or
   // when a peer fails. Tick 0 may take up to the ready timeout: it waits for every
@@ -216,10 +241,6 @@ class TickInput {
           break;  // dropped and counted
       }
     });
-  }
-
-  [[nodiscard]] std::chrono::milliseconds timeout_for(uint32_t tick) const {
-    return tick == 0 ? session_.params().ready_timeout : session_.params().stall_timeout;
   }
 
   std::string timeout_message(uint32_t tick) const {
