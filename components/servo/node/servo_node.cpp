@@ -90,8 +90,8 @@ class TicksOnArrival {
           progress = next_;
           since = now;
         } else if (now - since >= states_.timeout_for(next_)) {
-          throw quell::dds::LockstepError(state_ == nullptr ? states_.stall_message(next_)
-                                                            : commands_.stall_message(next_));
+          throw quell::dds::LockstepError(state_ == nullptr ? states_.timeout_message(next_)
+                                                            : commands_.timeout_message(next_));
         }
       }
       // What a waitset would say: a signal, a peer's fault or a new Status.
@@ -198,10 +198,8 @@ int main(int argc, char** argv) {
       ticks.run(session, servo, trial.tick_count, tick);
       quell_DropCounts dropped = command_in.dropped();
       quell::lockstep::accumulate(dropped, state_in.dropped());
-      const std::string notes[] = {command_in.drop_note(), state_in.drop_note()};
       session.report(quell_STATUS_DONE, trial.number,
-                     notes[0].empty() || notes[1].empty() ? notes[0] + notes[1] : notes[0] + "; " + notes[1], tick,
-                     dropped);
+                     quell::lockstep::join_drop_notes(command_in.drop_note(), state_in.drop_note()), tick, dropped);
     });
   });
 }

@@ -88,8 +88,7 @@ int main(int argc, char** argv) {
       std::string note = batched_in.drop_note();
       if (tvist) {
         quell::lockstep::accumulate(dropped, state_in->dropped());
-        const std::string more = state_in->drop_note();
-        note = note.empty() || more.empty() ? note + more : note + "; " + more;
+        note = quell::lockstep::join_drop_notes(note, state_in->drop_note());
       }
       session.report(quell_STATUS_DONE, trial.number, note, tick, dropped);
     });

@@ -112,26 +112,28 @@ class TickInput {
   // The sample stamped with `tick` if it has arrived, else nullptr; never waits (ticks in
   // order, as for await). For a caller that is woken by the reader's data-available listener
   // and takes its ticks there: the same checks, drops and gap errors as await(), without the
-  // stall timeout, which that caller keeps itself (timeout_for, stall_message).
+  // stall timeout, which that caller keeps itself (timeout_for, timeout_message).
   const T* try_take(uint32_t tick) {
-    if (tick != consumed_) {
-      throw dds::LockstepError(sequence_.stream() + ": tick " + std::to_string(tick) +
-                               " asked for out of order (next is " + std::to_string(consumed_) + ")");
-    }
-    if (!queue_.empty() && popped_) {
-      queue_.pop_front();
-      popped_ = false;
-    }
+    begin_take(tick);
     drain();
-    if (queue_.empty()) return nullptr;
-    ++consumed_;
-    popped_ = true;
-    return &queue_.front();
+    return queue_.empty() ? nullptr : &hand_out();
   }
-  // The error for no `tick` within timeout_for(tick): names the writers.
-  [[nodiscard]] std::string stall_message(uint32_t tick) const { return timeout_message(tick); }
   [[nodiscard]] std::chrono::milliseconds timeout_for(uint32_t tick) const {
     return tick == 0 ? session_.params().ready_timeout : session_.params().stall_timeout;
+  }
+  // The error for no `tick` within timeout_for(tick): names the writers.
+  [[nodiscard]] std::string timeout_message(uint32_t tick) const {
+    std::string writers = join([&] {
+      std::vector<std::string> names;
+      for (const auto& id : matched_identities(reader_.handle(), true)) {
+        if (id.robot == session_.params().robot || id.component.empty())
+          names.push_back(id.component.empty() ? "an unnamed writer" : id.component);
+      }
+      return names;
+    }());
+    return "no " + sequence_.stream() + " for tick " + std::to_string(tick) + " of trial " +
+           std::to_string(sequence_.trial()) + " within " + std::to_string(timeout_for(tick).count()) + " ms from " +
+           (writers.empty() ? std::string("any writer (none matched)") : writers) + ": stalled or died";
   }
 
   // The sample stamped with `tick` (ticks are asked for in order 0, 1, ...). Throws
@@ -141,14 +143,7 @@ class TickInput {
   // loaded machine takes longer than a steady tick ever may. A peer that dies meanwhile is
   // still named within the stall timeout, through its liveliness (PeerTable).
   const T& await(uint32_t tick) {
-    if (tick != consumed_) {
-      throw dds::LockstepError(sequence_.stream() + ": tick " + std::to_string(tick) +
-                               " asked for out of order (next is " + std::to_string(consumed_) + ")");
-    }
-    if (!queue_.empty() && popped_) {
-      queue_.pop_front();
-      popped_ = false;
-    }
+    begin_take(tick);
     const auto deadline = Session::Clock::now() + timeout_for(tick);
     drain();
     if (attached_ == 0) attach(condition_.handle());  // after pause_wakes()
@@ -164,9 +159,7 @@ class TickInput {
       session_.wait_until(deadline);
       drain();
     }
-    ++consumed_;
-    popped_ = true;  // the returned reference stays valid until the next await()
-    return queue_.front();
+    return hand_out();
   }
 
   [[nodiscard]] quell_DropCounts dropped() const noexcept {
@@ -243,18 +236,22 @@ class TickInput {
     });
   }
 
-  std::string timeout_message(uint32_t tick) const {
-    std::string writers = join([&] {
-      std::vector<std::string> names;
-      for (const auto& id : matched_identities(reader_.handle(), true)) {
-        if (id.robot == session_.params().robot || id.component.empty())
-          names.push_back(id.component.empty() ? "an unnamed writer" : id.component);
-      }
-      return names;
-    }());
-    return "no " + sequence_.stream() + " for tick " + std::to_string(tick) + " of trial " +
-           std::to_string(sequence_.trial()) + " within " + std::to_string(timeout_for(tick).count()) + " ms from " +
-           (writers.empty() ? std::string("any writer (none matched)") : writers) + ": stalled or died";
+  // await() and try_take(): ticks in order; the sample handed out last is dropped now.
+  void begin_take(uint32_t tick) {
+    if (tick != consumed_) {
+      throw dds::LockstepError(sequence_.stream() + ": tick " + std::to_string(tick) +
+                               " asked for out of order (next is " + std::to_string(consumed_) + ")");
+    }
+    if (!queue_.empty() && popped_) {
+      queue_.pop_front();
+      popped_ = false;
+    }
+  }
+  // The front sample, which stays valid until the next await() or try_take().
+  const T& hand_out() {
+    ++consumed_;
+    popped_ = true;
+    return queue_.front();
   }
 
   Session& session_;
@@ -282,6 +279,11 @@ class TickInput {
 // tick, or the trial's, sends it. Every datagram costs a send and a receive-thread wake-up on a
 // machine whose cores the plant and the servo need.
 enum class Send { kEveryTick, kInBatches };
+
+// Two inputs' drop notes in one DONE text.
+inline std::string join_drop_notes(const std::string& a, const std::string& b) {
+  return a.empty() || b.empty() ? a + b : a + "; " + b;
+}
 
 template <dds::TickStamped T>
 class TickOutput {
