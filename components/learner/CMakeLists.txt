@@ -8,7 +8,8 @@ target_include_directories(quell_learner PUBLIC include PRIVATE ${FFTW3_INCLUDE_
 target_link_libraries(quell_learner PUBLIC Eigen3::Eigen CLI11::CLI11 quell_common quell_shaper quell_servo quell_plant nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE ${FFTW3_LIBRARY} quell_warnings)
 
 add_executable(quell_learner_test test/filter_test.cpp test/measures_test.cpp test/list_test.cpp
-                                  test/launch_config_test.cpp test/progress_test.cpp)
+                                  test/launch_config_test.cpp test/progress_test.cpp
+                                  test/output_test.cpp)
 target_link_libraries(quell_learner_test PRIVATE quell_learner quell_test_support quell_warnings)
 target_compile_definitions(quell_learner_test PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 gtest_discover_tests(quell_learner_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

@@ -1,11 +1,15 @@
 #include "direct.hpp"
 
+#include <chrono>
+
 #include "quell/plant/simulation.hpp"
 #include "quell/shaper/trial_shaper.hpp"
 
 namespace quell::launch {
 
-std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config) {
+std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config, DirectTiming* timing) {
+  using Clock = std::chrono::steady_clock;
+  const auto trial_start = Clock::now();
   auto robot = config.plant.robot;
   robot.payload_kg = trial.payload_kg;
   const Eigen::Vector3d start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
@@ -22,7 +26,17 @@ std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainCon
     const servo::ServoOutput torque = servo.update(command, s.motor_angle_rad, s.motor_rate_rad_s);
     samples.push_back(sensor.measure(s.a_WTip_W_m_s2, s.link_angle_rad[0]));
     previous_link = s.link_angle_rad;
-    plant.step(torque.torque_Nm);
+    if (timing == nullptr) {
+      plant.step(torque.torque_Nm);
+    } else {
+      const auto step_start = Clock::now();
+      plant.step(torque.torque_Nm);
+      timing->plant_s += std::chrono::duration<double>(Clock::now() - step_start).count();
+    }
+  }
+  if (timing != nullptr) {
+    timing->total_s += std::chrono::duration<double>(Clock::now() - trial_start).count();
+    timing->ticks += trial.tick_count;
   }
   return samples;
 }

@@ -4,6 +4,7 @@
 // from both; Acceleration(n) from PlantState(n); the plant integrates over the tick).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "Trial.h"
@@ -19,6 +20,15 @@ struct ChainConfig {
   accel::AccelParams accel;
 };
 
-std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config);
+// Where a trial's wall time went, for tests/bench (quell_chain_bench): the plant's share is
+// the floor of a lockstep tick's computing, on the very trials a launch runs.
+struct DirectTiming {
+  double plant_s = 0;  // inside PlantSimulation::step (CVODE)
+  double total_s = 0;  // the whole trial, construction included
+  uint64_t ticks = 0;
+};
+
+std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config,
+                                        DirectTiming* timing = nullptr);
 
 }  // namespace quell::launch

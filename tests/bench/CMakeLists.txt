@@ -15,3 +15,8 @@ target_link_libraries(quell_hot_paths_bench PRIVATE quell_learner quell_shaper b
 # Round trip of Quell's DDS layer between two processes (tests/bench/bench.py runs it).
 add_executable(quell_rtt_bench rtt.cpp)
 target_link_libraries(quell_rtt_bench PRIVATE quell_common CLI11::CLI11 quell_warnings)
+
+# A launch's trials in one process, the plant's integration timed apart: figure (b).
+add_executable(quell_chain_bench chain.cpp)
+target_compile_definitions(quell_chain_bench PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+target_link_libraries(quell_chain_bench PRIVATE quell_direct quell_learner CLI11::CLI11 quell_warnings)

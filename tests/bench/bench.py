@@ -8,8 +8,9 @@ lo up, and uses deploy/cyclonedds-loopback.xml).
   (a) round trip of Quell's DDS layer (quell_rtt_bench) and of `ddsperf ping`/`pong`, for a
       PlantState-sized sample, two processes on loopback (ddsperf prints half the round
       trip: doubled here, and checked against its ping rate);
-  (b) the plant's integration per tick, alone (quell_plant_bench, BM_PlantTick at the
-      default tolerances);
+  (b) the plant's integration per tick, alone: CVODE's share of the very trials (c) and (d)
+      run, in one process without DDS (quell_chain_bench); and, for reference, on a small
+      sinusoidal torque about a held pose (quell_plant_bench, BM_PlantTick);
   (c), (d) the cost per tick of the single-process and the five-process deployments: the
       wall time between a launch's first and last run lines over the ticks of the runs in
       between (start-up and the first run excluded);
@@ -36,6 +37,7 @@ LAUNCH = os.path.join(BUILD, "deploy", "quell-launch")
 RTT = os.path.join(BUILD, "tests", "bench", "quell_rtt_bench")
 PLANT_BENCH = os.path.join(BUILD, "tests", "bench", "quell_plant_bench")
 HOT_BENCH = os.path.join(BUILD, "tests", "bench", "quell_hot_paths_bench")
+CHAIN_BENCH = os.path.join(BUILD, "tests", "bench", "quell_chain_bench")
 DT_S = 1e-3
 COMPONENTS = ("quell-plant", "quell-servo", "quell-shaper", "quell-accel", "quell-learner", "quell-launch")
 RUN_LINE = re.compile(r"^run\s+(\d+)\s")
@@ -218,13 +220,23 @@ def main():
         theirs_l = rtt_ddsperf(19, 3 if args.quick else 10, ours["sample_bytes"], "listener")
         fig["rtt_ours_us"], fig["rtt_ddsperf_us"] = ours["p50_us"], theirs["p50_us"]
         fig["rtt_ours_listener_us"], fig["rtt_ddsperf_listener_us"] = ours_l["p50_us"], theirs_l["p50_us"]
-        # (b) the plant alone, and the other hot paths
-        plant = google_benchmark(PLANT_BENCH, ["--benchmark_filter=BM_PlantTick/8$"])
-        fig["plant_tick_us"] = plant["BM_PlantTick/8"]["real_time"] / 1e3  # ns -> us
-        hot = google_benchmark(HOT_BENCH)
-        micro = google_benchmark(PLANT_BENCH, ["--benchmark_filter=RightHandSide|Jacobian"])
         # (c), (d) the deployments, on the same launch: trajectory 2, the fixed shapers and IST
         modes = ["--trajectory", "2", "--mode", "none,ist,tvist,zv,zvd,mzv,ei"]
+        # (b) the plant alone: its integration on those very trials (the torques of the servo
+        # on that launch), then on a held pose; and the other hot paths
+        chain_config = os.path.join(work, "chain.toml")
+        write_config(chain_config, 0)
+        chain = subprocess.run([CHAIN_BENCH, "--config", chain_config] + modes, capture_output=True, text=True,
+                               timeout=600)
+        if chain.returncode != 0:
+            sys.exit("bench: quell_chain_bench failed: " + chain.stderr)
+        chain = json.loads(chain.stdout)
+        fig["plant_tick_us"] = chain["plant_tick_us"]
+        fig["chain_tick_us"] = chain["chain_tick_us"]
+        plant = google_benchmark(PLANT_BENCH, ["--benchmark_filter=BM_PlantTick/8$"])
+        fig["plant_tick_hold_us"] = plant["BM_PlantTick/8"]["real_time"] / 1e3  # ns -> us
+        hot = google_benchmark(HOT_BENCH)
+        micro = google_benchmark(PLANT_BENCH, ["--benchmark_filter=RightHandSide|Jacobian"])
         times, summary, _ = launch(os.path.join(work, "single"), modes + ["--deployment", "single"], 13)
         fig["single_tick_us"] = per_tick_us(times, ticks_of(os.path.join(work, "single"), summary))
         times, summary, rss = launch(os.path.join(work, "multi"), modes + ["--deployment", "processes"], 14,
@@ -233,6 +245,9 @@ def main():
         fig["rtf_single"] = DT_S / (fig["single_tick_us"] * 1e-6)
         fig["rtf_multi"] = DT_S / (fig["multi_tick_us"] * 1e-6)
         fig["ratio_floor"] = fig["multi_tick_us"] / (fig["rtt_ours_us"] + fig["plant_tick_us"])
+        # The plant and the servo now answer in their listeners: the round trip the lockstep
+        # pays is nearer the listener pong's, a stricter floor.
+        fig["ratio_floor_listener"] = fig["multi_tick_us"] / (fig["rtt_ours_listener_us"] + fig["plant_tick_us"])
         fig["rtt_ratio"] = fig["rtt_ours_us"] / fig["rtt_ddsperf_us"]
         # Memory over 100 trials (five processes): LIST that never calls itself converged
         # ([list] improvement = 0) runs its whole trial budget.
@@ -293,11 +308,14 @@ def main():
         ("    the same, pong in a listener: ddsperf [us]", fig["rtt_ddsperf_listener_us"]),
         ("    ours / ddsperf (target <= 1.2)", fig["rtt_ratio"]),
         ("(b) plant integration per tick, alone [us]", fig["plant_tick_us"]),
+        ("    the same on a held pose (BM_PlantTick/8) [us]", fig["plant_tick_hold_us"]),
+        ("    the whole chain in one process, no DDS [us]", fig["chain_tick_us"]),
         ("(c) single-process deployment per tick [us]", fig["single_tick_us"]),
         ("(d) five-process deployment per tick [us]", fig["multi_tick_us"]),
         ("    real-time factor, single (target >= 50)", fig["rtf_single"]),
         ("    real-time factor, five processes (target >= 20)", fig["rtf_multi"]),
         ("    d / (a + b) (target <= 1.5)", fig["ratio_floor"]),
+        ("    d / (a with the pong in a listener + b)", fig["ratio_floor_listener"]),
         ("peak RSS of any process [MB] (target <= 32)", fig["rss_max_mb"]),
     ]
     for name, value in rows:
@@ -320,7 +338,8 @@ def main():
         print("  %-8d %22.0f %12.1f" % (n, rate, wall))
     print("\nmicrobenchmarks [ns per call]")
     for name, b in list(micro.items()) + list(hot.items()) + list(plant.items()):
-        print("  %-40s %12.0f" % (name, b["real_time"] if b.get("time_unit") == "ns" else b["real_time"] * 1e3))
+        to_ns = {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
+        print("  %-40s %12.0f" % (name, b["real_time"] * to_ns))
     if args.json:
         fig.update({"rss_per_process_mb": {n: v / 1024 for n, v in peak.items()},
                     "rss_growth_mb": growth,

@@ -1,6 +1,6 @@
 // Microbenchmarks of the hot paths beside the plant's (plant_bench.cpp): the shaper's command
 // of one tick (fixed and time-varying), the 2-30 Hz band-pass over a trial's residual window,
-// and one LIST update of an axis.
+// one LIST update of an axis, and the frequency map IST and TVIST make between trials.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +8,7 @@
 
 #include "quell/learner/filter.hpp"
 #include "quell/learner/list.hpp"
+#include "quell/shaper/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 #include "quell/shaper/shaped_reference.hpp"
 #include "quell/shaper/trajectory.hpp"
@@ -62,6 +63,20 @@ void BM_ListUpdate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ListUpdate);
+
+// The frequency map of trajectory 2 at 120 kg (conventional IST's mean and TVIST's T2(t)):
+// the closed loop linearised on its 2° grid, made once per IST or TVIST trial, between trials.
+void BM_FrequencyMapTrajectory2(benchmark::State& state) {
+  auto robot = quell::plant::RobotParams::defaults();
+  robot.payload_kg = 120;
+  const auto servo = quell::servo::ServoParams::defaults();
+  const auto points = quell::shaper::table3_trajectory(2).points_rad;
+  for (auto _ : state) {
+    const quell::shaper::FrequencyMap map(robot, servo, 1e-3, points, Eigen::Vector3d(5.97, 5.94, 8.75));
+    benchmark::DoNotOptimize(map.frequency_hz(points.back()));
+  }
+}
+BENCHMARK(BM_FrequencyMapTrajectory2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

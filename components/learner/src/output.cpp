@@ -1,5 +1,6 @@
 #include "quell/learner/output.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -173,12 +174,22 @@ void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
   std::filesystem::create_directories(runs);
   char name[64];
   std::snprintf(name, sizeof name, "%03u-%s.csv", run.index, run.mode.c_str());
+  // Each sample as the shortest text that reads back to the same double (std::to_chars): exact
+  // like %.17g, and several times faster than printf, which cost ~4 ms of a trial's 3000 rows
+  // between trials.
   std::string text = "t,ax,ay,az\n";
+  text.reserve(text.size() + run.samples.size() * 72);
   char line[160];
   for (std::size_t n = 0; n < run.samples.size(); ++n) {
     const auto& s = run.samples[n];
-    std::snprintf(line, sizeof line, "%.6f,%.17g,%.17g,%.17g\n", static_cast<double>(n) * dt_s, s[0], s[1], s[2]);
-    text += line;
+    char* end = line + sizeof line;
+    char* p = std::to_chars(line, end, static_cast<double>(n) * dt_s, std::chars_format::fixed, 6).ptr;
+    for (int i = 0; i < 3; ++i) {
+      *p++ = ',';
+      p = std::to_chars(p, end, s[i]).ptr;
+    }
+    *p++ = '\n';
+    text.append(line, p);
   }
   write_atomically(runs / name, text);
 }

@@ -1,0 +1,58 @@
+#include "quell/learner/output.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace quell::learner {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+TEST(RunCsv, EverySampleReadsBackToTheSameDouble) {
+  const auto dir = std::filesystem::temp_directory_path() / ("quell-output-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RunRecord run;
+  run.index = 7;
+  run.mode = "zvd";
+  run.samples = {{0.0718260498046875, -0.033518823242187495, 9.8928412597656248},
+                 {1.0 / 3.0, -2.0 / 7.0, 1e-300},
+                 {std::numeric_limits<double>::denorm_min(), -0.0, 123456789.125},
+                 {std::nextafter(9.81, 10.0), -std::numeric_limits<double>::max(), 0.1}};
+  write_run_csv(dir.string(), run, 1e-3);
+  std::ifstream csv(dir / "runs" / "007-zvd.csv");
+  ASSERT_TRUE(csv) << "runs/NNN-MODE.csv";
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "t,ax,ay,az");
+  for (std::size_t n = 0; n < run.samples.size(); ++n) {
+    ASSERT_TRUE(std::getline(csv, line)) << "row " << n;
+    const auto cells = split(line);
+    ASSERT_EQ(cells.size(), 4u) << line;
+    char t[16];
+    std::snprintf(t, sizeof t, "%.6f", static_cast<double>(n) * 1e-3);
+    EXPECT_EQ(cells[0], t) << "t with 6 decimals";
+    for (int i = 0; i < 3; ++i) {
+      const double back = std::strtod(cells[1 + i].c_str(), nullptr);
+      EXPECT_EQ(std::signbit(back), std::signbit(run.samples[n][i])) << cells[1 + i];
+      EXPECT_EQ(back, run.samples[n][i]) << "row " << n << " column " << i << ": " << cells[1 + i];
+    }
+  }
+  EXPECT_FALSE(std::getline(csv, line)) << "one row per sample";
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace quell::learner

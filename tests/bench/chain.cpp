@@ -1,0 +1,62 @@
+// The single-process chain of a launch, timed by part: for one launch configuration it runs the
+// launch's trials as the single-process deployment does (run_direct) and prints, as one JSON
+// object, the plant's integration per tick (CVODE, inside PlantSimulation::step) and the whole
+// chain per tick, over the runs after the first (as tests/bench/bench.py times a deployment:
+// run 0 carries the start-up). The plant's share on these trials is the computing floor of a
+// lockstep tick of the same launch, figure (b) of tests/bench/run.
+//   quell_chain_bench --config FILE --trajectory 2 --mode none,ist,tvist
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <vector>
+
+#include "direct.hpp"
+#include "quell/accel/config.hpp"
+#include "quell/learner/campaign.hpp"
+#include "quell/learner/launch_config.hpp"
+#include "quell/node.hpp"
+#include "quell/plant/config.hpp"
+
+int main(int argc, char** argv) {
+  using namespace quell;
+  CLI::App app{"quell_chain_bench: a launch's trials in one process, the plant's integration timed apart"};
+  learner::LaunchFlags flags;
+  learner::add_launch_flags(app, flags);
+  if (const auto code = parse_command_line("quell_chain_bench", app, argc, argv)) return *code;
+  try {
+    const auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    launch::ChainConfig chain;
+    chain.plant = plant::load_plant_config(config.plant_config);
+    chain.servo = config.campaign.servo;
+    chain.accel = accel::load_accel_config(config.accel_config);
+    learner::Campaign campaign(config.campaign);
+    std::vector<launch::DirectTiming> runs;
+    campaign.run(
+        [&](const quell_Trial& t) {
+          runs.emplace_back();
+          return launch::run_direct(t, chain, &runs.back());
+        },
+        [](const learner::RunRecord&, bool) {});
+    if (runs.size() < 2) {
+      std::fprintf(stderr, "quell_chain_bench: a launch of at least 2 runs is needed (run 0 is not timed)\n");
+      return kExitBadInput;
+    }
+    launch::DirectTiming after_first;
+    for (size_t k = 1; k < runs.size(); ++k) {
+      after_first.plant_s += runs[k].plant_s;
+      after_first.total_s += runs[k].total_s;
+      after_first.ticks += runs[k].ticks;
+    }
+    const auto per_tick_us = [&](double s) { return 1e6 * s / static_cast<double>(after_first.ticks); };
+    std::printf("{\"runs\": %zu, \"ticks\": %llu, \"plant_tick_us\": %.3f, \"chain_tick_us\": %.3f}\n", runs.size(),
+                static_cast<unsigned long long>(after_first.ticks), per_tick_us(after_first.plant_s),
+                per_tick_us(after_first.total_s));
+    return kExitOk;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "quell_chain_bench: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quell_chain_bench: %s\n", e.what());
+    return kExitFailure;
+  }
+}
