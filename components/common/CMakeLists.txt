@@ -17,6 +17,7 @@ add_library(quell_common
   src/tick_sequence.cpp
   src/peer_table.cpp
   src/session.cpp
+  src/on_arrival.cpp
   src/digest.cpp
   src/node.cpp
   src/config.cpp)

@@ -3,11 +3,21 @@
 // publishes PlantState(n) (at once, and in the batched copy) and integrates over the tick with
 // JointTorque(n) held.
 //
+// Each step runs in JointTorque's data-available listener, in Cyclone's receive thread, as the
+// torque arrives (lockstep/on_arrival.hpp): no hand-over to a node thread on the plant-servo
+// path. Five-process trajectory-2 launch, medians of 3 alternated launches against the plant on
+// its own thread (2026-12-17): 163 -> 134 and 129 -> 112 µs per tick. Writing PlantState there is
+// safe for the reason the servo's JointTorque is (servo_node.cpp): its readers, the servo and a
+// TVIST shaper, acknowledge as samples arrive and each is needed for the next tick.
+//
 //   quell-plant [--config deploy/plant.toml] [--domain D] [--robot R] [--stall-timeout-ms MS] ...
 #include <cmath>
 #include <iostream>
+#include <mutex>
+#include <vector>
 
 #include "quell/dds/error.hpp"
+#include "quell/lockstep/on_arrival.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
@@ -55,6 +65,89 @@ std::string trial_problem(const quell_Trial& t) {
   return {};
 }
 
+// One trial's ticks, integrated as each JointTorque arrives (lockstep::TicksOnArrival): tick n's
+// torque in, the step over the tick, PlantState(n + 1) out at once. Its batched copy may wait
+// (its readers take 32 ticks at a time, and one that is stopped holds the writer back): that
+// write is left to the node's thread, so the listener never waits on DDS. Up to kCopyBacklog
+// copies wait for that thread; beyond, the listener leaves the ticks to it too, which keeps the
+// copy's back-pressure on the lockstep as when the thread did everything.
+class PlantTicks {
+ public:
+  static constexpr std::size_t kCopyBacklog = 4 * quell::lockstep::kWakeBatch;
+
+  PlantTicks(quell::lockstep::TicksOnArrival& on_arrival, quell::lockstep::TickInput<quell_JointTorque>& torques,
+             const quell::lockstep::TickOutput<quell_PlantState>& states,
+             const quell::lockstep::TickOutput<quell_PlantState>& copies, quell::plant::PlantSimulation& simulation,
+             uint32_t robot, uint32_t trial)
+      : on_arrival_(on_arrival),
+        torques_(torques),
+        states_(states),
+        copies_(copies),
+        simulation_(simulation),
+        robot_(robot),
+        trial_(trial) {}
+
+  quell::lockstep::TicksOnArrival::Trial trial(uint32_t tick_count) {
+    return {tick_count, [this, tick_count] { return advance(tick_count); }, [this] { return write_copies(); },
+            [this](uint32_t n) { return torques_.timeout_for(n); },
+            [this](uint32_t n) { return torques_.timeout_message(n); }};
+  }
+
+  // Tick 0's state, before any torque: on the node's thread.
+  void write_first_state() {
+    const quell_PlantState state = to_message(simulation_.sample(), robot_, trial_);
+    states_.write(state);  // first: the servo waits for it
+    copies_.write(state);
+  }
+
+ private:
+  uint32_t advance(uint32_t tick_count) {
+    while (next_ < tick_count) {
+      {
+        const std::lock_guard lock(backlog_mutex_);
+        if (backlog_.size() >= kCopyBacklog) {
+          on_arrival_.wake();
+          break;
+        }
+      }
+      const quell_JointTorque* torque = torques_.try_take(next_);
+      if (torque == nullptr) break;
+      simulation_.step(Vector3(torque->motor_torque_Nm[0], torque->motor_torque_Nm[1], torque->motor_torque_Nm[2]));
+      if (++next_ == tick_count) {
+        on_arrival_.wake();
+        break;
+      }
+      const quell_PlantState state = to_message(simulation_.sample(), robot_, trial_);
+      states_.write(state);
+      const std::lock_guard lock(backlog_mutex_);
+      backlog_.push_back(state);
+      if ((state.tick + 1) % quell::lockstep::kWakeBatch == 0) on_arrival_.wake();
+    }
+    return next_;
+  }
+
+  // On the node's thread: the copies waiting, in tick order (the only writer of the copy).
+  bool write_copies() {
+    std::vector<quell_PlantState> batch;
+    {
+      const std::lock_guard lock(backlog_mutex_);
+      batch.swap(backlog_);
+    }
+    for (const auto& state : batch) copies_.write(state);
+    return !batch.empty();
+  }
+
+  quell::lockstep::TicksOnArrival& on_arrival_;
+  quell::lockstep::TickInput<quell_JointTorque>& torques_;
+  const quell::lockstep::TickOutput<quell_PlantState>& states_;
+  const quell::lockstep::TickOutput<quell_PlantState>& copies_;
+  quell::plant::PlantSimulation& simulation_;
+  uint32_t robot_, trial_;
+  uint32_t next_ = 0;
+  std::mutex backlog_mutex_;  // the listener (under TicksOnArrival's lock) and the node's thread
+  std::vector<quell_PlantState> backlog_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,6 +170,7 @@ int main(int argc, char** argv) {
     quell::lockstep::TickOutput<quell_PlantState> state_batched(session, state_topic, quell_INPUT_PLANT_STATE_BATCHED,
                                                                 quell::lockstep::Send::kInBatches,
                                                                 quell::dds::qos::Partition::kRobotBatched);
+    quell::lockstep::TicksOnArrival on_arrival({torque_in.reader().handle()});
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       if (const auto problem = trial_problem(trial); !problem.empty()) {
         throw quell::dds::LockstepError("invalid Trial " + std::to_string(trial.number) + ": " + problem);
@@ -88,13 +182,11 @@ int main(int argc, char** argv) {
       quell::enter_trial(session, trial, state_out, torque_in);
       state_batched.start_trial(trial.tick_count);
       state_batched.await_readers(trial.number);
-      for (; tick < trial.tick_count; ++tick) {
-        const quell_PlantState state = to_message(simulation.sample(), options.robot, trial.number);
-        state_out.write(state);  // first: the servo waits for it
-        state_batched.write(state);
-        const auto& torque = torque_in.await(tick);
-        simulation.step(Vector3(torque.motor_torque_Nm[0], torque.motor_torque_Nm[1], torque.motor_torque_Nm[2]));
-      }
+      torque_in.pause_wakes();  // taken in the listener
+      PlantTicks ticks(on_arrival, torque_in, state_out, state_batched, simulation, options.robot, trial.number);
+      ticks.write_first_state();
+      const auto ticks_of_trial = ticks.trial(trial.tick_count);
+      on_arrival.run(session, ticks_of_trial, tick);
       session.report(quell_STATUS_DONE, trial.number, torque_in.drop_note(), tick, torque_in.dropped());
     });
   });

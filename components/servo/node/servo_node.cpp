@@ -3,9 +3,9 @@
 //
 // Tick n is computed in the readers' data-available listener, in Cyclone's receive thread, the
 // moment its last input arrives (PlantState(n): the shaper sends commands tens of ticks
-// ahead). Handing the sample to a thread of the node's own, as the plant does, costs a futex
-// wake and a thread wake-up per tick: the five-process tick went from 147 to 126 µs (median of
-// three alternated launches, same machine, 2026-12-16).
+// ahead; lockstep/on_arrival.hpp). Handing the sample to a thread of the node's own costs a
+// futex wake and a thread wake-up per tick: the five-process tick went from 147 to 126 µs
+// (median of three alternated launches, same machine, 2026-12-16). The plant does the same.
 // The node's thread sets each trial up, watches for stalls and peers' faults, and reports.
 //
 // Writing in the receive thread is safe because the write never waits in the lockstep: the
@@ -16,13 +16,7 @@
 // with it (it also takes that tool's acknowledgements), and the trial ends with the error
 // naming the readers. (An earlier listener version, 2026-12-15, stalled under load; its cause
 // was the other deadlock of qos.hpp, full readers, since removed.)
-#include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <optional>
-
-#include "quell/dds/error.hpp"
-#include "quell/dds/waitset.hpp"
+#include "quell/lockstep/on_arrival.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
@@ -33,100 +27,35 @@ namespace {
 using quell::lockstep::TickInput;
 using quell::lockstep::TickOutput;
 
-class TicksOnArrival {
+// One trial's ticks, computed as their inputs arrive (lockstep::TicksOnArrival).
+class ServoTicks {
  public:
-  TicksOnArrival(TickInput<quell_JointCommand>& commands, TickInput<quell_PlantState>& states,
-                 TickOutput<quell_JointTorque>& torques, uint32_t robot)
-      : commands_(commands), states_(states), torques_(torques), robot_(robot) {
-    dds_listener_t* listener = dds_create_listener(this);
-    dds_lset_data_available(listener, &TicksOnArrival::on_data);
-    quell::dds::check(dds_set_listener(commands_.reader().handle(), listener), "dds_set_listener", "JointCommand");
-    quell::dds::check(dds_set_listener(states_.reader().handle(), listener), "dds_set_listener", "PlantState");
-    dds_delete_listener(listener);
-  }
-  TicksOnArrival(const TicksOnArrival&) = delete;
-  TicksOnArrival& operator=(const TicksOnArrival&) = delete;
-  ~TicksOnArrival() {
-    deactivate();
-    dds_set_listener(commands_.reader().handle(), nullptr);
-    dds_set_listener(states_.reader().handle(), nullptr);
-  }
+  ServoTicks(TickInput<quell_JointCommand>& commands, TickInput<quell_PlantState>& states,
+             TickOutput<quell_JointTorque>& torques, quell::servo::Servo& servo, uint32_t robot)
+      : commands_(commands), states_(states), torques_(torques), servo_(servo), robot_(robot) {}
 
-  // Runs the trial's ticks in the listener; returns once the last is written. Throws
-  // LockstepError on a gap, an invalid stream, a blocked write or no input within the
-  // input's timeout (naming its writers), and what session.service() throws (peers' faults,
-  // signals). `tick` follows the ticks done.
-  void run(quell::lockstep::Session& session, quell::servo::Servo& servo, uint32_t tick_count, uint32_t& tick) {
-    // The inputs wake no waitset: their samples are taken here, not by await().
-    commands_.pause_wakes();
-    states_.pause_wakes();
-    {
-      const std::lock_guard lock(mutex_);
-      servo_ = &servo;
-      next_ = 0;
-      count_ = tick_count;
-      command_ = nullptr;
-      state_ = nullptr;
-      error_.reset();
-      active_ = true;
-      advance_or_fail();  // what arrived before
-    }
-    struct Deactivate {
-      TicksOnArrival& self;
-      ~Deactivate() { self.deactivate(); }
-    } guard{*this};
-    constexpr auto kServicePeriod = std::chrono::milliseconds(20);
-    uint32_t progress = 0;
-    auto since = std::chrono::steady_clock::now();
-    for (;;) {
-      {
-        std::unique_lock lock(mutex_);
-        done_.wait_for(lock, kServicePeriod, [&] { return !active_; });
-        tick = next_;
-        if (error_) throw quell::dds::LockstepError(*error_);
-        if (next_ >= count_) return;
-        const auto now = std::chrono::steady_clock::now();
-        if (next_ != progress) {
-          progress = next_;
-          since = now;
-        } else if (now - since >= states_.timeout_for(next_)) {
-          throw quell::dds::LockstepError(state_ == nullptr ? states_.timeout_message(next_)
-                                                            : commands_.timeout_message(next_));
-        }
-      }
-      // What a waitset would say: a signal, a peer's fault or a new Status.
-      if (const int signal_number = quell::dds::ShutdownGuard::requested(); signal_number != 0) {
-        throw quell::dds::ShutdownRequested(signal_number);
-      }
-      session.service();
-    }
+  quell::lockstep::TicksOnArrival::Trial trial(uint32_t tick_count) {
+    return {
+        tick_count,
+        [this, tick_count] { return advance(tick_count); },
+        {},
+        [this](uint32_t n) { return states_.timeout_for(n); },
+        [this](uint32_t n) { return state_ == nullptr ? states_.timeout_message(n) : commands_.timeout_message(n); }};
   }
 
  private:
-  static void on_data(dds_entity_t /*reader*/, void* arg) {
-    auto* self = static_cast<TicksOnArrival*>(arg);
-    const std::lock_guard lock(self->mutex_);
-    self->advance_or_fail();
-  }
-
-  // Under mutex_: every tick whose inputs are both in.
-  void advance_or_fail() {
-    if (!active_) return;
-    try {
-      while (next_ < count_) {
-        if (command_ == nullptr) command_ = commands_.try_take(next_);
-        if (state_ == nullptr) state_ = states_.try_take(next_);
-        if (command_ == nullptr || state_ == nullptr) return;
-        write_tick(*command_, *state_);
-        command_ = nullptr;
-        state_ = nullptr;
-        ++next_;
-      }
-    } catch (const std::exception& e) {
-      error_ = e.what();
+  // Every tick whose inputs are both in.
+  uint32_t advance(uint32_t tick_count) {
+    while (next_ < tick_count) {
+      if (command_ == nullptr) command_ = commands_.try_take(next_);
+      if (state_ == nullptr) state_ = states_.try_take(next_);
+      if (command_ == nullptr || state_ == nullptr) break;
+      write_tick(*command_, *state_);
+      command_ = nullptr;
+      state_ = nullptr;
+      ++next_;
     }
-    active_ = false;
-    done_.notify_all();
+    return next_;
   }
 
   void write_tick(const quell_JointCommand& c, const quell_PlantState& s) {
@@ -137,8 +66,8 @@ class TicksOnArrival {
       reference.acceleration_rad_s2[i] = c.acceleration_rad_s2[i];
     }
     const auto out =
-        servo_->update(reference, Eigen::Vector3d(s.motor_angle_rad[0], s.motor_angle_rad[1], s.motor_angle_rad[2]),
-                       Eigen::Vector3d(s.motor_rate_rad_s[0], s.motor_rate_rad_s[1], s.motor_rate_rad_s[2]));
+        servo_.update(reference, Eigen::Vector3d(s.motor_angle_rad[0], s.motor_angle_rad[1], s.motor_angle_rad[2]),
+                      Eigen::Vector3d(s.motor_rate_rad_s[0], s.motor_rate_rad_s[1], s.motor_rate_rad_s[2]));
     quell_JointTorque t{};
     t.robot = robot_;
     t.trial = s.trial;
@@ -147,23 +76,14 @@ class TicksOnArrival {
     torques_.write(t);
   }
 
-  void deactivate() {
-    const std::lock_guard lock(mutex_);
-    active_ = false;
-  }
-
   TickInput<quell_JointCommand>& commands_;
   TickInput<quell_PlantState>& states_;
   TickOutput<quell_JointTorque>& torques_;
+  quell::servo::Servo& servo_;
   uint32_t robot_;
-  std::mutex mutex_;  // the listener and the node's thread; held briefly by both
-  std::condition_variable done_;
-  bool active_ = false;  // the listener touches inputs, servo and output only while set
-  quell::servo::Servo* servo_ = nullptr;
-  uint32_t next_ = 0, count_ = 0;
+  uint32_t next_ = 0;
   const quell_JointCommand* command_ = nullptr;  // taken for next_, waiting for its state
   const quell_PlantState* state_ = nullptr;      // taken for next_, waiting for its command
-  std::optional<std::string> error_;
 };
 
 }  // namespace
@@ -188,14 +108,19 @@ int main(int argc, char** argv) {
     TickInput<quell_JointCommand> command_in(session, command_topic);
     TickInput<quell_PlantState> state_in(session, state_topic);
     TickOutput<quell_JointTorque> torque_out(session, torque_topic, quell_INPUT_JOINT_TORQUE);
-    TicksOnArrival ticks(command_in, state_in, torque_out, options.robot);
+    quell::lockstep::TicksOnArrival on_arrival({command_in.reader().handle(), state_in.reader().handle()});
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       auto robot = plant.robot;
       robot.payload_kg = trial.payload_kg;
       const quell::plant::RobotModel model(robot);
       quell::servo::Servo servo(gains, model, trial.dt_s);
       quell::enter_trial(session, trial, torque_out, command_in, state_in);
-      ticks.run(session, servo, trial.tick_count, tick);
+      // The inputs wake no waitset: their samples are taken in the listener.
+      command_in.pause_wakes();
+      state_in.pause_wakes();
+      ServoTicks ticks(command_in, state_in, torque_out, servo, options.robot);
+      const auto ticks_of_trial = ticks.trial(trial.tick_count);
+      on_arrival.run(session, ticks_of_trial, tick);
       quell_DropCounts dropped = command_in.dropped();
       quell::lockstep::accumulate(dropped, state_in.dropped());
       session.report(quell_STATUS_DONE, trial.number,
