@@ -4,22 +4,41 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace quell::learner {
 
 namespace {
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
+// Writes `path` through a temporary file and a rename, so that a reader never sees half of it.
+void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
+    write(out);
     if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, path);
 }
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  write_atomically(path, [&](std::ostream& out) { out << text; });
+}
+// `value` as json::dump(2) prints it `depth` levels down: every line after the first indented
+// by 2 × depth more spaces (JSON strings hold no raw newline, so lines are the printer's own).
+void write_nested(std::ostream& out, const nlohmann::json& value, int depth) {
+  const std::string text = value.dump(2);
+  const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    out.write(text.data() + start, static_cast<std::streamsize>(end + 1 - start));
+    out << indent;
+  }
+  out.write(text.data() + start, static_cast<std::streamsize>(text.size() - start));
+}
+
 nlohmann::json vec(const Vector3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
 const char* const kAxisNames[3] = {"theta1", "theta2", "theta3"};
 }  // namespace
@@ -95,18 +114,46 @@ CampaignResult result_of(const std::vector<RunRecord>& runs) {
   return r;
 }
 
+void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
+                        const nlohmann::json& result, const std::vector<RunRecord>& runs) {
+  // The text of json::dump(2) of {config, identified, result, runs} (keys in that order, as its
+  // sorted objects print them), one run at a time: summary.json is rewritten after every run,
+  // and the tree of every run so far, with its text as one string, fragmented the learner's
+  // heap: RSS grew ~25 kB per run (16.4 -> 21.6 MB over 197 runs) while the live heap stayed
+  // under 2.7 MB (heaptrack).
+  out << "{\n  \"config\": ";
+  write_nested(out, config, 1);
+  out << ",\n  \"identified\": ";
+  write_nested(out, identified, 1);
+  out << ",\n  \"result\": ";
+  write_nested(out, result, 1);
+  out << ",\n  \"runs\": ";
+  if (runs.empty()) {
+    out << "[]";
+  } else {
+    out << "[\n";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      out << "    ";
+      write_nested(out, run_to_json(runs[k]), 2);
+      out << (k + 1 < runs.size() ? ",\n" : "\n");
+    }
+    out << "  ]";
+  }
+  out << "\n}\n";
+}
+
 void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign,
                    const std::vector<RunRecord>& runs) {
   using nlohmann::json;
-  json config = {{"trajectory", c.trajectory_label},
-                 {"trajectory_name", c.trajectory.name},
-                 {"payload_kg", c.payload_kg},
-                 {"seed", c.seed},
-                 {"deployment", c.deployment},
-                 {"robot", c.robot},
-                 {"dt_s", c.dt_s},
-                 {"tick_count", campaign.tick_count()},
-                 {"modes", c.modes}};
+  const json config = {{"trajectory", c.trajectory_label},
+                       {"trajectory_name", c.trajectory.name},
+                       {"payload_kg", c.payload_kg},
+                       {"seed", c.seed},
+                       {"deployment", c.deployment},
+                       {"robot", c.robot},
+                       {"dt_s", c.dt_s},
+                       {"tick_count", campaign.tick_count()},
+                       {"modes", c.modes}};
   json identified = json::array();
   for (int i = 0; i < 3; ++i) {
     const auto& m = campaign.identified()[i];
@@ -114,21 +161,16 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
         m ? json{{"frequency_hz", m->frequency_hz}, {"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}
           : json(nullptr));
   }
-  json out_runs = json::array();
-  for (const auto& r : runs) out_runs.push_back(run_to_json(r));
   const CampaignResult res = result_of(runs);
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-  json summary = {{"config", config},
-                  {"identified", identified},
-                  {"runs", out_runs},
-                  {"result",
-                   {{"M_none", opt(res.M_none)},
-                    {"M_ist", opt(res.M_ist)},
-                    {"M_tvist", opt(res.M_tvist)},
-                    {"M_list", opt(res.M_list)},
-                    {"list_trials", res.list_trials}}}};
+  const json result = {{"M_none", opt(res.M_none)},
+                       {"M_ist", opt(res.M_ist)},
+                       {"M_tvist", opt(res.M_tvist)},
+                       {"M_list", opt(res.M_list)},
+                       {"list_trials", res.list_trials}};
   std::filesystem::create_directories(dir);
-  write_atomically(std::filesystem::path(dir) / "summary.json", summary.dump(2) + "\n");
+  write_atomically(std::filesystem::path(dir) / "summary.json",
+                   [&](std::ostream& out) { write_summary_json(out, config, identified, result, runs); });
 }
 
 void print_run(const RunRecord& r) {

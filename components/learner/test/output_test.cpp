@@ -54,5 +54,33 @@ TEST(RunCsv, EverySampleReadsBackToTheSameDouble) {
   std::filesystem::remove_all(dir);
 }
 
+// summary.json is written a run at a time: its text must be what the whole tree's dump(2) is.
+TEST(SummaryJson, IsTheWholeTreesDumpWrittenARunAtATime) {
+  const nlohmann::json config = {{"trajectory", "2"}, {"payload_kg", 120.0}, {"modes", {"none", "list"}}};
+  const nlohmann::json identified = {nullptr, {{"frequency_hz", 5.7}, {"damping_ratio", 0.05}}, nullptr};
+  const nlohmann::json result = {{"M_none", 2.5}, {"M_list", nullptr}, {"list_trials", 3}};
+  for (const std::size_t count : {0, 1, 3}) {
+    std::vector<RunRecord> runs;
+    for (std::size_t k = 0; k < count; ++k) {
+      RunRecord r;
+      r.index = static_cast<uint32_t>(k);
+      r.mode = k == 0 ? "none" : "list";
+      r.M = 0.1 * static_cast<double>(k + 1);
+      r.accel_sha256 = "ab\"c\nd";  // escapes stay on their line
+      r.shaper[1].type = "list";
+      r.shaper[1].A = {0.55, 0.45};
+      r.shaper[1].T = {0.0, 0.087};
+      runs.push_back(r);
+    }
+    nlohmann::json all_runs = nlohmann::json::array();
+    for (const auto& r : runs) all_runs.push_back(run_to_json(r));
+    const nlohmann::json whole = {
+        {"config", config}, {"identified", identified}, {"result", result}, {"runs", all_runs}};
+    std::ostringstream streamed;
+    write_summary_json(streamed, config, identified, result, runs);
+    EXPECT_EQ(streamed.str(), whole.dump(2) + "\n") << count << " runs";
+  }
+}
+
 }  // namespace
 }  // namespace quell::learner

@@ -6,14 +6,15 @@
 // Each step runs in JointTorque's data-available listener, in Cyclone's receive thread, as the
 // torque arrives (lockstep/on_arrival.hpp): no hand-over to a node thread on the plant-servo
 // path. Five-process trajectory-2 launch, medians of 3 alternated launches against the plant on
-// its own thread (2026-12-17): 163 -> 134 and 129 -> 112 µs per tick. Writing PlantState there is
-// safe for the reason the servo's JointTorque is (servo_node.cpp): its readers, the servo and a
-// TVIST shaper, acknowledge as samples arrive and each is needed for the next tick.
+// its own thread (2026-12-17): 163 -> 134 and 129 -> 112 µs per tick. PlantState is written
+// there without waiting (WriteFrom::kListener): a state that readers hold back goes to the
+// node's thread, which waits for them as any writer would.
 //
 //   quell-plant [--config deploy/plant.toml] [--domain D] [--robot R] [--stall-timeout-ms MS] ...
 #include <cmath>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "quell/dds/error.hpp"
@@ -105,7 +106,7 @@ class PlantTicks {
     while (next_ < tick_count) {
       {
         const std::lock_guard lock(backlog_mutex_);
-        if (backlog_.size() >= kCopyBacklog) {
+        if (held_back_ || backlog_.size() >= kCopyBacklog) {
           on_arrival_.wake();
           break;
         }
@@ -118,23 +119,36 @@ class PlantTicks {
         break;
       }
       const quell_PlantState state = to_message(simulation_.sample(), robot_, trial_);
-      states_.write(state);
+      const bool sent = states_.try_write(state);
       const std::lock_guard lock(backlog_mutex_);
       backlog_.push_back(state);
+      if (!sent) {
+        held_back_ = state;  // the node's thread writes it; the next torque cannot come before
+        on_arrival_.wake();
+        break;
+      }
       if ((state.tick + 1) % quell::lockstep::kWakeBatch == 0) on_arrival_.wake();
     }
     return next_;
   }
 
-  // On the node's thread: the copies waiting, in tick order (the only writer of the copy).
+  // On the node's thread: a state its readers held back, then the copies waiting, in tick
+  // order (the only writer of the copy).
   bool write_copies() {
+    std::optional<quell_PlantState> held_back;
     std::vector<quell_PlantState> batch;
     {
       const std::lock_guard lock(backlog_mutex_);
+      held_back = held_back_;
       batch.swap(backlog_);
     }
+    if (held_back) {
+      states_.write(*held_back);
+      const std::lock_guard lock(backlog_mutex_);
+      held_back_.reset();
+    }
     for (const auto& state : batch) copies_.write(state);
-    return !batch.empty();
+    return held_back || !batch.empty();
   }
 
   quell::lockstep::TicksOnArrival& on_arrival_;
@@ -146,6 +160,7 @@ class PlantTicks {
   uint32_t next_ = 0;
   std::mutex backlog_mutex_;  // the listener (under TicksOnArrival's lock) and the node's thread
   std::vector<quell_PlantState> backlog_;
+  std::optional<quell_PlantState> held_back_;  // written by the thread (TickOutput::try_write)
 };
 
 }  // namespace
@@ -164,7 +179,9 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_JointTorque> torque_topic(participant);
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::lockstep::TickInput<quell_JointTorque> torque_in(session, torque_topic);
-    quell::lockstep::TickOutput<quell_PlantState> state_out(session, state_topic, quell_INPUT_PLANT_STATE);
+    quell::lockstep::TickOutput<quell_PlantState> state_out(
+        session, state_topic, quell_INPUT_PLANT_STATE, quell::lockstep::Send::kEveryTick,
+        quell::dds::qos::Partition::kRobot, quell::lockstep::WriteFrom::kListener);
     // The same samples again, a batch of ticks per datagram, for the readers off the
     // plant-servo path (qos.hpp): they cost the plant and them one datagram per batch.
     quell::lockstep::TickOutput<quell_PlantState> state_batched(session, state_topic, quell_INPUT_PLANT_STATE_BATCHED,

@@ -8,14 +8,12 @@
 // (median of three alternated launches, same machine, 2026-12-16). The plant does the same.
 // The node's thread sets each trial up, watches for stalls and peers' faults, and reports.
 //
-// Writing in the receive thread is safe because the write never waits in the lockstep: the
-// plant acknowledges JointTorque as it arrives (its reader has no sample limit, qos.hpp) and
-// takes each torque before it sends the next state, so the writer never holds its 256
-// unacknowledged samples. A tool's keep-all reader that stops taking with a full history
-// does hold it back: the write then blocks for 2 s, as on any thread, the receive thread
-// with it (it also takes that tool's acknowledgements), and the trial ends with the error
-// naming the readers. (An earlier listener version, 2026-12-15, stalled under load; its cause
-// was the other deadlock of qos.hpp, full readers, since removed.)
+// JointTorque is written there without waiting (WriteFrom::kListener): a torque that readers
+// hold back (a tool that acknowledges late or stops taking) goes to the node's thread, which
+// waits for them for up to 2 s as any writer would, and then fails the trial naming them.
+#include <mutex>
+#include <optional>
+
 #include "quell/lockstep/on_arrival.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
@@ -30,15 +28,19 @@ using quell::lockstep::TickOutput;
 // One trial's ticks, computed as their inputs arrive (lockstep::TicksOnArrival).
 class ServoTicks {
  public:
-  ServoTicks(TickInput<quell_JointCommand>& commands, TickInput<quell_PlantState>& states,
-             TickOutput<quell_JointTorque>& torques, quell::servo::Servo& servo, uint32_t robot)
-      : commands_(commands), states_(states), torques_(torques), servo_(servo), robot_(robot) {}
+  ServoTicks(quell::lockstep::TicksOnArrival& on_arrival, TickInput<quell_JointCommand>& commands,
+             TickInput<quell_PlantState>& states, TickOutput<quell_JointTorque>& torques, quell::servo::Servo& servo,
+             uint32_t robot)
+      : commands_(commands),
+        states_(states),
+        torques_(torques),
+        servo_(servo),
+        robot_(robot),
+        on_arrival_(on_arrival) {}
 
   quell::lockstep::TicksOnArrival::Trial trial(uint32_t tick_count) {
     return {
-        tick_count,
-        [this, tick_count] { return advance(tick_count); },
-        {},
+        tick_count, [this, tick_count] { return advance(tick_count); }, [this] { return write_held_back(); },
         [this](uint32_t n) { return states_.timeout_for(n); },
         [this](uint32_t n) { return state_ == nullptr ? states_.timeout_message(n) : commands_.timeout_message(n); }};
   }
@@ -46,7 +48,7 @@ class ServoTicks {
  private:
   // Every tick whose inputs are both in.
   uint32_t advance(uint32_t tick_count) {
-    while (next_ < tick_count) {
+    while (next_ < tick_count && !holding()) {
       if (command_ == nullptr) command_ = commands_.try_take(next_);
       if (state_ == nullptr) state_ = states_.try_take(next_);
       if (command_ == nullptr || state_ == nullptr) break;
@@ -73,7 +75,30 @@ class ServoTicks {
     t.trial = s.trial;
     t.tick = next_;
     for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
-    torques_.write(t);
+    if (!torques_.try_write(t)) {
+      const std::lock_guard lock(held_back_mutex_);
+      held_back_ = t;  // for the node's thread; the next state cannot come before
+      on_arrival_.wake();
+    }
+  }
+
+  bool holding() {
+    const std::lock_guard lock(held_back_mutex_);
+    return held_back_.has_value();
+  }
+
+  // On the node's thread: a torque its readers held back.
+  bool write_held_back() {
+    std::optional<quell_JointTorque> torque;
+    {
+      const std::lock_guard lock(held_back_mutex_);
+      torque = held_back_;
+    }
+    if (!torque) return false;
+    torques_.write(*torque);
+    const std::lock_guard lock(held_back_mutex_);
+    held_back_.reset();
+    return true;
   }
 
   TickInput<quell_JointCommand>& commands_;
@@ -82,6 +107,9 @@ class ServoTicks {
   quell::servo::Servo& servo_;
   uint32_t robot_;
   uint32_t next_ = 0;
+  quell::lockstep::TicksOnArrival& on_arrival_;
+  std::mutex held_back_mutex_;                   // the listener (under TicksOnArrival's lock) and the node's thread
+  std::optional<quell_JointTorque> held_back_;   // written by the thread (TickOutput::try_write)
   const quell_JointCommand* command_ = nullptr;  // taken for next_, waiting for its state
   const quell_PlantState* state_ = nullptr;      // taken for next_, waiting for its command
 };
@@ -107,7 +135,9 @@ int main(int argc, char** argv) {
     quell::dds::Topic<quell_JointTorque> torque_topic(participant);
     TickInput<quell_JointCommand> command_in(session, command_topic);
     TickInput<quell_PlantState> state_in(session, state_topic);
-    TickOutput<quell_JointTorque> torque_out(session, torque_topic, quell_INPUT_JOINT_TORQUE);
+    TickOutput<quell_JointTorque> torque_out(session, torque_topic, quell_INPUT_JOINT_TORQUE,
+                                             quell::lockstep::Send::kEveryTick, quell::dds::qos::Partition::kRobot,
+                                             quell::lockstep::WriteFrom::kListener);
     quell::lockstep::TicksOnArrival on_arrival({command_in.reader().handle(), state_in.reader().handle()});
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       auto robot = plant.robot;
@@ -118,7 +148,7 @@ int main(int argc, char** argv) {
       // The inputs wake no waitset: their samples are taken in the listener.
       command_in.pause_wakes();
       state_in.pause_wakes();
-      ServoTicks ticks(command_in, state_in, torque_out, servo, options.robot);
+      ServoTicks ticks(on_arrival, command_in, state_in, torque_out, servo, options.robot);
       const auto ticks_of_trial = ticks.trial(trial.tick_count);
       on_arrival.run(session, ticks_of_trial, tick);
       quell_DropCounts dropped = command_in.dropped();

@@ -8,6 +8,7 @@
 #include <deque>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "quell/dds/entities.hpp"
@@ -280,6 +281,14 @@ class TickInput {
 // machine whose cores the plant and the servo need.
 enum class Send { kEveryTick, kInBatches };
 
+// Where an output is written from. kListener: also from a data-available listener, in Cyclone's
+// receive thread, which must never wait: that thread takes the acknowledgements a held-back
+// writer waits for (a reader that acknowledges late, as Fast DDS's does, left the plant's
+// listener blocked 2 s, then failed the trial). Such a writer never blocks (max_blocking_time
+// 0): try_write() says when readers hold it back, and the caller hands the sample to a thread,
+// whose write() retries for up to kMaxBlockingTime, as a blocking writer would wait.
+enum class WriteFrom { kThread, kListener };
+
 // Two inputs' drop notes in one DONE text.
 inline std::string join_drop_notes(const std::string& a, const std::string& b) {
   return a.empty() || b.empty() ? a + b : a + "; " + b;
@@ -291,15 +300,14 @@ class TickOutput {
   // `send` kInBatches makes a writer that can gather (set_send switches it per trial); a
   // kEveryTick one always sends at once.
   TickOutput(Session& session, const dds::Topic<T>& topic, uint32_t input_bit, Send send = Send::kEveryTick,
-             dds::qos::Partition partition = dds::qos::Partition::kRobot)
+             dds::qos::Partition partition = dds::qos::Partition::kRobot, WriteFrom from = WriteFrom::kThread)
       : session_(session),
-        writer_(session.participant(), topic,
-                dds::qos::lockstep_writer(session.params().robot, session.params().liveliness_lease, partition)
-                    .identity(session.params().component, session.params().robot),
+        writer_(session.participant(), topic, writer_qos(session, partition, from),
                 send == Send::kInBatches ? dds::Sending::kUntilFlush : dds::Sending::kImmediate),
         input_bit_(input_bit),
         stream_(stream_name(topic.name(), partition)),
-        send_(send) {}
+        send_(send),
+        from_(from) {}
 
   // Between trials, for a writer made with kInBatches: whether the next trial gathers.
   void set_send(Send send) {
@@ -340,29 +348,65 @@ class TickOutput {
   // after the maximum blocking time that is an error naming the readers, not a silent stall.
   // Quell's own readers have no sample limit (qos.hpp) and acknowledge as samples arrive.
   void write(const T& sample) const {
+    if (from_ == WriteFrom::kListener) {
+      // Not from the listener: a thread, which may wait (see WriteFrom).
+      const auto deadline = Session::Clock::now() + dds::qos::kMaxBlockingTime;
+      while (!try_write(sample)) {
+        if (Session::Clock::now() >= deadline) throw blocked(sample.tick);
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      return;
+    }
     try {
       writer_.write(sample);
-      const bool ends_batch = (sample.tick + 1) % kWakeBatch == 0 || sample.tick + 1 >= tick_count_;
-      if (send_ == Send::kEveryTick || ends_batch) writer_.flush();
     } catch (const dds::DdsError& e) {
       if (e.code() != DDS_RETCODE_TIMEOUT) throw;
-      std::vector<std::string> readers;
-      for (const auto& id : matched_identities(writer_.handle(), false)) {
-        readers.push_back(id.component.empty() ? "an unnamed reader" : id.component);
-      }
-      throw dds::LockstepError(stream_ + ": writing tick " + std::to_string(sample.tick) + " blocked for " +
-                               std::to_string(dds::qos::kMaxBlockingTime.count()) +
-                               " s: a reader stopped taking samples (readers: " + join(readers) + ")");
+      throw blocked(sample.tick);
     }
+    sent(sample);
+  }
+
+  // For a kListener output: writes unless readers hold the writer back (then false, nothing
+  // written). Never waits.
+  [[nodiscard]] bool try_write(const T& sample) const {
+    const dds_return_t rc = dds_write(writer_.handle(), &sample);
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    dds::check(rc, "dds_write", stream_.c_str());
+    sent(sample);
+    return true;
   }
   [[nodiscard]] const dds::Writer<T>& writer() const noexcept { return writer_; }
 
  private:
+  static dds::Qos writer_qos(const Session& session, dds::qos::Partition partition, WriteFrom from) {
+    dds::Qos q = dds::qos::lockstep_writer(session.params().robot, session.params().liveliness_lease, partition);
+    if (from == WriteFrom::kListener) dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, 0);
+    q.identity(session.params().component, session.params().robot);
+    return q;
+  }
+
+  void sent(const T& sample) const {
+    const bool ends_batch = (sample.tick + 1) % kWakeBatch == 0 || sample.tick + 1 >= tick_count_;
+    if (send_ == Send::kEveryTick || ends_batch) writer_.flush();
+  }
+
+  // The error of a write held back for kMaxBlockingTime: names the readers.
+  [[nodiscard]] dds::LockstepError blocked(uint32_t tick) const {
+    std::vector<std::string> readers;
+    for (const auto& id : matched_identities(writer_.handle(), false)) {
+      readers.push_back(id.component.empty() ? "an unnamed reader" : id.component);
+    }
+    return dds::LockstepError(stream_ + ": writing tick " + std::to_string(tick) + " blocked for " +
+                              std::to_string(dds::qos::kMaxBlockingTime.count()) +
+                              " s: a reader stopped taking samples (readers: " + join(readers) + ")");
+  }
+
   Session& session_;
   dds::Writer<T> writer_;
   uint32_t input_bit_;
   std::string stream_;
   Send send_;
+  WriteFrom from_;
   uint32_t tick_count_ = 0;  // none known: every tick sends
 };
 

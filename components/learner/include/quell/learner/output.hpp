@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ CampaignResult result_of(const std::vector<RunRecord>& runs);
 nlohmann::json run_to_json(const RunRecord& run);
 RunRecord run_from_json(const nlohmann::json& json);  // throws nlohmann::json::exception
 
+// summary.json's text: exactly json::dump(2) of {config, identified, result, runs}, written one
+// run at a time (no tree or string of the whole).
+void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
+                        const nlohmann::json& result, const std::vector<RunRecord>& runs);
 // Writes DIR/summary.json (atomically: a temporary file renamed into place).
 void write_summary(const std::string& dir, const CampaignConfig& config, const Campaign& campaign,
                    const std::vector<RunRecord>& runs);
