@@ -74,7 +74,7 @@ std::string trial_problem(const quell_Trial& t) {
 // copy's back-pressure on the lockstep as when the thread did everything.
 class PlantTicks {
  public:
-  static constexpr std::size_t kCopyBacklog = 4 * quell::lockstep::kWakeBatch;
+  static constexpr std::size_t kCopyBacklog = std::size_t{4} * quell::lockstep::kWakeBatch;
 
   PlantTicks(quell::lockstep::TicksOnArrival& on_arrival, quell::lockstep::TickInput<quell_JointTorque>& torques,
              const quell::lockstep::TickOutput<quell_PlantState>& states,
