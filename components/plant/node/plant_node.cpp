@@ -14,7 +14,6 @@
 #include <cmath>
 #include <iostream>
 #include <mutex>
-#include <optional>
 #include <vector>
 
 #include "quell/dds/error.hpp"
@@ -106,7 +105,7 @@ class PlantTicks {
     while (next_ < tick_count) {
       {
         const std::lock_guard lock(backlog_mutex_);
-        if (held_back_ || backlog_.size() >= kCopyBacklog) {
+        if (held_back_.holding() || backlog_.size() >= kCopyBacklog) {
           on_arrival_.wake();
           break;
         }
@@ -123,7 +122,7 @@ class PlantTicks {
       const std::lock_guard lock(backlog_mutex_);
       backlog_.push_back(state);
       if (!sent) {
-        held_back_ = state;  // the node's thread writes it; the next torque cannot come before
+        held_back_.hold(state);  // the node's thread writes it; the next torque cannot come before
         on_arrival_.wake();
         break;
       }
@@ -135,20 +134,14 @@ class PlantTicks {
   // On the node's thread: a state its readers held back, then the copies waiting, in tick
   // order (the only writer of the copy).
   bool write_copies() {
-    std::optional<quell_PlantState> held_back;
+    const bool wrote_held_back = held_back_.write_to(states_);
     std::vector<quell_PlantState> batch;
     {
       const std::lock_guard lock(backlog_mutex_);
-      held_back = held_back_;
       batch.swap(backlog_);
     }
-    if (held_back) {
-      states_.write(*held_back);
-      const std::lock_guard lock(backlog_mutex_);
-      held_back_.reset();
-    }
     for (const auto& state : batch) copies_.write(state);
-    return held_back || !batch.empty();
+    return wrote_held_back || !batch.empty();
   }
 
   quell::lockstep::TicksOnArrival& on_arrival_;
@@ -160,7 +153,7 @@ class PlantTicks {
   uint32_t next_ = 0;
   std::mutex backlog_mutex_;  // the listener (under TicksOnArrival's lock) and the node's thread
   std::vector<quell_PlantState> backlog_;
-  std::optional<quell_PlantState> held_back_;  // written by the thread (TickOutput::try_write)
+  quell::lockstep::HeldBack<quell_PlantState> held_back_;
 };
 
 }  // namespace

@@ -11,9 +11,6 @@
 // JointTorque is written there without waiting (WriteFrom::kListener): a torque that readers
 // hold back (a tool that acknowledges late or stops taking) goes to the node's thread, which
 // waits for them for up to 2 s as any writer would, and then fails the trial naming them.
-#include <mutex>
-#include <optional>
-
 #include "quell/lockstep/on_arrival.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
@@ -40,15 +37,15 @@ class ServoTicks {
 
   quell::lockstep::TicksOnArrival::Trial trial(uint32_t tick_count) {
     return {
-        tick_count, [this, tick_count] { return advance(tick_count); }, [this] { return write_held_back(); },
-        [this](uint32_t n) { return states_.timeout_for(n); },
+        tick_count, [this, tick_count] { return advance(tick_count); },
+        [this] { return held_back_.write_to(torques_); }, [this](uint32_t n) { return states_.timeout_for(n); },
         [this](uint32_t n) { return state_ == nullptr ? states_.timeout_message(n) : commands_.timeout_message(n); }};
   }
 
  private:
   // Every tick whose inputs are both in.
   uint32_t advance(uint32_t tick_count) {
-    while (next_ < tick_count && !holding()) {
+    while (next_ < tick_count && !held_back_.holding()) {
       if (command_ == nullptr) command_ = commands_.try_take(next_);
       if (state_ == nullptr) state_ = states_.try_take(next_);
       if (command_ == nullptr || state_ == nullptr) break;
@@ -76,29 +73,9 @@ class ServoTicks {
     t.tick = next_;
     for (int i = 0; i < 3; ++i) t.motor_torque_Nm[i] = out.torque_Nm[i];
     if (!torques_.try_write(t)) {
-      const std::lock_guard lock(held_back_mutex_);
-      held_back_ = t;  // for the node's thread; the next state cannot come before
+      held_back_.hold(t);  // for the node's thread; the next state cannot come before
       on_arrival_.wake();
     }
-  }
-
-  bool holding() {
-    const std::lock_guard lock(held_back_mutex_);
-    return held_back_.has_value();
-  }
-
-  // On the node's thread: a torque its readers held back.
-  bool write_held_back() {
-    std::optional<quell_JointTorque> torque;
-    {
-      const std::lock_guard lock(held_back_mutex_);
-      torque = held_back_;
-    }
-    if (!torque) return false;
-    torques_.write(*torque);
-    const std::lock_guard lock(held_back_mutex_);
-    held_back_.reset();
-    return true;
   }
 
   TickInput<quell_JointCommand>& commands_;
@@ -108,8 +85,7 @@ class ServoTicks {
   uint32_t robot_;
   uint32_t next_ = 0;
   quell::lockstep::TicksOnArrival& on_arrival_;
-  std::mutex held_back_mutex_;                   // the listener (under TicksOnArrival's lock) and the node's thread
-  std::optional<quell_JointTorque> held_back_;   // written by the thread (TickOutput::try_write)
+  quell::lockstep::HeldBack<quell_JointTorque> held_back_;
   const quell_JointCommand* command_ = nullptr;  // taken for next_, waiting for its state
   const quell_PlantState* state_ = nullptr;      // taken for next_, waiting for its command
 };

@@ -77,4 +77,38 @@ class TicksOnArrival {
   std::optional<std::string> error_;
 };
 
+// A sample that a listener could not write without waiting (TickOutput::try_write false), kept
+// for the node's thread; the listener computes no further tick while one is held.
+template <class T>
+class HeldBack {
+ public:
+  [[nodiscard]] bool holding() const {
+    const std::lock_guard lock(mutex_);
+    return sample_.has_value();
+  }
+  void hold(const T& sample) {
+    const std::lock_guard lock(mutex_);
+    sample_ = sample;
+  }
+  // On the node's thread: writes the held sample, waiting as TickOutput::write does (and
+  // throwing its error). Returns whether there was one.
+  template <class Output>
+  bool write_to(const Output& output) {
+    std::optional<T> sample;
+    {
+      const std::lock_guard lock(mutex_);
+      sample = sample_;
+    }
+    if (!sample) return false;
+    output.write(*sample);
+    const std::lock_guard lock(mutex_);
+    sample_.reset();
+    return true;
+  }
+
+ private:
+  mutable std::mutex mutex_;  // the listener and the node's thread
+  std::optional<T> sample_;
+};
+
 }  // namespace quell::lockstep
