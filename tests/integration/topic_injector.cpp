@@ -1,9 +1,12 @@
 // Writes bad samples into a running launch, as a broken or hostile participant on its domain
 // would (issue #7, "topic data from outside"):
-//   topic_injector --domain D [--robot R] --what acceleration|trial [--after-tick N]
+//   topic_injector --domain D [--robot R] --what acceleration|trial|stuck-reader [--after-tick N]
 // acceleration: once the launch's Acceleration passes tick N, Acceleration samples that are
 //   NaN, huge, out of time, stale, of another trial, beyond the trial and of another robot;
-// trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]).
+// trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]);
+// stuck-reader: once past tick N, a keep-all PlantState reader with an 8-sample history that
+//   never takes (a tool that stopped), in the default partition, as "stuck-tool"; it stays
+//   until the launch's Acceleration has stopped for 5 s.
 // Prints what it wrote and exits 0; 1 when it saw no Acceleration that far (--wait-s, 60 s)
 // or DDS refused it an entity (DDS Security: no credentials, no permission).
 #include <CLI/CLI.hpp>
@@ -133,6 +136,27 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
   return 0;
 }
 
+int hold_a_stuck_reader(const Options& o, quell::dds::Participant& participant) {
+  quell::dds::Topic<quell_Acceleration> accel_topic(participant);
+  quell::dds::Topic<quell_PlantState> state_topic(participant);
+  const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick, o.wait_s);
+  if (!at) {
+    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
+              << std::endl;
+    return 1;
+  }
+  quell::dds::Qos qos = quell::dds::qos::for_reader(quell::dds::qos::lockstep_stream());
+  dds_qset_resource_limits(qos.get(), 8, 1, 8);
+  qos.identity("stuck-tool", o.robot);
+  const quell::dds::Reader<quell_PlantState> stuck(participant, state_topic, qos);
+  std::cout << "topic_injector: holding a PlantState reader that never takes from tick " << at->second << std::endl;
+  // Until the launch has stopped: no newer Acceleration for 5 s (its own reader may stop
+  // receiving too, once the full reader holds this process's receive thread).
+  for (auto last = at; (last = await_tick(participant, accel_topic, o.robot, last->second + 1, 5));) {
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,12 +164,13 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--domain", o.domain)->required();
   app.add_option("--robot", o.robot);
-  app.add_option("--what", o.what)->required()->check(CLI::IsMember({"acceleration", "trial"}));
+  app.add_option("--what", o.what)->required()->check(CLI::IsMember({"acceleration", "trial", "stuck-reader"}));
   app.add_option("--after-tick", o.after_tick);
   app.add_option("--wait-s", o.wait_s, "how long to wait for the launch's Acceleration [s]");
   CLI11_PARSE(app, argc, argv);
   try {
     quell::dds::Participant participant(o.domain, "injector");
+    if (o.what == "stuck-reader") return hold_a_stuck_reader(o, participant);
     return o.what == "trial" ? inject_trial(o, participant) : inject_acceleration(o, participant);
   } catch (const std::exception& e) {
     std::cerr << "topic_injector: " << e.what() << std::endl;

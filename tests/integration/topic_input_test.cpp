@@ -85,5 +85,21 @@ TEST_F(TopicInput, AnImpossibleTrialStopsTheRunNamingItsWriterAndTheField) {
       << r.log;
 }
 
+// A tool's keep-all PlantState reader that stops taking holds the plant's writer back. The
+// plant writes PlantState in its listener, in Cyclone's receive thread, which must not wait:
+// the write goes to the plant's thread, which waits the 2 s any writer would, and the run ends
+// naming the readers (a write that waited in the receive thread could not have taken the
+// acknowledgements that end the wait).
+TEST_F(TopicInput, AToolsReaderThatStopsTakingEndsTheRunNamingItAfterTheBlockingTime) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = launch({"--trajectory", "2", "--mode", "none,ist,tvist"}, "stuck-reader");
+  ASSERT_NE(r.log.find("topic_injector: holding a PlantState reader"), std::string::npos) << r.log;
+  EXPECT_EQ(r.exit_code, 1) << r.log;
+  EXPECT_NE(r.log.find("PlantState: writing tick"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("blocked for 2 s: a reader stopped taking samples"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("stuck-tool"), std::string::npos) << r.log;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 120s);
+}
+
 }  // namespace
 }  // namespace quell::test
