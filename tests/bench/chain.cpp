@@ -22,8 +22,7 @@ int main(int argc, char** argv) {
   CLI::App app{"quell_chain_bench: a launch's trials in one process, the plant's integration timed apart"};
   learner::LaunchFlags flags;
   learner::add_launch_flags(app, flags);
-  if (const auto code = parse_command_line("quell_chain_bench", app, argc, argv)) return *code;
-  try {
+  return run_program("quell_chain_bench", app, argc, argv, [&] {
     const auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     launch::ChainConfig chain;
     chain.plant = plant::load_plant_config(config.plant_config);
@@ -52,11 +51,5 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(after_first.ticks), per_tick_us(after_first.plant_s),
                 per_tick_us(after_first.total_s));
     return kExitOk;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "quell_chain_bench: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "quell_chain_bench: %s\n", e.what());
-    return kExitFailure;
-  }
+  });
 }

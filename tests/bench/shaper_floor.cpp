@@ -51,8 +51,7 @@ int main(int argc, char** argv) {
   bool separate_arm = false;
   app.add_option("--grid", grid, "coarse grid points per parameter")->check(CLI::Range(2, 20));
   app.add_flag("--separate-arm", separate_arm, "then search θ2 and θ3 apart (six parameters)");
-  if (const auto code = parse_command_line("quell_shaper_floor", app, argc, argv)) return *code;
-  try {
+  return run_program("quell_shaper_floor", app, argc, argv, [&] {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
     launch::ChainConfig chain;
@@ -140,11 +139,5 @@ int main(int argc, char** argv) {
           trials);
     }
     return kExitOk;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "quell_shaper_floor: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "quell_shaper_floor: %s\n", e.what());
-    return kExitFailure;
-  }
+  });
 }

@@ -44,21 +44,29 @@ std::optional<int> parse_command_line(const std::string& program, CLI::App& app,
   return std::nullopt;
 }
 
-int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  dds::ShutdownGuard::install();
-  if (const auto code = parse_command_line(component, app, argc, argv)) return *code;
+int run_program(const std::string& program, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  if (const auto code = parse_command_line(program, app, argc, argv)) return *code;
   try {
     return body();
-  } catch (const dds::ShutdownRequested& e) {
-    std::cerr << component << ": " << e.what() << std::endl;
-    return kExitStopped;
   } catch (const std::invalid_argument& e) {
-    std::cerr << component << ": bad input: " << e.what() << std::endl;
+    std::cerr << program << ": bad input: " << e.what() << std::endl;
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << component << ": " << e.what() << std::endl;
+    std::cerr << program << ": " << e.what() << std::endl;
     return kExitFailure;
   }
+}
+
+int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  dds::ShutdownGuard::install();
+  return run_program(component, app, argc, argv, [&] {
+    try {
+      return body();
+    } catch (const dds::ShutdownRequested& e) {
+      std::cerr << component << ": " << e.what() << std::endl;
+      return kExitStopped;
+    }
+  });
 }
 
 }  // namespace quell

@@ -73,7 +73,13 @@ void enter_trial(lockstep::Session& session, const quell_Trial& trial, Output& o
 std::optional<int> parse_command_line(const std::string& program, CLI::App& app, int argc, char** argv);
 
 // Parses the command line and runs `body`, turning what it throws into an exit code and a
-// message on stderr naming the component. `body` reports ERROR on its Session itself (it
+// message on stderr naming `program` (std::invalid_argument: bad input, exit 2; any other
+// std::exception: exit 1). For the tools beside the nodes (tests/bench).
+int run_program(const std::string& program, CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// run_program for a component, with Ctrl-C and SIGTERM turned into a clean stop (exit 130,
+// through dds::ShutdownGuard): parses the command line and runs `body`, turning what it throws
+// into an exit code and a message on stderr naming the component. `body` reports ERROR on its Session itself (it
 // knows the trial); this catches what escapes.
 int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
