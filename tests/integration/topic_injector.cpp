@@ -5,8 +5,7 @@
 //   NaN, huge, out of time, stale, of another trial, beyond the trial and of another robot;
 // trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]);
 // stuck-reader: once past tick N, a keep-all PlantState reader with an 8-sample history that
-//   never takes (a tool that stopped), in the default partition, as "stuck-tool"; it stays
-//   until the launch's Acceleration has stopped for 5 s.
+//   never takes (a tool that stopped), in the default partition, as "stuck-tool", for 10 s.
 // Prints what it wrote and exits 0; 1 when it saw no Acceleration that far (--wait-s, 60 s)
 // or DDS refused it an entity (DDS Security: no credentials, no permission).
 #include <CLI/CLI.hpp>
@@ -34,10 +33,11 @@ struct Options {
   int wait_s = 60;
 };
 
-// The (trial, tick) of the launch's newest Acceleration sample for `robot`, once past `tick`.
-std::optional<std::pair<uint32_t, uint32_t>> await_tick(quell::dds::Participant& participant,
-                                                        const quell::dds::Topic<quell_Acceleration>& topic,
-                                                        uint32_t robot, uint32_t tick, int wait_s) {
+// The (trial, tick) of the launch's newest Acceleration sample for the robot once past
+// --after-tick, within --wait-s; nullopt (said on stderr) when the launch got not that far.
+std::optional<std::pair<uint32_t, uint32_t>> await_start(quell::dds::Participant& participant,
+                                                         const quell::dds::Topic<quell_Acceleration>& topic,
+                                                         const Options& o) {
   // Keep-last, so that this watcher never holds the lockstep back.
   quell::dds::Qos qos = quell::dds::qos::for_reader(quell::dds::qos::lockstep_stream());
   dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 8);
@@ -45,15 +45,19 @@ std::optional<std::pair<uint32_t, uint32_t>> await_tick(quell::dds::Participant&
   quell::dds::WaitSet waitset(participant);
   quell::dds::Entity condition(dds_create_readcondition(reader.handle(), DDS_ANY_STATE));
   waitset.attach(condition.handle(), 1);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(wait_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(o.wait_s);
   std::optional<std::pair<uint32_t, uint32_t>> seen;
   while (!seen && std::chrono::steady_clock::now() < deadline) {
     waitset.wait_until(std::chrono::steady_clock::now() + 50ms);
     reader.take_each([&](const quell_Acceleration& a, const dds_sample_info_t& info) {
-      if (info.valid_data && a.robot == robot && a.tick >= tick) seen = {a.trial, a.tick};
+      if (info.valid_data && a.robot == o.robot && a.tick >= o.after_tick) seen = {a.trial, a.tick};
     });
   }
   waitset.detach(condition.handle());
+  if (!seen) {
+    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
+              << std::endl;
+  }
   return seen;
 }
 
@@ -61,12 +65,8 @@ int inject_acceleration(const Options& o, quell::dds::Participant& participant) 
   quell::dds::Topic<quell_Acceleration> topic(participant);
   quell::dds::Writer<quell_Acceleration> writer(
       participant, topic, quell::dds::qos::lockstep_writer(o.robot).identity("injector", o.robot));
-  const auto at = await_tick(participant, topic, o.robot, o.after_tick, o.wait_s);
-  if (!at) {
-    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
-              << std::endl;
-    return 1;
-  }
+  const auto at = await_start(participant, topic, o);
+  if (!at) return 1;
   const auto [trial, tick] = *at;
   auto sample = [&](uint32_t robot, uint32_t tr, uint32_t t, double time_s, double f) {
     quell_Acceleration a{};
@@ -100,12 +100,8 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
                                          quell::dds::qos::for_reader(quell::dds::qos::latched_state()));
   quell::dds::Writer<quell_Trial> writer(participant, trial_topic,
                                          quell::dds::qos::latched_state().identity("injector", o.robot));
-  const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick, o.wait_s);
-  if (!at) {
-    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
-              << std::endl;
-    return 1;
-  }
+  const auto at = await_start(participant, accel_topic, o);
+  if (!at) return 1;
   // The learner's latched Trial may reach this reader later than the Acceleration stream did
   // (each endpoint is discovered on its own; on a loaded machine the Trial writer came last).
   std::optional<quell_Trial> current;
@@ -136,24 +132,21 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
   return 0;
 }
 
+constexpr auto kStuckFor = 10s;  // the plant's writer is held back 2 s, then the launch ends
+
 int hold_a_stuck_reader(const Options& o, quell::dds::Participant& participant) {
   quell::dds::Topic<quell_Acceleration> accel_topic(participant);
   quell::dds::Topic<quell_PlantState> state_topic(participant);
-  const auto at = await_tick(participant, accel_topic, o.robot, o.after_tick, o.wait_s);
-  if (!at) {
-    std::cerr << "topic_injector: saw no Acceleration past tick " << o.after_tick << " within " << o.wait_s << " s"
-              << std::endl;
-    return 1;
-  }
+  const auto at = await_start(participant, accel_topic, o);
+  if (!at) return 1;
+  // No other reader from here: once the full reader holds this process's receive thread, every
+  // reader of it stops acknowledging, and another one would hold other writers back too.
   quell::dds::Qos qos = quell::dds::qos::for_reader(quell::dds::qos::lockstep_stream());
   dds_qset_resource_limits(qos.get(), 8, 1, 8);
   qos.identity("stuck-tool", o.robot);
   const quell::dds::Reader<quell_PlantState> stuck(participant, state_topic, qos);
   std::cout << "topic_injector: holding a PlantState reader that never takes from tick " << at->second << std::endl;
-  // Until the launch has stopped: no newer Acceleration for 5 s (its own reader may stop
-  // receiving too, once the full reader holds this process's receive thread).
-  for (auto last = at; (last = await_tick(participant, accel_topic, o.robot, last->second + 1, 5));) {
-  }
+  std::this_thread::sleep_for(kStuckFor);
   return 0;
 }
 
