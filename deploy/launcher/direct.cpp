@@ -26,13 +26,9 @@ std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainCon
     const servo::ServoOutput torque = servo.update(command, s.motor_angle_rad, s.motor_rate_rad_s);
     samples.push_back(sensor.measure(s.a_WTip_W_m_s2, s.link_angle_rad[0]));
     previous_link = s.link_angle_rad;
-    if (timing == nullptr) {
-      plant.step(torque.torque_Nm);
-    } else {
-      const auto step_start = Clock::now();
-      plant.step(torque.torque_Nm);
-      timing->plant_s += std::chrono::duration<double>(Clock::now() - step_start).count();
-    }
+    const auto step_start = timing != nullptr ? Clock::now() : Clock::time_point{};
+    plant.step(torque.torque_Nm);
+    if (timing != nullptr) timing->plant_s += std::chrono::duration<double>(Clock::now() - step_start).count();
   }
   if (timing != nullptr) {
     timing->total_s += std::chrono::duration<double>(Clock::now() - trial_start).count();

@@ -1,8 +1,8 @@
 // quell-shaper: the reference trajectory, shaped, as a DDS process. For TVIST, JointCommand(0)
-// at the start, then JointCommand(n) once PlantState(n−1) has arrived (eq. 21 reads its angles),
-// in that reader's listener: one tick ahead of the servo, off the plant-servo critical path. Other shapers' commands
-// need no state: they run two batches of ticks ahead (kWakeBatch), paced by PlantState's batched copy, and send a batch
-// at a time.
+// at the start, then JointCommand(n) once PlantState(n−1) has arrived (eq. 21 reads its
+// angles), in that reader's listener: one tick ahead of the servo, off the plant-servo critical
+// path. Other shapers' commands need no state: they run two batches of ticks ahead
+// (kWakeBatch), paced by PlantState's batched copy, and send a batch at a time.
 #include <optional>
 
 #include "quell/dds/error.hpp"
@@ -102,10 +102,11 @@ int main(int argc, char** argv) {
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
       quell::shaper::TrialShaper shaper(trial, plant.robot, gains);
       // TVIST's command n needs PlantState(n−1): one tick ahead, computed as each state
-      // arrives (TvistCommands), each command sent at once. Any other command is a function of the Trial alone; the
-      // states only pace the shaper, which wakes once per batch of states and sends a batch of commands as one
-      // datagram. It runs two batches ahead, so that the servo never waits for a batch: commands n..n+31 leave some 32
-      // ticks before the servo needs tick n.
+      // arrives (TvistCommands), each command sent at once. Any other command is a function of
+      // the Trial alone; the states only pace the shaper, which wakes once per batch of states
+      // and sends a batch of commands as one datagram. It runs two batches ahead, so that the
+      // servo never waits for a batch: commands n..n+31 leave some 32 ticks before the servo
+      // needs tick n.
       const bool tvist = shaper.time_varying();
       if (tvist && !state_in) state_in.emplace(session, state_topic);
       if (!tvist) state_in.reset();
