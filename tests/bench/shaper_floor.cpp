@@ -6,13 +6,18 @@
 // prints the best M found and its ratio to M_none: the floor that no learning rule of this
 // shaper family beats on this plant, to weigh LIST's result and the targets against.
 // --separate-arm then frees θ2 and θ3 from each other (the paper's per-axis shaper: six
-// parameters) and goes on with the pattern search from that best point.
-//   quell_shaper_floor --trajectory 2 --payload 120 [--grid 6] [--separate-arm]
+// parameters) and goes on with the pattern search from that best point. --restarts N then
+// pattern-searches the six parameters again from N random points (seeded by --seed), so that
+// the floor is not one search's local minimum. --hold-swing-t2-ms fixes the swing's T2 (its
+// A1 stays free): what the arm can do when the swing's T2 is a given one, e.g. the half period
+// of its own mode that TVIST applies at the final pose.
+//   quell_shaper_floor --trajectory 2 --payload 120 [--grid 6] [--separate-arm] [--restarts 8]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <random>
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
@@ -49,8 +54,14 @@ int main(int argc, char** argv) {
   learner::add_launch_flags(app, flags);
   int grid = 6;
   bool separate_arm = false;
+  int restarts = 0;
+  double hold_swing_t2_ms = 0;
   app.add_option("--grid", grid, "coarse grid points per parameter")->check(CLI::Range(2, 20));
   app.add_flag("--separate-arm", separate_arm, "then search θ2 and θ3 apart (six parameters)");
+  app.add_option("--restarts", restarts, "then search the six parameters from this many random points")
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--hold-swing-t2-ms", hold_swing_t2_ms, "fix the swing's T2 [ms] (its A1 stays free)")
+      ->check(CLI::Range(1.0, 10000.0));
   return run_program("quell_shaper_floor", app, argc, argv, [&] {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
@@ -85,14 +96,16 @@ int main(int argc, char** argv) {
         x.p[k] = std::clamp(x.p[k], 0.5, 1.0);
         x.p[k + 1] = std::clamp(x.p[k + 1], 0.3 * half, 2.2 * half);
       }
+      if (hold_swing_t2_ms > 0) x.p[1] = 1e-3 * hold_swing_t2_ms;
       const quell_Trial trial = campaign.make_trial(
           index, "list", {two_impulse(x.p[0], x.p[1]), two_impulse(x.p[2], x.p[3]), two_impulse(x.p[4], x.p[5])});
       x.M = campaign.measure_run(index++, "list", trial, execute(trial)).M;
       ++trials;
     };
     Point best;
+    const int swing_t2_points = hold_swing_t2_ms > 0 ? 1 : grid;
     for (int a = 0; a < grid; ++a)
-      for (int b = 0; b < grid; ++b)
+      for (int b = 0; b < swing_t2_points; ++b)
         for (int c = 0; c < grid; ++c)
           for (int d = 0; d < grid; ++d) {
             const double s = 1.0 / (grid - 1);
@@ -105,19 +118,20 @@ int main(int argc, char** argv) {
                 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
     // Pattern search: try ± a step on each parameter, keep any improvement, halve the steps
     // when none improves, until they fall below 0.5 % of A1 and 0.5 % of T2.
-    auto pattern_search = [&](int parameters) {
+    auto pattern_search = [&](int parameters, Point& from) {
       std::array<double, 6> step{0.45 / (grid - 1), 0.5 * half_period[0] / (grid - 1),
                                  0.45 / (grid - 1), 0.5 * half_period[1] / (grid - 1),
                                  0.45 / (grid - 1), 0.5 * half_period[1] / (grid - 1)};
       while (step[0] > 0.005) {
         bool improved = false;
         for (int k = 0; k < parameters; ++k) {
+          if (k == 1 && hold_swing_t2_ms > 0) continue;
           for (double sign : {1.0, -1.0}) {
-            Point x = best;
+            Point x = from;
             x.p[k] += sign * step[k];
             evaluate(x);
-            if (x.M < best.M) {
-              best = x;
+            if (x.M < from.M) {
+              from = x;
               improved = true;
             }
           }
@@ -126,14 +140,38 @@ int main(int argc, char** argv) {
           for (auto& s : step) s /= 2;
       }
     };
-    pattern_search(4);
+    pattern_search(4, best);
     std::printf("floor  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, arm A1 %.3f T2 %.1f ms (%d trials)\n",
                 best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
-    if (separate_arm) {
+    if (separate_arm || restarts > 0) {
       apart = true;
-      pattern_search(6);
+      pattern_search(6, best);
       std::printf(
           "apart  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 %.3f T2 "
+          "%.1f ms (%d trials)\n",
+          best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], best.p[4], 1e3 * best.p[5],
+          trials);
+    }
+    std::mt19937_64 random(config.campaign.seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int r = 1; r <= restarts; ++r) {
+      Point start;
+      for (int k : {0, 2, 4}) {
+        start.p[k] = 0.5 + 0.5 * unit(random);
+        start.p[k + 1] = half_period[k == 0 ? 0 : 1] * (0.3 + 1.9 * unit(random));
+      }
+      evaluate(start);
+      pattern_search(6, start);
+      std::printf(
+          "restart %d: M = %.4f = %.3f x M_none at swing %.3f %.1f ms, theta2 %.3f %.1f ms, theta3 %.3f %.1f ms\n", r,
+          start.M, start.M / M_none, start.p[0], 1e3 * start.p[1], start.p[2], 1e3 * start.p[3], start.p[4],
+          1e3 * start.p[5]);
+      std::fflush(stdout);
+      if (start.M < best.M) best = start;
+    }
+    if (restarts > 0) {
+      std::printf(
+          "lowest M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 %.3f T2 "
           "%.1f ms (%d trials)\n",
           best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], best.p[4], 1e3 * best.p[5],
           trials);
