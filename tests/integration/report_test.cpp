@@ -83,6 +83,16 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
         << "run " << run["index"];
   }
 
+  // Every clipped update says so, as the launcher's run lines do (this launch has some).
+  std::size_t clipped = 0, said = 0;
+  for (const auto& run : summary["runs"]) {
+    if (!run.contains("clipped")) continue;
+    for (const auto& c : run["clipped"]) clipped += c.get<bool>() ? 1 : 0;
+  }
+  for (auto at = md.find("(clipped)"); at != std::string::npos; at = md.find("(clipped)", at + 1)) ++said;
+  EXPECT_GT(clipped, 0u) << "the launch no longer clips an update: choose one that does";
+  EXPECT_EQ(said, clipped) << md;
+
   // deploy/report redraws from the outputs alone.
   for (const char* figure : kFigures) std::filesystem::remove(out + "/" + figure);
   std::filesystem::remove(out + "/report.md");
