@@ -34,7 +34,8 @@ add_executable(quell_common_test
   test/validate_test.cpp
   test/peer_table_test.cpp
   test/digest_test.cpp
-  test/config_test.cpp)
+  test/config_test.cpp
+  test/cli_test.cpp)
 target_compile_definitions(quell_common_test PRIVATE QUELL_LOOPBACK_XML_PATH="${QUELL_LOOPBACK_XML}")
 target_link_libraries(quell_common_test PRIVATE quell_common quell_test_support quell_warnings)
 gtest_discover_tests(quell_common_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

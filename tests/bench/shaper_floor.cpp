@@ -21,6 +21,7 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/cli.hpp"
 #include "quell/learner/campaign.hpp"
 #include "quell/learner/launch_config.hpp"
 #include "quell/node.hpp"
@@ -56,9 +57,12 @@ int main(int argc, char** argv) {
   bool separate_arm = false;
   int restarts = 0;
   double hold_swing_t2_ms = 0;
-  app.add_option("--grid", grid, "coarse grid points per parameter")->check(CLI::Range(2, 20));
+  app.add_option("--grid", grid, "coarse grid points per parameter")
+      ->transform(decimal<int>())
+      ->check(CLI::Range(2, 20));
   app.add_flag("--separate-arm", separate_arm, "then search θ2 and θ3 apart (six parameters)");
   app.add_option("--restarts", restarts, "then search the six parameters from this many random points")
+      ->transform(decimal<int>())
       ->check(CLI::Range(0, 1000));
   app.add_option("--hold-swing-t2-ms", hold_swing_t2_ms, "fix the swing's T2 [ms] (its A1 stays free)")
       ->check(CLI::Range(1.0, 10000.0));

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "quell/cli.hpp"
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
 #include "quell/learner/learning_db.hpp"
@@ -140,9 +141,15 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--mode", f.mode,
                  "all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
   app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
-  app.add_option("--payload", f.payload, "payload [kg], 0-200");
-  app.add_option("--trials", f.trials, "LIST trial budget");
-  app.add_option("--seed", f.seed, "seed of every random source");
+  // Given or not is told apart by the optionals: any value typed, -1 too, is a value to check.
+  app.add_option_function<double>(
+      "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-200");
+  app.add_option_function<int64_t>(
+         "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST trial budget")
+      ->transform(decimal<int64_t>());
+  app.add_option_function<int64_t>(
+         "--seed", [&f](const int64_t& n) { f.seed = n; }, "seed of every random source")
+      ->transform(decimal<int64_t>());
   app.add_option("--deployment", f.deployment, "processes, single or netns");
   app.add_flag("--secure", f.secure, "DDS Security (issue #7)");
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
@@ -237,8 +244,8 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   std::optional<StoredLaunch> stored;
   if (!given.resume.empty()) {
     // Everything but the placement comes from the interrupted launch.
-    if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload != -1 ||
-        given.seed != -1 || given.trials != -1 || (!given.out.empty() && given.out != given.resume)) {
+    if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload || given.seed ||
+        given.trials || (!given.out.empty() && given.out != given.resume)) {
       throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
     }
     try {
@@ -269,19 +276,19 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
   if (given.plots != 0) config.plots = given.plots > 0;
   if (!given.external.empty()) config.external_list = given.external;
-  if (f.payload != -1) {
-    if (!(f.payload >= 0 && f.payload <= 200))
-      throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(f.payload));
-    config.campaign.payload_kg = f.payload;
+  if (f.payload) {
+    if (!(*f.payload >= 0 && *f.payload <= 200))
+      throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(*f.payload));
+    config.campaign.payload_kg = *f.payload;
   }
-  if (f.seed != -1) {
-    if (f.seed < 0) throw ConfigError("--seed must be >= 0");
-    config.campaign.seed = static_cast<uint64_t>(f.seed);
+  if (f.seed) {
+    if (*f.seed < 0) throw ConfigError("--seed must be in [0, 2^63 - 1], got " + std::to_string(*f.seed));
+    config.campaign.seed = static_cast<uint64_t>(*f.seed);
   }
-  if (f.trials != -1) {
-    if (f.trials < 1 || f.trials > 1000)
-      throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(f.trials));
-    config.list_trials = f.trials;
+  if (f.trials) {
+    if (*f.trials < 1 || *f.trials > 1000)
+      throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(*f.trials));
+    config.list_trials = *f.trials;
   }
   if (f.secure) config.secure = true;
   finalise(config);

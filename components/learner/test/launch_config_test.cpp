@@ -94,6 +94,44 @@ TEST(LaunchConfig, BadValuesAreNamed) {
   EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
 }
 
+// The numbers of the command line as typed: -1 is a value (refused), not "not given"; decimal
+// digits only (CLI11 alone reads 010 as octal 8 and saturates 2^63 to INT64_MAX).
+TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
+  // The launcher's path: CLI11 parses into the flags, resolve_launch checks them.
+  auto parse = [](std::vector<std::string> args) -> std::pair<LaunchFlags, std::string> {
+    CLI::App app;
+    LaunchFlags flags;
+    add_launch_flags(app, flags);
+    args.insert(args.begin(), "quell-launch");
+    std::vector<char*> argv;
+    argv.reserve(args.size());
+    for (auto& a : args) argv.push_back(a.data());
+    try {
+      app.parse(static_cast<int>(argv.size()), argv.data());
+    } catch (const CLI::ParseError& e) {
+      return {flags, e.what()};
+    }
+    return {flags, error_of(flags)};
+  };
+  EXPECT_EQ(parse({"--seed", "-1"}).second, "--seed must be in [0, 2^63 - 1], got -1");
+  EXPECT_EQ(parse({"--trials", "-1"}).second, "--trials must be in [1, 1000], got -1");
+  EXPECT_EQ(parse({"--payload", "-1"}).second, "--payload must be in [0, 200] kg, got -1.000000");
+  EXPECT_NE(parse({"--seed", "0x10"}).second.find("'0x10' is not a decimal integer"), std::string::npos);
+  EXPECT_NE(parse({"--seed", "9223372036854775808"}).second.find("'9223372036854775808' is out of range"),
+            std::string::npos);
+  EXPECT_NE(parse({"--trials", "1.5"}).second.find("'1.5' is not a decimal integer"), std::string::npos);
+  const auto [octal_looking, no_error] = parse({"--seed", "010", "--trials", "0012"});
+  EXPECT_EQ(no_error, "(no error)");
+  EXPECT_EQ(octal_looking.seed, 10);
+  EXPECT_EQ(octal_looking.trials, 12);
+  const auto [largest, fine] = parse({"--seed", "9223372036854775807"});
+  EXPECT_EQ(fine, "(no error)");
+  EXPECT_EQ(resolve_launch(largest, QUELL_DEFAULT_CONFIG).campaign.seed, 9223372036854775807ULL);
+  const auto [none_given, ok] = parse({});
+  EXPECT_FALSE(none_given.seed || none_given.trials || none_given.payload);
+  EXPECT_EQ(resolve_launch(none_given, QUELL_DEFAULT_CONFIG).campaign.seed, 1u) << "the file's seed";
+}
+
 // [list] initial_a1, initial_t2_s: a user's own Step 1, checked like every key, and part of
 // the launch's fingerprint.
 TEST(LaunchConfig, AUsersOwnStartingPointIsCheckedAndKept) {

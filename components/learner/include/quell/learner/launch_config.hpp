@@ -53,8 +53,8 @@ void finalise(LaunchConfig& config);
 // The command-line flags of a launch (ARCHITECTURE.md), each overriding a key of the file.
 struct LaunchFlags {
   std::string config_file, out, mode, trajectory, deployment;
-  double payload = -1;
-  int64_t seed = -1, trials = -1;
+  std::optional<double> payload;  // each empty when not given
+  std::optional<int64_t> seed, trials;
   bool secure = false;
   std::string resume;    // DIR of an interrupted launch: continue it (only --deployment may change)
   std::string external;  // --external: comma list (run.external)

@@ -1,0 +1,48 @@
+// The nodes' numeric options read as typed (quell/cli.hpp): decimal digits within the type's
+// range, so that no octal, hex or saturated value runs in place of the one typed.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "quell/node.hpp"
+
+namespace quell {
+namespace {
+
+// The error CLI11 raises for these node arguments, or "" when they parse.
+std::string parse(NodeOptions& options, std::vector<std::string> args) {
+  CLI::App app;
+  add_node_options(app, options);
+  args.insert(args.begin(), "node");
+  std::vector<char*> argv;
+  argv.reserve(args.size());
+  for (auto& a : args) argv.push_back(a.data());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NodeOptions, NumbersAreDecimalAsTyped) {
+  NodeOptions o;
+  EXPECT_EQ(parse(o, {"--domain", "010", "--robot", "007", "--stall-timeout-ms", "01500"}), "");
+  EXPECT_EQ(o.domain, 10u) << "not octal 8";
+  EXPECT_EQ(o.robot, 7u);
+  EXPECT_EQ(o.stall_timeout_ms, 1500);
+}
+
+TEST(NodeOptions, WhatIsNoDecimalNumberInRangeIsRefusedByName) {
+  NodeOptions o;
+  EXPECT_EQ(parse(o, {"--stall-timeout-ms", "0x400"}), "--stall-timeout-ms: '0x400' is not a decimal integer");
+  EXPECT_EQ(parse(o, {"--robot", "-1"}), "--robot: '-1' is not a decimal integer");
+  EXPECT_EQ(parse(o, {"--robot", "4294967296"}), "--robot: '4294967296' is out of range");
+  EXPECT_EQ(parse(o, {"--domain", " 1"}), "--domain: ' 1' is not a decimal integer");
+  EXPECT_NE(parse(o, {"--domain", "231"}), "") << "and the range check still applies";
+  EXPECT_EQ(o.robot, 0u) << "nothing refused was taken";
+}
+
+}  // namespace
+}  // namespace quell
