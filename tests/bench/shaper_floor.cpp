@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
       ->transform(decimal<int>())
       ->check(CLI::Range(0, 1000));
   app.add_option("--hold-swing-t2-ms", hold_swing_t2_ms, "fix the swing's T2 [ms] (its A1 stays free)")
+      ->transform(decimal_number())
       ->check(CLI::Range(1.0, 10000.0));
   return run_program("quell_shaper_floor", app, argc, argv, [&] {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);

@@ -143,7 +143,8 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
   // Given or not is told apart by the optionals: any value typed, -1 too, is a value to check.
   app.add_option_function<double>(
-      "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-200");
+         "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-200")
+      ->transform(decimal_number());
   app.add_option_function<int64_t>(
          "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST trial budget")
       ->transform(decimal<int64_t>());

@@ -120,6 +120,9 @@ TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
   EXPECT_NE(parse({"--seed", "9223372036854775808"}).second.find("'9223372036854775808' is out of range"),
             std::string::npos);
   EXPECT_NE(parse({"--trials", "1.5"}).second.find("'1.5' is not a decimal integer"), std::string::npos);
+  EXPECT_NE(parse({"--payload", "0x10"}).second.find("'0x10' is not a decimal number"), std::string::npos);
+  EXPECT_EQ(parse({"--payload", "nan"}).second, "--payload must be in [0, 200] kg, got nan");
+  EXPECT_EQ(parse({"--payload", "6e1"}).first.payload, 60.0);
   const auto [octal_looking, no_error] = parse({"--seed", "010", "--trials", "0012"});
   EXPECT_EQ(no_error, "(no error)");
   EXPECT_EQ(octal_looking.seed, 10);

@@ -1,7 +1,7 @@
 // Command-line numbers read as a user means them. CLI11 converts integers with base 0
 // (strtoll): "010" is read as octal 8 and "0x10" as 16, and a value past the type's range
-// saturates (2^63 becomes INT64_MAX) without an error. Each would silently run something other
-// than what was typed.
+// saturates (2^63 becomes INT64_MAX) without an error; its strtold reads "0x10" as 16.0. Each
+// would silently run something other than what was typed.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -28,6 +28,21 @@ CLI::Validator decimal() {
         return {};
       },
       "DECIMAL");
+}
+
+// A transform for a floating-point option: a decimal number (digits, point, exponent; no hex).
+// Its range is the option's own check.
+inline CLI::Validator decimal_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value{};
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value, std::chars_format::general);
+        if (error == std::errc::result_out_of_range) return "'" + text + "' is out of range";
+        if (text.empty() || error != std::errc() || stop != end) return "'" + text + "' is not a decimal number";
+        return {};
+      },
+      "NUMBER");
 }
 
 }  // namespace quell
