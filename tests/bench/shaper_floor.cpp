@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
       ->transform(decimal<int>())
       ->check(CLI::Range(2, 20));
   app.add_flag("--separate-arm", separate_arm, "then search θ2 and θ3 apart (six parameters)");
-  app.add_option("--restarts", restarts, "then search the six parameters from this many random points")
+  app.add_option("--restarts", restarts,
+                 "then search the six parameters from this many random points (implies --separate-arm)")
       ->transform(decimal<int>())
       ->check(CLI::Range(0, 1000));
   app.add_option("--hold-swing-t2-ms", hold_swing_t2_ms, "fix the swing's T2 [ms] (its A1 stays free)")
@@ -168,8 +169,9 @@ int main(int argc, char** argv) {
       evaluate(start);
       pattern_search(6, start);
       std::printf(
-          "restart %d: M = %.4f = %.3f x M_none at swing %.3f %.1f ms, theta2 %.3f %.1f ms, theta3 %.3f %.1f ms\n", r,
-          start.M, start.M / M_none, start.p[0], 1e3 * start.p[1], start.p[2], 1e3 * start.p[3], start.p[4],
+          "restart %d: M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 "
+          "%.3f T2 %.1f ms\n",
+          r, start.M, start.M / M_none, start.p[0], 1e3 * start.p[1], start.p[2], 1e3 * start.p[3], start.p[4],
           1e3 * start.p[5]);
       std::fflush(stdout);
       if (start.M < best.M) best = start;

@@ -37,7 +37,10 @@ TEST(NodeOptions, NumbersAreDecimalAsTyped) {
 TEST(NodeOptions, WhatIsNoDecimalNumberInRangeIsRefusedByName) {
   NodeOptions o;
   EXPECT_EQ(parse(o, {"--stall-timeout-ms", "0x400"}), "--stall-timeout-ms: '0x400' is not a decimal integer");
-  EXPECT_EQ(parse(o, {"--robot", "-1"}), "--robot: '-1' is not a decimal integer");
+  EXPECT_EQ(parse(o, {"--robot", "-1"}), "--robot: '-1' must not be negative");
+  EXPECT_EQ(parse(o, {"--robot", "0x10"}), "--robot: '0x10' is not a decimal integer") << "CLI11 alone reads 16";
+  EXPECT_EQ(parse(o, {"--domain", "+5"}), "--domain: '+5' is not a decimal integer");
+  EXPECT_EQ(parse(o, {"--domain", "-0"}), "--domain: '-0' must not be negative");
   EXPECT_EQ(parse(o, {"--robot", "4294967296"}), "--robot: '4294967296' is out of range");
   EXPECT_EQ(parse(o, {"--domain", " 1"}), "--domain: ' 1' is not a decimal integer");
   EXPECT_NE(parse(o, {"--domain", "231"}), "") << "and the range check still applies";

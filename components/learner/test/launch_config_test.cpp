@@ -120,8 +120,9 @@ TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
   EXPECT_NE(parse({"--seed", "9223372036854775808"}).second.find("'9223372036854775808' is out of range"),
             std::string::npos);
   EXPECT_NE(parse({"--trials", "1.5"}).second.find("'1.5' is not a decimal integer"), std::string::npos);
-  EXPECT_NE(parse({"--payload", "0x10"}).second.find("'0x10' is not a decimal number"), std::string::npos);
-  EXPECT_EQ(parse({"--payload", "nan"}).second, "--payload must be in [0, 200] kg, got nan");
+  EXPECT_NE(parse({"--payload", "0x10"}).second.find("'0x10' is not a finite decimal number"), std::string::npos);
+  EXPECT_NE(parse({"--payload", "nan"}).second.find("'nan' is not a finite decimal number"), std::string::npos);
+  EXPECT_NE(parse({"--payload", "inf"}).second.find("'inf' is not a finite decimal number"), std::string::npos);
   EXPECT_EQ(parse({"--payload", "6e1"}).first.payload, 60.0);
   const auto [octal_looking, no_error] = parse({"--seed", "010", "--trials", "0012"});
   EXPECT_EQ(no_error, "(no error)");
@@ -130,6 +131,10 @@ TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
   const auto [largest, fine] = parse({"--seed", "9223372036854775807"});
   EXPECT_EQ(fine, "(no error)");
   EXPECT_EQ(resolve_launch(largest, QUELL_DEFAULT_CONFIG).campaign.seed, 9223372036854775807ULL);
+  // With --resume every value comes from the stored launch: a numeric flag beside it, even -1
+  // (before: "not given"), is refused.
+  EXPECT_EQ(parse({"--resume", test::test_dir(), "--seed", "-1"}).second,
+            "--resume DIR continues a launch as it was started: only --deployment may be given with it");
   const auto [none_given, ok] = parse({});
   EXPECT_FALSE(none_given.seed || none_given.trials || none_given.payload);
   EXPECT_EQ(resolve_launch(none_given, QUELL_DEFAULT_CONFIG).campaign.seed, 1u) << "the file's seed";

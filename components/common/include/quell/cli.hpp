@@ -7,8 +7,10 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <string>
 #include <system_error>
+#include <type_traits>
 
 namespace quell {
 
@@ -19,6 +21,9 @@ template <typename T>
 CLI::Validator decimal() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
+        if constexpr (std::is_unsigned_v<T>) {
+          if (!text.empty() && text.front() == '-') return "'" + text + "' must not be negative";
+        }
         T value{};
         const char* end = text.data() + text.size();
         const auto [stop, error] = std::from_chars(text.data(), end, value, 10);
@@ -27,11 +32,12 @@ CLI::Validator decimal() {
         text = std::to_string(value);
         return {};
       },
-      "DECIMAL");
+      "");  // no description: CLI11 would append it to the option's type in --help
 }
 
-// A transform for a floating-point option: a decimal number (digits, point, exponent; no hex).
-// Its range is the option's own check.
+// A transform for a floating-point option: a finite decimal number (digits, point, exponent),
+// no hex, no nan or inf (CLI::Range lets a NaN through: both its comparisons are false). Its
+// range is the option's own check.
 inline CLI::Validator decimal_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
@@ -39,10 +45,11 @@ inline CLI::Validator decimal_number() {
         const char* end = text.data() + text.size();
         const auto [stop, error] = std::from_chars(text.data(), end, value, std::chars_format::general);
         if (error == std::errc::result_out_of_range) return "'" + text + "' is out of range";
-        if (text.empty() || error != std::errc() || stop != end) return "'" + text + "' is not a decimal number";
+        if (text.empty() || error != std::errc() || stop != end || !std::isfinite(value))
+          return "'" + text + "' is not a finite decimal number";
         return {};
       },
-      "NUMBER");
+      "");  // no description: CLI11 would append it to the option's type in --help
 }
 
 }  // namespace quell
