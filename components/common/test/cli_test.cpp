@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "command_line.hpp"
 #include "quell/node.hpp"
 
 namespace quell {
@@ -14,16 +16,7 @@ namespace {
 std::string parse(NodeOptions& options, std::vector<std::string> args) {
   CLI::App app;
   add_node_options(app, options);
-  args.insert(args.begin(), "node");
-  std::vector<char*> argv;
-  argv.reserve(args.size());
-  for (auto& a : args) argv.push_back(a.data());
-  try {
-    app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError& e) {
-    return e.what();
-  }
-  return "";
+  return test::parse_command_line(app, std::move(args));
 }
 
 TEST(NodeOptions, NumbersAreDecimalAsTyped) {

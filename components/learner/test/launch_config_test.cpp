@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 
+#include "command_line.hpp"
 #include "process.hpp"
 #include "quell/config.hpp"
 
@@ -102,16 +104,8 @@ TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
     CLI::App app;
     LaunchFlags flags;
     add_launch_flags(app, flags);
-    args.insert(args.begin(), "quell-launch");
-    std::vector<char*> argv;
-    argv.reserve(args.size());
-    for (auto& a : args) argv.push_back(a.data());
-    try {
-      app.parse(static_cast<int>(argv.size()), argv.data());
-    } catch (const CLI::ParseError& e) {
-      return {flags, e.what()};
-    }
-    return {flags, error_of(flags)};
+    const std::string refused = test::parse_command_line(app, std::move(args));
+    return {flags, refused.empty() ? error_of(flags) : refused};
   };
   EXPECT_EQ(parse({"--seed", "-1"}).second, "--seed must be in [0, 2^63 - 1], got -1");
   EXPECT_EQ(parse({"--trials", "-1"}).second, "--trials must be in [1, 1000], got -1");
