@@ -18,6 +18,7 @@
 #include <array>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
@@ -146,17 +147,21 @@ int main(int argc, char** argv) {
           for (auto& s : step) s /= 2;
       }
     };
+    // A six-parameter result, flushed: a long search shows each as it ends.
+    auto print_six = [&](const char* label, const Point& x) {
+      std::printf(
+          "%s M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 %.3f T2 "
+          "%.1f ms (%d trials)\n",
+          label, x.M, x.M / M_none, x.p[0], 1e3 * x.p[1], x.p[2], 1e3 * x.p[3], x.p[4], 1e3 * x.p[5], trials);
+      std::fflush(stdout);
+    };
     pattern_search(4, best);
     std::printf("floor  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, arm A1 %.3f T2 %.1f ms (%d trials)\n",
                 best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], trials);
     if (separate_arm || restarts > 0) {
       apart = true;
       pattern_search(6, best);
-      std::printf(
-          "apart  M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 %.3f T2 "
-          "%.1f ms (%d trials)\n",
-          best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], best.p[4], 1e3 * best.p[5],
-          trials);
+      print_six("apart ", best);
     }
     std::mt19937_64 random(config.campaign.seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -168,21 +173,10 @@ int main(int argc, char** argv) {
       }
       evaluate(start);
       pattern_search(6, start);
-      std::printf(
-          "restart %d: M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 "
-          "%.3f T2 %.1f ms\n",
-          r, start.M, start.M / M_none, start.p[0], 1e3 * start.p[1], start.p[2], 1e3 * start.p[3], start.p[4],
-          1e3 * start.p[5]);
-      std::fflush(stdout);
+      print_six(("restart " + std::to_string(r) + ":").c_str(), start);
       if (start.M < best.M) best = start;
     }
-    if (restarts > 0) {
-      std::printf(
-          "lowest M = %.4f = %.3f x M_none at swing A1 %.3f T2 %.1f ms, theta2 A1 %.3f T2 %.1f ms, theta3 A1 %.3f T2 "
-          "%.1f ms (%d trials)\n",
-          best.M, best.M / M_none, best.p[0], 1e3 * best.p[1], best.p[2], 1e3 * best.p[3], best.p[4], 1e3 * best.p[5],
-          trials);
-    }
+    if (restarts > 0) print_six("lowest", best);
     return kExitOk;
   });
 }
