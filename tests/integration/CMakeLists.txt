@@ -71,3 +71,12 @@ target_compile_definitions(security_test PRIVATE
   QUELL_TSHARK_BIN="${TSHARK}")
 add_dependencies(security_test quell-launch topic_injector)
 gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+
+# MLIST end to end: its targets, deployments, TrialResult, resume.
+add_executable(mlist_test mlist_test.cpp)
+target_link_libraries(mlist_test PRIVATE quell_test_support quell_common nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(mlist_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(mlist_test quell-launch)
+gtest_discover_tests(mlist_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)

@@ -59,8 +59,8 @@ TEST(Validate, AnImpossibleTrialIsRefusedNamingTheFieldAndTheRange) {
             "shaper[0]: amplitudes sum to 1.1, not 1 (the move would end elsewhere)");
   EXPECT_EQ(reason_after([](auto& t) { t.shaper[0].amplitude[1] = kNaN; }),
             "shaper[0].amplitude[1] = nan is not finite");
-  EXPECT_EQ(reason_after([](auto& t) { t.shaper[0].impulse_count = 9; }),
-            "shaper[0].impulse_count = 9 is outside [1, 5]");
+  EXPECT_EQ(reason_after([](auto& t) { t.shaper[0].impulse_count = 65; }),
+            "shaper[0].impulse_count = 65 is outside [1, 64]");
   EXPECT_EQ(reason_after([](auto& t) {
               const int32_t bogus = 42;  // as a sample off the wire may hold it
               std::memcpy(&t.shaper[0].type, &bogus, sizeof bogus);

@@ -3,6 +3,7 @@
 // measures; writes summary.json and runs/ as each run completes.
 //
 //   quell-learner [--domain D] [--robot R] [launch flags: --config --out --mode --trajectory ...]
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -45,8 +46,14 @@ quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& 
     a.phi_valid = r.phi && r.phi_valid[i];
     a.rule = r.rule ? static_cast<quell_UpdateRule>((*r.rule)[i]) : quell_RULE_NONE;
     a.clipped = r.clipped[i];
+    a.impulse_count = static_cast<uint8_t>(std::min<std::size_t>(sh.A.size(), quell_MAX_IMPULSES));
+    for (std::size_t k = 0; k < a.impulse_count; ++k) {
+      a.amplitude[k] = sh.A[k];
+      a.time_s[k] = k < sh.T.size() ? sh.T[k] : 0.0;
+    }
   }
   quell::lockstep::copy_text(out.accel_sha256, r.accel_sha256);
+  out.predicted_M = r.mlist ? r.mlist->predicted_M : 0.0;
   return out;
 }
 

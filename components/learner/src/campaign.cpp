@@ -54,7 +54,7 @@ std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode
 }
 
 bool is_mode(const std::string& name) {
-  if (name == "none" || name == "ist" || name == "tvist" || name == "list") return true;
+  if (name == "none" || name == "ist" || name == "tvist" || name == "list" || name == "mlist") return true;
   try {
     shaper::parse_shaper_kind(name);
     return true;
@@ -158,10 +158,10 @@ quell_ShaperType idl_type(shaper::ShaperKind kind) {
 
 // The names of summary.json and the command line, one per IDL shaper type.
 constexpr std::pair<quell_ShaperType, const char*> kShaperTypeNames[] = {
-    {quell_SHAPER_NONE, "none"},         {quell_SHAPER_ZV, "zv"},   {quell_SHAPER_ZVD, "zvd"},
-    {quell_SHAPER_MZV, "mzv"},           {quell_SHAPER_EI, "ei"},   {quell_SHAPER_EI_2HUMP, "2hump_ei"},
-    {quell_SHAPER_EI_3HUMP, "3hump_ei"}, {quell_SHAPER_IST, "ist"}, {quell_SHAPER_TVIST, "tvist"},
-    {quell_SHAPER_LIST, "list"}};
+    {quell_SHAPER_NONE, "none"},         {quell_SHAPER_ZV, "zv"},      {quell_SHAPER_ZVD, "zvd"},
+    {quell_SHAPER_MZV, "mzv"},           {quell_SHAPER_EI, "ei"},      {quell_SHAPER_EI_2HUMP, "2hump_ei"},
+    {quell_SHAPER_EI_3HUMP, "3hump_ei"}, {quell_SHAPER_IST, "ist"},    {quell_SHAPER_TVIST, "tvist"},
+    {quell_SHAPER_LIST, "list"},         {quell_SHAPER_MLIST, "mlist"}};
 }  // namespace
 
 const char* shaper_type_name(quell_ShaperType type) {
@@ -251,6 +251,17 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
   r.M = m.M;
   r.M_axis = m.M_axis;
   r.M_arm = m.M_arm;
+  const std::vector<double> norm = norm_of(nu);
+  const auto first = static_cast<std::size_t>(std::ceil(window_.start_s / config_.dt_s - 1e-9));
+  if (index == 0) {
+    const auto last =
+        std::min(norm.size() - 1, static_cast<std::size_t>((window_.start_s + window_.length_s) / config_.dt_s + 1e-9));
+    baseline_peak_ = *std::max_element(norm.begin() + static_cast<std::ptrdiff_t>(first),
+                                       norm.begin() + static_cast<std::ptrdiff_t>(last) + 1);
+  }
+  std::size_t settled = norm.size();
+  while (settled > first && norm[settled - 1] < 0.05 * baseline_peak_) --settled;
+  r.settling_s = static_cast<double>(std::max(settled, first) - first) * config_.dt_s;
   if (index > 0) {
     const AxisVibration axes = split_by_axis(nu, jacobian_final_, theta1_final_);
     Vector3 phi = Vector3::Zero();
@@ -271,6 +282,7 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
     r.phi = phi;
   } else {
     baseline_ = split_by_axis(nu, jacobian_final_, theta1_final_);
+    baseline_nu_ = nu;
   }
   r.samples = std::move(samples);
   return r;
@@ -329,6 +341,10 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
     if (mode == "none") continue;
     if (mode == "list") {
       run_list(index, runs, execute, on_run, history);
+      continue;
+    }
+    if (mode == "mlist") {
+      run_mlist(index, runs, execute, on_run, history);
       continue;
     }
     const quell_Trial trial = make_trial(index, mode, design_shapers(mode));
@@ -484,6 +500,57 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
       }  // else the group goes on from its Step 1, this trial spent
     }
     if (!best || r.M < best->M) best = Best{r.M, params};
+  }
+}
+
+void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
+                         const RunObserver& on_run, const std::vector<RunRecord>& history) {
+  // The FIR shaper adds no more delay than 3-hump EI at the lowest identified mode, the longest
+  // of the standard robust shapers a user would try.
+  std::optional<IdentifiedMode> lowest;
+  for (const auto& m : identified_) {
+    if (m && (!lowest || m->natural_hz < lowest->natural_hz)) lowest = m;
+  }
+  MlistSettings settings = config_.mlist;
+  if (lowest) {
+    settings.max_duration_s =
+        shaper::design(shaper::ShaperKind::kEi3Hump, lowest->natural_hz, lowest->damping_ratio).back().time_s;
+  }
+  std::optional<MlistLearner> learner;
+  if (lowest) learner.emplace(baseline_nu_, config_.dt_s, window_, settings);
+  for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
+    // Nothing rings clearly: one trial, unshaped.
+    const bool final = !learner || k == config_.mlist_trials || (k > 1 && learner->converged());
+    const std::vector<double> unshaped{1.0};
+    const std::vector<double>& a = !learner ? unshaped : final ? learner->best() : learner->next();
+    const double spacing = learner ? learner->tap_spacing_s() : 0;
+    shaper::ImpulseSequence fir;
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      if (a[j] > 0) fir.push_back({a[j], static_cast<double>(j) * spacing});
+    }
+    std::array<quell_AxisShaper, 3> shapers = design_shapers("none");
+    for (int i = 0; i < 3; ++i) {
+      if (moving_[i]) shapers[i] = from_impulses(quell_SHAPER_MLIST, fir, 0, 0);
+    }
+    const quell_Trial trial = make_trial(index, "mlist", shapers);
+    RunRecord r = run_one(index, "mlist", trial, execute, history);
+    MlistRecord m;
+    m.step = final ? MlistStep::kBest : learner->step();
+    m.predicted_M = !learner ? runs.front().M : final ? learner->best_M() : learner->predicted_M();
+    if (learner && !final && m.step == MlistStep::kStep) m.trust_radius = learner->trust_radius();
+    r.mlist = m;
+    if (!final) {
+      if (r.samples.size() != tick_count_) {
+        throw std::runtime_error("learning.db: MLIST run " + std::to_string(index) +
+                                 " has no samples: its learner cannot be replayed");
+      }
+      learner->observe(residual_vibration(r.samples, config_.dt_s));
+    }
+    runs.push_back(r);
+    on_run(runs.back(), replays(index, history));
+    release_samples(runs.back());
+    ++index;
+    if (final) return;
   }
 }
 

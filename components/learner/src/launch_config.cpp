@@ -82,7 +82,7 @@ LaunchConfig load_launch_config(const std::string& path) {
 std::vector<std::string> expand_modes(const std::string& mode) {
   std::vector<std::string> out{"none"};
   if (mode == "all") {
-    out.insert(out.end(), {"ist", "tvist", "list"});
+    out.insert(out.end(), {"ist", "tvist", "list", "mlist"});
     return out;
   }
   std::string::size_type start = 0;
@@ -93,7 +93,7 @@ std::vector<std::string> expand_modes(const std::string& mode) {
     if (name.empty()) continue;
     if (!is_mode(name)) {
       throw ConfigError("--mode: unknown mode '" + name +
-                        "' (all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
+                        "' (all, or a comma list of none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
     }
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
   }
@@ -127,7 +127,7 @@ void finalise(LaunchConfig& c) {
   }
   c.campaign.trajectory = resolve_trajectory(c.campaign.trajectory_label);
   c.campaign.modes = expand_modes(c.mode);
-  c.campaign.list_trials = static_cast<uint32_t>(c.list_trials);
+  c.campaign.list_trials = c.campaign.mlist_trials = static_cast<uint32_t>(c.list_trials);
   c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
 }
 
@@ -146,7 +146,7 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
          "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-200")
       ->transform(decimal_number());
   app.add_option_function<int64_t>(
-         "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST trial budget")
+         "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST's and MLIST's trial budget, each")
       ->transform(decimal<int64_t>());
   app.add_option_function<int64_t>(
          "--seed", [&f](const int64_t& n) { f.seed = n; }, "seed of every random source")

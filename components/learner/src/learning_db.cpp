@@ -1,5 +1,7 @@
 #include "quell/learner/learning_db.hpp"
 
+#include <bit>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -10,7 +12,7 @@ namespace quell::learner {
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"
-constexpr int kSchemaVersion = 2;           // 2: each run's record carries M_arm
+constexpr int kSchemaVersion = 3;           // 2: each run's record carries M_arm; 3: MLIST runs keep their samples
 constexpr int kBusyTimeoutMs = 2000;
 
 std::string path_in(const std::string& dir) { return (std::filesystem::path(dir) / LearningDb::kFileName).string(); }
@@ -95,7 +97,7 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
   }
   if (out.fingerprint.empty())
     throw LearningDbError(path + ": the launch table has no fingerprint: not written by Quell");
-  Statement st(db, path, "SELECT idx, record FROM runs ORDER BY idx");
+  Statement st(db, path, "SELECT idx, record, samples FROM runs ORDER BY idx");
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
     const auto idx = static_cast<uint32_t>(sqlite3_column_int64(st.s, 0));
@@ -107,6 +109,22 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
       out.runs.push_back(run_from_json(nlohmann::json::parse(text_column(st.s, 1))));
     } catch (const std::exception& e) {
       throw LearningDbError(path + ": run " + std::to_string(idx) + " cannot be read: " + e.what());
+    }
+    if (sqlite3_column_type(st.s, 2) == SQLITE_BLOB) {
+      // MLIST's learner needs every trial's signal again: the samples, checked against the
+      // run's own digest.
+      const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(st.s, 2));
+      const void* blob = sqlite3_column_blob(st.s, 2);
+      RunRecord& r = out.runs.back();
+      if (bytes % sizeof(Vector3) != 0)
+        throw LearningDbError(path + ": run " + std::to_string(idx) + ": its samples are cut short");
+      r.samples.resize(bytes / sizeof(Vector3));
+      for (std::size_t n = 0; n < r.samples.size(); ++n)
+        std::memcpy(r.samples[n].data(), static_cast<const char*>(blob) + n * sizeof(Vector3), sizeof(Vector3));
+      if (accel_digest(r.samples) != r.accel_sha256) {
+        throw LearningDbError(path + ": run " + std::to_string(idx) +
+                              ": its samples do not give its digest (the file was altered)");
+      }
     }
   }
   if (rc != SQLITE_DONE) fail(db, path, "cannot read");
@@ -144,7 +162,7 @@ LearningDb LearningDb::create(const std::string& dir, const std::string& fingerp
       "CREATE TABLE runs (idx INTEGER PRIMARY KEY, mode TEXT NOT NULL, trial INTEGER NOT NULL, M REAL NOT NULL,"
       " M_axis1 REAL, M_axis2 REAL, M_axis3 REAL, A1_1 REAL, A1_2 REAL, A1_3 REAL, T2_1 REAL, T2_2 REAL, T2_3 REAL,"
       " phi1 REAL, phi2 REAL, phi3 REAL, rule1 TEXT, rule2 TEXT, rule3 TEXT, accel_sha256 TEXT NOT NULL,"
-      " record TEXT NOT NULL)");
+      " record TEXT NOT NULL, samples BLOB)");
   Statement st(db.db_, path, "INSERT INTO launch (key, value) VALUES (?1, ?2)");
   for (const auto& [key, value] : {std::pair<const char*, std::string>{"fingerprint", fingerprint},
                                    {"description", description},
@@ -197,7 +215,7 @@ void LearningDb::append(const RunRecord& r) {
     Statement st(
         db_, path_,
         "INSERT OR REPLACE INTO runs VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16,"
-        " ?17, ?18, ?19, ?20, ?21)");
+        " ?17, ?18, ?19, ?20, ?21, ?22)");
     sqlite3_bind_int64(st.s, 1, r.index);
     sqlite3_bind_text(st.s, 2, r.mode.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_int64(st.s, 3, r.trial);
@@ -215,6 +233,11 @@ void LearningDb::append(const RunRecord& r) {
     sqlite3_bind_text(st.s, 20, r.accel_sha256.c_str(), -1, SQLITE_TRANSIENT);
     const std::string record = run_to_json(r).dump();
     sqlite3_bind_text(st.s, 21, record.c_str(), -1, SQLITE_TRANSIENT);
+    // The samples as the digest reads them: IEEE doubles, little-endian, ax ay az per tick.
+    static_assert(std::endian::native == std::endian::little && sizeof(Vector3) == 3 * sizeof(double));
+    if (r.mode == "mlist" && !r.samples.empty()) {
+      sqlite3_bind_blob64(st.s, 22, r.samples.data(), r.samples.size() * sizeof(Vector3), SQLITE_TRANSIENT);
+    }
     if (sqlite3_step(st.s) != SQLITE_DONE) fail(db_, path_, "cannot write run " + std::to_string(r.index));
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);

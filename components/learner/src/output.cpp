@@ -1,5 +1,6 @@
 #include "quell/learner/output.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -48,6 +49,12 @@ nlohmann::json run_to_json(const RunRecord& r) {
   json shaper = json::object();
   for (int i = 0; i < 3; ++i)
     shaper[kAxisNames[i]] = {{"type", r.shaper[i].type}, {"A", r.shaper[i].A}, {"T", r.shaper[i].T}};
+  json mlist = nullptr;
+  if (r.mlist) {
+    mlist = {{"step", mlist_step_name(r.mlist->step)},
+             {"predicted_M", r.mlist->predicted_M},
+             {"trust_radius", r.mlist->trust_radius ? json(*r.mlist->trust_radius) : json(nullptr)}};
+  }
   json rule = nullptr;
   if (r.rule) rule = json::array({rule_name((*r.rule)[0]), rule_name((*r.rule)[1]), rule_name((*r.rule)[2])});
   return {{"index", r.index},
@@ -64,6 +71,8 @@ nlohmann::json run_to_json(const RunRecord& r) {
           {"peak_hz", vec(r.peak_hz)},
           {"rule", rule},
           {"clipped", r.clipped},
+          {"mlist", mlist},
+          {"settling_s", r.settling_s},
           {"accel_sha256", r.accel_sha256}};
 }
 
@@ -96,6 +105,14 @@ RunRecord run_from_json(const nlohmann::json& j) {
     r.rule = rules;
   }
   r.clipped = j.at("clipped").get<std::array<bool, 3>>();
+  r.settling_s = j.at("settling_s").get<double>();
+  if (const auto& m = j.at("mlist"); !m.is_null()) {
+    MlistRecord record;
+    record.step = parse_mlist_step(m.at("step").get<std::string>());
+    record.predicted_M = m.at("predicted_M").get<double>();
+    if (!m.at("trust_radius").is_null()) record.trust_radius = m.at("trust_radius").get<double>();
+    r.mlist = record;
+  }
   r.accel_sha256 = j.at("accel_sha256").get<std::string>();
   return r;
 }
@@ -109,6 +126,30 @@ CampaignResult result_of(const std::vector<RunRecord>& runs) {
     if (run.mode == "list") {
       r.M_list = run.M;
       ++r.list_trials;
+    }
+    if (run.mode == "mlist") {
+      r.M_mlist = run.M;
+      ++r.mlist_trials;
+      r.mlist_settling_s = run.settling_s;
+      r.mlist_duration_s = 0;
+      for (const auto& a : run.shaper) {
+        if (a.type == "mlist" && !a.T.empty()) r.mlist_duration_s = std::max(*r.mlist_duration_s, a.T.back());
+      }
+    }
+  }
+  // The trials MLIST took to come within 10 % of its final M.
+  uint32_t k = 0;
+  for (const auto& run : runs) {
+    if (run.mode != "mlist") continue;
+    ++k;
+    if (!r.mlist_trials_to_10pct && run.M <= 1.1 * *r.M_mlist) r.mlist_trials_to_10pct = k;
+  }
+  // The best fixed shaper of the launch: the lowest M of a mode that does not learn.
+  for (const auto& run : runs) {
+    if (run.mode == "none" || run.mode == "list" || run.mode == "mlist") continue;
+    if (!r.M_best_fixed || run.M < *r.M_best_fixed) {
+      r.M_best_fixed = run.M;
+      r.best_fixed = run.mode;
     }
   }
   return r;
@@ -163,11 +204,19 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
   }
   const CampaignResult res = result_of(runs);
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-  const json result = {{"M_none", opt(res.M_none)},
-                       {"M_ist", opt(res.M_ist)},
-                       {"M_tvist", opt(res.M_tvist)},
-                       {"M_list", opt(res.M_list)},
-                       {"list_trials", res.list_trials}};
+  const json result = {
+      {"M_none", opt(res.M_none)},
+      {"M_ist", opt(res.M_ist)},
+      {"M_tvist", opt(res.M_tvist)},
+      {"M_list", opt(res.M_list)},
+      {"list_trials", res.list_trials},
+      {"M_mlist", opt(res.M_mlist)},
+      {"mlist_trials", res.mlist_trials},
+      {"mlist_trials_to_10pct", res.mlist_trials_to_10pct ? json(*res.mlist_trials_to_10pct) : json(nullptr)},
+      {"mlist_duration_s", opt(res.mlist_duration_s)},
+      {"mlist_settling_s", opt(res.mlist_settling_s)},
+      {"best_fixed", res.best_fixed ? json(*res.best_fixed) : json(nullptr)},
+      {"M_best_fixed", opt(res.M_best_fixed)}};
   std::filesystem::create_directories(dir);
   write_atomically(std::filesystem::path(dir) / "summary.json",
                    [&](std::ostream& out) { write_summary_json(out, config, identified, result, runs); });
@@ -182,6 +231,11 @@ void print_run(const RunRecord& r) {
       std::printf("   %s A1 %.4f T2 %.2f ms %s%s", kAxisNames[i], r.shaper[i].A[0], 1e3 * r.shaper[i].T[1],
                   rule_name((*r.rule)[i]), r.clipped[i] ? " (clipped)" : "");
     }
+  }
+  if (r.mlist) {
+    const auto& a = r.shaper[0].type == "mlist" ? r.shaper[0] : r.shaper[1].type == "mlist" ? r.shaper[1] : r.shaper[2];
+    std::printf("   %zu impulses over %.1f ms, predicted M %.4f, %s", a.A.size(), a.T.empty() ? 0.0 : 1e3 * a.T.back(),
+                r.mlist->predicted_M, mlist_step_name(r.mlist->step));
   }
   std::printf("\n");
   std::fflush(stdout);
@@ -198,7 +252,7 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
   }
   std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
   for (const auto& r : runs) {
-    if (r.mode == "list") continue;  // LIST: its final trial, below
+    if (r.mode == "list" || r.mode == "mlist") continue;  // the learners: their final trials, below
     std::printf("%-10s %10.4f %10.3f\n", r.mode.c_str(), r.M, r.M / runs.front().M);
   }
   const CampaignResult res = result_of(runs);
@@ -206,6 +260,15 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
     std::printf("%-10s %10.4f %10.3f   after %u trials", "list", *res.M_list, *res.M_list / runs.front().M,
                 res.list_trials);
     if (res.M_tvist) std::printf(", %.2f x TVIST", *res.M_list / *res.M_tvist);
+    std::printf("\n");
+  }
+  if (res.M_mlist) {
+    std::printf(
+        "%-10s %10.4f %10.3f   after %u trials (within 10 %% after %u), %.0f ms of delay, settled %.2f s after t_i",
+        "mlist", *res.M_mlist, *res.M_mlist / runs.front().M, res.mlist_trials, res.mlist_trials_to_10pct.value_or(0),
+        1e3 * res.mlist_duration_s.value_or(0), res.mlist_settling_s.value_or(0));
+    if (res.M_best_fixed)
+      std::printf(", %.2f x the best fixed (%s)", *res.M_mlist / *res.M_best_fixed, res.best_fixed->c_str());
     std::printf("\n");
   }
   std::fflush(stdout);

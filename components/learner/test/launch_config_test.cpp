@@ -36,7 +36,8 @@ TEST(LaunchConfig, TheShippedDefaultsLoad) {
   EXPECT_EQ(c.campaign.trajectory_label, "1");
   EXPECT_EQ(c.campaign.payload_kg, 120);
   EXPECT_EQ(c.campaign.deployment, "processes");
-  EXPECT_EQ(c.campaign.modes, (std::vector<std::string>{"ist", "tvist", "list"}));
+  EXPECT_EQ(c.campaign.modes, (std::vector<std::string>{"ist", "tvist", "list", "mlist"}));
+  EXPECT_EQ(c.campaign.mlist_trials, c.campaign.list_trials);
   EXPECT_TRUE(c.plots);
   EXPECT_TRUE(c.external.empty());
 }

@@ -29,7 +29,8 @@ double half_damped_period_s(double f_hz, double zeta) { return 0.5 / (f_hz * std
 ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
   if (axis.type == quell_SHAPER_NONE) return {{1.0, 0.0}};
   if (axis.impulse_count < 1 || axis.impulse_count > quell_MAX_IMPULSES) {
-    throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse_count must be in [1, 5]");
+    throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse_count must be in [1, " +
+                                std::to_string(quell_MAX_IMPULSES) + "]");
   }
   ImpulseSequence seq;
   for (int k = 0; k < axis.impulse_count; ++k) {

@@ -13,6 +13,7 @@
 #include "quell/learner/identify.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/learner/measures.hpp"
+#include "quell/learner/mlist.hpp"
 #include "quell/plant/params.hpp"
 #include "quell/servo/servo.hpp"
 #include "quell/shaper/trajectory.hpp"
@@ -37,11 +38,20 @@ struct CampaignConfig {
   // A user's own Step 1 per axis ([list] initial_a1, initial_t2_s), in place of eqs. 16-17.
   std::array<std::optional<double>, 3> list_initial_a1{}, list_initial_t2_s{};
   ListSettings list;
+  uint32_t mlist_trials = 10;  // MLIST's trial budget, its final trial included
+  MlistSettings mlist;         // max_duration_s is set from the identified modes (run_mlist)
 };
 
 struct AxisShaperRecord {
   std::string type;
   std::vector<double> A, T;
+};
+
+// How an MLIST trial's shaper was found (mlist.hpp).
+struct MlistRecord {
+  MlistStep step = MlistStep::kFit;
+  double predicted_M = 0;              // what the learner's model predicted for this trial
+  std::optional<double> trust_radius;  // the step's region (none for the fit to the baseline)
 };
 
 struct RunRecord {
@@ -58,6 +68,10 @@ struct RunRecord {
   Vector3 peak_hz = Vector3::Zero();              // spectral peak of each axis's residual vibration
   std::optional<std::array<UpdateRule, 3>> rule;  // LIST runs: how each axis's A1, T2 were found
   std::array<bool, 3> clipped{};                  // LIST: the update left its band and was clipped
+  std::optional<MlistRecord> mlist;               // MLIST runs
+  // From t_i until ‖ν‖ stays below 5 % of the baseline's peak in the window [s] (the record's
+  // end, t_i + window + 0.5 s, when it never does).
+  double settling_s = 0;
   std::string accel_sha256;
   std::vector<Vector3> samples;  // raw Acceleration, tick order; the campaign keeps only the baseline's after on_run
 };
@@ -109,6 +123,8 @@ class Campaign {
                     const std::vector<RunRecord>& history);
   void run_list(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute, const RunObserver& on_run,
                 const std::vector<RunRecord>& history);
+  void run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute, const RunObserver& on_run,
+                 const std::vector<RunRecord>& history);
 
   CampaignConfig config_;
   shaper::Trajectory trajectory_;
@@ -120,6 +136,8 @@ class Campaign {
   std::array<std::optional<IdentifiedMode>, 3> identified_;
   std::optional<SpectralPeak> elbow_upper_mode_;
   AxisVibration baseline_;
+  Signals baseline_nu_;       // the baseline's ν in the sensor frame (MLIST's model)
+  double baseline_peak_ = 0;  // the baseline's largest ‖ν‖ in the window (settling_s)
 };
 
 // The name of an IDL shaper type in summary.json ("zv", "list", ...; "?" for none known), and
@@ -130,7 +148,7 @@ quell_ShaperType shaper_type_of(const std::string& name);
 // The run record of `trial` before it is measured: index, mode and the shaper of each axis.
 RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial);
 
-// "ist", "tvist", "list" and the shaper names are modes; anything else is refused.
+// "ist", "tvist", "list", "mlist" and the shaper names are modes; anything else is refused.
 bool is_mode(const std::string& name);
 
 // SHA-256 of the samples as IEEE doubles, little-endian, ax ay az per tick.

@@ -5,8 +5,10 @@
 //   launch(key, value)   fingerprint, description (what the fingerprint covers, one line per
 //                        item), flags (the launch's command line as JSON), state running|finished
 //   runs(idx, mode, trial, M, M_axis1..3, A1_1..3, T2_1..3, phi1..3, rule1..3, accel_sha256,
-//        record)         one row per run; `record` is the run as JSON (exact doubles), the
-//                        columns are for people and tools that query it
+//        record, samples)  one row per run; `record` is the run as JSON (exact doubles), the
+//                        columns are for people and tools that query it; `samples` holds an
+//                        MLIST run's raw Acceleration (its learner reads every trial's signal
+//                        again on a resume), IEEE doubles little-endian, ax ay az per tick
 //
 // PRAGMA application_id marks the file as Quell's and user_version its schema; anything else
 // is refused with a clear error, and a file that is refused is never written.
@@ -31,7 +33,7 @@ class LearningDbError : public std::runtime_error {
 struct StoredLaunch {
   std::string fingerprint, description, flags;
   bool finished = false;
-  std::vector<RunRecord> runs;  // in index order, without samples
+  std::vector<RunRecord> runs;  // in index order, with samples for MLIST runs only
 };
 
 class LearningDb {

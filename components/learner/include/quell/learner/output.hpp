@@ -12,8 +12,13 @@
 namespace quell::learner {
 
 struct CampaignResult {
-  std::optional<double> M_none, M_ist, M_tvist, M_list;
-  uint32_t list_trials = 0;
+  std::optional<double> M_none, M_ist, M_tvist, M_list, M_mlist;
+  uint32_t list_trials = 0, mlist_trials = 0;
+  std::optional<uint32_t> mlist_trials_to_10pct;  // MLIST's trials until within 10 % of its final M
+  std::optional<double> mlist_duration_s;         // the final MLIST shaper's last impulse time
+  std::optional<double> mlist_settling_s;         // its final trial's settling_s
+  std::optional<std::string> best_fixed;          // the mode of the lowest M among the fixed shapers
+  std::optional<double> M_best_fixed;
 };
 CampaignResult result_of(const std::vector<RunRecord>& runs);
 

@@ -1,0 +1,109 @@
+// MLIST, multi-mode learning input shaping: one non-negative FIR shaper, shared by every moving
+// axis's reference, learned from one trial to the next from the measured residual vibration
+// alone (docs/learning.md "MLIST").
+//
+//   u_i(t) = Σ_k a_k r_i(t − k Δ),   a_k ≥ 0,  Σ_k a_k = 1,  k Δ ≤ D          (eq. 15, K impulses)
+//
+// One shaper on every axis's command delays the whole motion by the same convex combination of
+// delays, so for the robot linearised about its path the tip's residual of a shaped run is the
+// same combination of delayed copies of the unshaped run's:
+//   ν_a(t) = Σ_k a_k ν_0(t − k Δ)
+// whatever the modes and however the axes couple. M (eq. 18) of that prediction is a convex
+// function of a, so the baseline's recording alone gives the best shaper of the family (trial
+// 1). Where the robot is not linear (a softening drive rings lower at a smaller amplitude, the
+// pose moves the modes), the measured trials correct the prediction: the learner keeps the best
+// measured trial (a_b, ν_b) and predicts about it
+//   ν(a) ≈ ν_b + L (a − a_b)
+// with L the baseline's delayed copies, each later trial's measured difference folded into L by
+// Broyden's rank-one update (the multivariate form of the paper's secant, eq. 19), and steps to
+// the minimum of that prediction's M within a trust region around a_b. A trial that does not
+// lower M shrinks the region and the next step starts again from a_b (the paper's Fig. 6: an
+// improper step is redone, never built upon).
+//
+// A pure function of its construction and the sequence of observed residuals (resume replays
+// them).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "quell/learner/measures.hpp"
+
+namespace quell::learner {
+
+struct MlistSettings {
+  double tap_spacing_s = 0.005;  // Δ: the impulses' time grid
+  double max_duration_s = 0.35;  // D: the last impulse's latest time (the campaign sets it)
+  std::size_t max_taps = 64;     // impulses at most (Δ grows to fit D)
+  double first_radius = 0.5;     // the trust region after trial 1, × ‖a_1 − a_unshaped‖
+  double min_radius = 1e-3;      // a smaller region ends the learning
+  double improvement = 0.01;     // a predicted gain below this (relative) ends the learning
+  double prior_weight = 0.01;    // λ: the baseline's weight against the shaped trials' in g
+  int cg_iterations = 300;       // conjugate-gradient iterations of g's normal equations
+};
+
+// How an MLIST trial's shaper was found.
+enum class MlistStep { kFit, kStep, kBest };
+const char* mlist_step_name(MlistStep step);
+MlistStep parse_mlist_step(const std::string& name);  // throws std::invalid_argument
+
+class MlistLearner {
+ public:
+  // `baseline_nu`: the unshaped run's ν (measures.hpp) over the whole record; M over `window`.
+  MlistLearner(const Signals& baseline_nu, double dt_s, const ResidualWindow& window, MlistSettings settings = {});
+
+  // The next trial's amplitudes, one per tap (tap k at k × tap_spacing()), summing to 1.
+  [[nodiscard]] const std::vector<double>& next() const noexcept { return next_; }
+  [[nodiscard]] MlistStep step() const noexcept { return step_; }
+  // M (eq. 18) that the model predicts for next().
+  [[nodiscard]] double predicted_M() const noexcept { return predicted_M_; }
+  [[nodiscard]] double trust_radius() const noexcept { return radius_; }
+  // No step is predicted to gain more than `improvement`, or the trust region has collapsed.
+  [[nodiscard]] bool converged() const noexcept { return converged_; }
+
+  [[nodiscard]] double tap_spacing_s() const noexcept { return static_cast<double>(spacing_ticks_) * dt_; }
+  [[nodiscard]] std::size_t tap_count() const noexcept { return taps_; }
+
+  // The measured ν (whole record, as the baseline's) of a trial run with next(); computes the
+  // next proposal. Returns that trial's M.
+  double observe(const Signals& nu);
+
+  [[nodiscard]] const std::vector<double>& best() const noexcept { return best_a_; }
+  [[nodiscard]] double best_M() const noexcept { return best_M_; }
+  [[nodiscard]] std::size_t trials() const noexcept { return trials_; }
+
+  // M of a window vector (3 components per sample, tick order) with the trapezoidal weights.
+  [[nodiscard]] double M_of(const Eigen::VectorXd& e) const;
+  // The window vector of a whole-record ν.
+  [[nodiscard]] Eigen::VectorXd window_of(const Signals& nu) const;
+
+ private:
+  // Minimises the model's M about (a_ref_, e_ref_) within `radius` (infinite: no region).
+  std::vector<double> minimise(double radius, double& predicted) const;
+  void propose();
+  // Re-estimates g from the baseline and every observed trial, and L from g.
+  void refit_response();
+  void build_L();
+
+  double dt_;
+  MlistSettings settings_;
+  std::size_t first_ = 0, rows_ = 0;  // window samples [first_, first_ + rows_)
+  std::size_t spacing_ticks_ = 1, taps_ = 1;
+  Eigen::VectorXd weights_;  // trapezoidal weights per window sample
+  Eigen::MatrixXd L_;        // 3 rows_ × taps_: ∂ν/∂a, g's delayed copies
+  Signals baseline_nu_, g_;  // the measured unshaped ν, and g: the unshaped response the trials imply
+  std::vector<std::vector<double>> observed_a_;  // every trial's amplitudes and ν
+  std::vector<Signals> observed_nu_;
+  double smoothing_ = 0;  // ε of the smoothed norm √(‖e‖² + ε²)
+
+  Eigen::VectorXd a_ref_, e_ref_;  // the best measured trial (the baseline at first)
+  double M_ref_ = 0;
+  std::vector<double> next_, best_a_;
+  double best_M_ = 0, predicted_M_ = 0, radius_ = 0;
+  MlistStep step_ = MlistStep::kFit;
+  bool converged_ = false;
+  std::size_t trials_ = 0;
+};
+
+}  // namespace quell::learner

@@ -1,0 +1,320 @@
+#include "quell/learner/mlist.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace quell::learner {
+
+namespace {
+constexpr std::pair<MlistStep, const char*> kStepNames[] = {
+    {MlistStep::kFit, "fit"}, {MlistStep::kStep, "step"}, {MlistStep::kBest, "best"}};
+
+// Amplitudes below this are dropped (and the rest renormalised): the shaper node sums only the
+// impulses that matter, and SLSQP leaves bound-active taps at rounding-level values.
+constexpr double kTapFloor = 1e-6;
+
+// The model's M, smoothed, and its gradient, for NLopt.
+struct Objective {
+  const Eigen::MatrixXd* L;
+  const Eigen::VectorXd* c;  // e(a) = c + L a
+  const Eigen::VectorXd* weights;
+  double smoothing;
+  mutable Eigen::VectorXd e, g;
+};
+
+double objective(unsigned n, const double* x, double* grad, void* data) {
+  const auto& o = *static_cast<const Objective*>(data);
+  const Eigen::Map<const Eigen::VectorXd> a(x, n);
+  o.e.noalias() = *o.c + *o.L * a;
+  const auto rows = static_cast<Eigen::Index>(o.weights->size());
+  double f = 0;
+  if (grad) o.g.resize(o.e.size());
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const auto er = o.e.segment<3>(3 * r);
+    const double norm = std::sqrt(er.squaredNorm() + o.smoothing * o.smoothing);
+    f += (*o.weights)[r] * norm;
+    if (grad) o.g.segment<3>(3 * r) = ((*o.weights)[r] / norm) * er;
+  }
+  if (grad) Eigen::Map<Eigen::VectorXd>(grad, n).noalias() = o.L->transpose() * o.g;
+  return f;
+}
+
+double unit_sum(unsigned n, const double* x, double* grad, void*) {
+  double s = -1;
+  for (unsigned k = 0; k < n; ++k) {
+    s += x[k];
+    if (grad) grad[k] = 1;
+  }
+  return s;
+}
+
+struct Region {
+  const Eigen::VectorXd* centre;
+  double radius;
+};
+
+double inside_region(unsigned n, const double* x, double* grad, void* data) {
+  const auto& region = *static_cast<const Region*>(data);
+  double s = -region.radius * region.radius;
+  for (unsigned k = 0; k < n; ++k) {
+    const double d = x[k] - (*region.centre)[k];
+    s += d * d;
+    if (grad) grad[k] = 2 * d;
+  }
+  return s;
+}
+
+// An NLopt object freed on every path.
+struct Optimiser {
+  nlopt_opt opt;
+  explicit Optimiser(unsigned n) : opt(nlopt_create(NLOPT_LD_SLSQP, n)) {
+    if (!opt) throw std::runtime_error("MLIST: NLopt could not create its SLSQP optimiser");
+  }
+  ~Optimiser() { nlopt_destroy(opt); }
+  Optimiser(const Optimiser&) = delete;
+  Optimiser& operator=(const Optimiser&) = delete;
+};
+}  // namespace
+
+const char* mlist_step_name(MlistStep step) {
+  for (const auto& [s, name] : kStepNames) {
+    if (s == step) return name;
+  }
+  return "fit";
+}
+
+MlistStep parse_mlist_step(const std::string& name) {
+  for (const auto& [s, n] : kStepNames) {
+    if (name == n) return s;
+  }
+  throw std::invalid_argument("unknown MLIST step '" + name + "'");
+}
+
+MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const ResidualWindow& window,
+                           MlistSettings settings)
+    : dt_(dt_s), settings_(settings) {
+  if (!(dt_s > 0) || !(settings_.tap_spacing_s > 0) || !(settings_.max_duration_s > 0) || settings_.max_taps < 2)
+    throw std::invalid_argument("MLIST: dt, the tap spacing and the duration must be positive, two taps at least");
+  const std::size_t size = baseline_nu[0].size();
+  first_ = static_cast<std::size_t>(std::ceil(window.start_s / dt_s - 1e-9));
+  const auto last = static_cast<std::size_t>(std::floor((window.start_s + window.length_s) / dt_s + 1e-9));
+  if (last >= size || first_ >= last)
+    throw std::invalid_argument("MLIST: the residual window is not inside the record");
+  rows_ = last - first_ + 1;
+  // Δ a whole number of ticks (the delayed copies are the recorded samples themselves), grown
+  // until D fits in max_taps impulses.
+  spacing_ticks_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(settings_.tap_spacing_s / dt_s)));
+  const auto duration_ticks = static_cast<std::size_t>(std::floor(settings_.max_duration_s / dt_s + 1e-9));
+  while (duration_ticks / spacing_ticks_ + 1 > settings_.max_taps) ++spacing_ticks_;
+  taps_ = std::max<std::size_t>(2, duration_ticks / spacing_ticks_ + 1);
+
+  weights_ = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(rows_), dt_s);
+  weights_[0] = weights_[static_cast<Eigen::Index>(rows_ - 1)] = 0.5 * dt_s;
+  for (const auto& axis : baseline_nu) {
+    if (axis.size() != size) throw std::invalid_argument("MLIST: the baseline's three axes differ in length");
+  }
+  baseline_nu_ = g_ = baseline_nu;
+  (void)window_of(baseline_nu);  // refuses a non-finite baseline
+  build_L();
+  a_ref_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_));
+  a_ref_[0] = 1;
+  e_ref_ = L_.col(0);
+  M_ref_ = best_M_ = M_of(e_ref_);
+  best_a_.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
+  // ε: a thousandth of the baseline's mean ‖ν‖ over the window, so that the smoothed norm is
+  // M's own wherever the residual is above the sensor's noise.
+  smoothing_ = 1e-3 * M_ref_ / std::max(window.length_s, dt_s);
+  radius_ = std::numeric_limits<double>::infinity();
+  propose();
+}
+
+void MlistLearner::build_L() {
+  L_.resize(static_cast<Eigen::Index>(3 * rows_), static_cast<Eigen::Index>(taps_));
+  for (std::size_t k = 0; k < taps_; ++k) {
+    for (std::size_t r = 0; r < rows_; ++r) {
+      const std::size_t n = first_ + r;
+      const std::size_t delay = k * spacing_ticks_;
+      for (std::size_t c = 0; c < 3; ++c) {
+        // Before the record starts the robot was at rest: no vibration.
+        L_(static_cast<Eigen::Index>(3 * r + c), static_cast<Eigen::Index>(k)) = n >= delay ? g_[c][n - delay] : 0.0;
+      }
+    }
+  }
+}
+
+namespace {
+// y = C x: the FIR `a` (tap k at k × spacing samples) applied to x, causal, x = 0 before 0.
+void convolve(const std::vector<double>& a, std::size_t spacing, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const auto n = x.size();
+  y.setZero(n);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k] == 0) continue;
+    const auto d = static_cast<Eigen::Index>(k * spacing);
+    if (d >= n) break;
+    y.tail(n - d) += a[k] * x.head(n - d);
+  }
+}
+// x = Cᵀ y.
+void correlate(const std::vector<double>& a, std::size_t spacing, const Eigen::VectorXd& y, Eigen::VectorXd& x) {
+  const auto n = y.size();
+  x.setZero(n);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k] == 0) continue;
+    const auto d = static_cast<Eigen::Index>(k * spacing);
+    if (d >= n) break;
+    x.head(n - d) += a[k] * y.tail(n - d);
+  }
+}
+}  // namespace
+
+void MlistLearner::refit_response() {
+  // g minimises Σ_k ‖C(a_k) g − ν_k‖² + λ ‖g − ν_0‖², per sensor axis: the unshaped response
+  // that, shaped by each trial's FIR, gives what that trial measured, kept near the baseline's
+  // where the trials say nothing (at frequencies their shapers cancel). Conjugate gradients on
+  // the normal equations (C's are convolutions: no matrix is formed).
+  const double lambda = settings_.prior_weight;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto n = static_cast<Eigen::Index>(baseline_nu_[c].size());
+    const Eigen::Map<const Eigen::VectorXd> nu0(baseline_nu_[c].data(), n);
+    Eigen::VectorXd b = lambda * nu0, tmp(n), y(n);
+    for (std::size_t k = 0; k < observed_a_.size(); ++k) {
+      const Eigen::Map<const Eigen::VectorXd> nuk(observed_nu_[k][c].data(), n);
+      correlate(observed_a_[k], spacing_ticks_, nuk, tmp);
+      b += tmp;
+    }
+    auto apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd& out) {
+      out = lambda * x;
+      for (const auto& a : observed_a_) {
+        convolve(a, spacing_ticks_, x, y);
+        correlate(a, spacing_ticks_, y, tmp);
+        out += tmp;
+      }
+    };
+    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(g_[c].data(), n);
+    Eigen::VectorXd r(n), p(n), Ap(n);
+    apply(x, Ap);
+    r = b - Ap;
+    p = r;
+    double rr = r.squaredNorm();
+    const double stop = 1e-20 * b.squaredNorm();
+    for (int it = 0; it < settings_.cg_iterations && rr > stop; ++it) {
+      apply(p, Ap);
+      const double alpha = rr / p.dot(Ap);
+      x += alpha * p;
+      r -= alpha * Ap;
+      const double rr_next = r.squaredNorm();
+      p = r + (rr_next / rr) * p;
+      rr = rr_next;
+    }
+    g_[c].assign(x.data(), x.data() + n);
+  }
+  build_L();
+}
+
+double MlistLearner::M_of(const Eigen::VectorXd& e) const {
+  double M = 0;
+  for (std::size_t r = 0; r < rows_; ++r) M += weights_[static_cast<Eigen::Index>(r)] * e.segment<3>(3 * r).norm();
+  return M;
+}
+
+Eigen::VectorXd MlistLearner::window_of(const Signals& nu) const {
+  for (const auto& axis : nu) {
+    if (axis.size() < first_ + rows_) throw std::invalid_argument("MLIST: a run's record is shorter than the window");
+  }
+  Eigen::VectorXd e(static_cast<Eigen::Index>(3 * rows_));
+  for (std::size_t r = 0; r < rows_; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) e[static_cast<Eigen::Index>(3 * r + c)] = nu[c][first_ + r];
+  }
+  for (const auto& axis : nu) {
+    for (double v : axis) {
+      if (!std::isfinite(v)) throw std::invalid_argument("MLIST: a run's residual vibration is not finite");
+    }
+  }
+  return e;
+}
+
+std::vector<double> MlistLearner::minimise(double radius, double& predicted) const {
+  const auto n = static_cast<unsigned>(taps_);
+  const Eigen::VectorXd c = e_ref_ - L_ * a_ref_;
+  Objective o{&L_, &c, &weights_, smoothing_, {}, {}};
+  Region region{&a_ref_, radius};
+  Optimiser opt(n);
+  const std::vector<double> lower(n, 0.0), upper(n, 1.0);
+  nlopt_set_lower_bounds(opt.opt, lower.data());
+  nlopt_set_upper_bounds(opt.opt, upper.data());
+  nlopt_set_min_objective(opt.opt, objective, &o);
+  nlopt_add_equality_constraint(opt.opt, unit_sum, nullptr, 1e-12);
+  if (std::isfinite(radius)) nlopt_add_inequality_constraint(opt.opt, inside_region, &region, 1e-12);
+  nlopt_set_ftol_rel(opt.opt, 1e-10);
+  nlopt_set_xtol_rel(opt.opt, 1e-8);
+  nlopt_set_maxeval(opt.opt, 3000);
+  std::vector<double> x(a_ref_.data(), a_ref_.data() + a_ref_.size());
+  double f = 0;
+  const nlopt_result result = nlopt_optimize(opt.opt, x.data(), &f);
+  if (result < 0 && result != NLOPT_ROUNDOFF_LIMITED) {
+    // No better point found: stay at the reference.
+    x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
+  }
+  double sum = 0;
+  for (double& v : x) {
+    v = v < kTapFloor ? 0.0 : std::min(v, 1.0);
+    sum += v;
+  }
+  if (!(sum > 0)) {
+    x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
+    sum = 1;
+  }
+  for (double& v : x) v /= sum;
+  const Eigen::Map<const Eigen::VectorXd> a(x.data(), static_cast<Eigen::Index>(n));
+  predicted = M_of(c + L_ * a);
+  return x;
+}
+
+void MlistLearner::propose() {
+  double predicted = 0;
+  next_ = minimise(radius_, predicted);
+  predicted_M_ = predicted;
+  step_ = trials_ == 0 ? MlistStep::kFit : MlistStep::kStep;
+  converged_ = trials_ > 0 && (M_ref_ - predicted < settings_.improvement * M_ref_ || radius_ < settings_.min_radius);
+}
+
+double MlistLearner::observe(const Signals& nu) {
+  const Eigen::VectorXd e = window_of(nu);
+  const double M = M_of(e);
+  const Eigen::Map<const Eigen::VectorXd> a(next_.data(), static_cast<Eigen::Index>(taps_));
+  const Eigen::VectorXd s = a - a_ref_;
+  const double step_length = s.norm();
+  observed_a_.push_back(next_);
+  observed_nu_.push_back(nu);
+  const double predicted_gain = M_ref_ - predicted_M_;
+  const double ratio = predicted_gain > 0 ? (M_ref_ - M) / predicted_gain : -1;
+  const bool first = trials_ == 0;
+  ++trials_;
+  if (M < M_ref_) {
+    a_ref_ = a;
+    e_ref_ = e;
+    M_ref_ = M;
+    best_a_ = next_;
+    best_M_ = M;
+    // The classic trust-region rule on how well the model predicted the gain.
+    if (!first)
+      radius_ = ratio > 0.75 ? std::max(radius_, 2 * step_length) : ratio < 0.25 ? 0.5 * step_length : radius_;
+  } else if (!first) {
+    radius_ = 0.5 * step_length;
+  }
+  refit_response();
+  if (first) {
+    Eigen::VectorXd unshaped = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_));
+    unshaped[0] = 1;
+    radius_ = settings_.first_radius * (a - unshaped).norm();
+  }
+  propose();
+  return M;
+}
+
+}  // namespace quell::learner

@@ -1,0 +1,228 @@
+// MLIST's learner on synthetic machines whose answers are known: a rest-to-rest move shaped by
+// the learner's FIR drives damped modes (linear, coupled across sensor axes, or softening),
+// integrated here with RK4; the learner sees only the resulting tip acceleration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "quell/learner/mlist.hpp"
+#include "quell/shaper/impulses.hpp"
+
+namespace quell::learner {
+namespace mlist_test {
+
+constexpr double kDt = 1e-3;
+constexpr double kMove = 0.8;    // s: the unshaped move ends here (t_i)
+constexpr double kRecord = 3.0;  // s
+const ResidualWindow kWindow{kMove, 1.5};
+// The share of the move's own acceleration the sensor sees (on axis 0): the delayed move's tail
+// inside the window is the price of a shaper's delay, here as small against the modes as on
+// the robot, whose tip barely accelerates at the end of a move.
+constexpr double kRigidGain = 0.02;
+
+// One mode: ẍ + 2ζω ẋ + ω² (1 − softening x²) x = −gain r̈_input(t), seen by the sensor on `axis`
+// as ẍ + r̈ (the move itself is on axis 0). `input` picks which of the two joint moves drives it.
+struct Mode {
+  double f_hz, zeta, gain;
+  int axis;
+  int input = 0;
+  double softening = 0;  // [1/unit²]: the spring softens with the deflection
+};
+
+// The two joints' unshaped accelerations: joint 0 a cycloid over the whole move, joint 1 a
+// shorter one ending with it (so the two excite at different instants of the move).
+double joint_accel(int joint, double t) {
+  const double T = joint == 0 ? kMove : 0.5 * kMove, start = kMove - T;
+  if (t < start || t > kMove) return 0;
+  return 2 * std::numbers::pi / (T * T) * std::sin(2 * std::numbers::pi * (t - start) / T);
+}
+
+// The sensor's signal when every joint's command is shaped by impulses `fir`.
+Signals run(const std::vector<Mode>& modes, const shaper::ImpulseSequence& fir, double noise = 0, unsigned seed = 1) {
+  const auto n = static_cast<std::size_t>(kRecord / kDt) + 1;
+  Signals nu;
+  for (auto& axis : nu) axis.assign(n, 0.0);
+  auto shaped = [&](int joint, double t) {
+    double sum = 0;
+    for (const auto& imp : fir) sum += imp.amplitude * joint_accel(joint, t - imp.time_s);
+    return sum;
+  };
+  for (std::size_t k = 0; k < n; ++k) nu[0][k] = kRigidGain * shaped(0, static_cast<double>(k) * kDt);
+  for (const auto& m : modes) {
+    const double w = 2 * std::numbers::pi * m.f_hz;
+    auto accel = [&](double t, double x, double v) {
+      return -2 * m.zeta * w * v - w * w * (1 - m.softening * x * x) * x - m.gain * shaped(m.input, t);
+    };
+    double x = 0, v = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double t = static_cast<double>(k) * kDt;
+      nu[static_cast<std::size_t>(m.axis)][k] += accel(t, x, v);
+      // RK4 over one tick.
+      const double h = kDt;
+      const double k1x = v, k1v = accel(t, x, v);
+      const double k2x = v + 0.5 * h * k1v, k2v = accel(t + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+      const double k3x = v + 0.5 * h * k2v, k3v = accel(t + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+      const double k4x = v + h * k3v, k4v = accel(t + h, x + h * k3x, v + h * k3v);
+      x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+  }
+  if (noise > 0) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> gauss(0, noise);
+    for (auto& axis : nu) {
+      for (double& s : axis) s += gauss(rng);
+    }
+  }
+  return nu;
+}
+
+shaper::ImpulseSequence fir_of(const MlistLearner& learner, const std::vector<double>& a) {
+  shaper::ImpulseSequence out;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k] > 0) out.push_back({a[k], static_cast<double>(k) * learner.tap_spacing_s()});
+  }
+  return out;
+}
+
+double M_of(const MlistLearner& learner, const Signals& nu) { return learner.M_of(learner.window_of(nu)); }
+
+// A shaper of `kind` designed at `f_hz`, ζ, on every joint.
+double M_fixed(const MlistLearner& learner, const std::vector<Mode>& modes, shaper::ShaperKind kind, double f_hz,
+               double zeta) {
+  return M_of(learner, run(modes, shaper::design(kind, f_hz, zeta)));
+}
+
+struct Learned {
+  std::vector<double> M;  // per trial
+  double first_predicted = 0;
+};
+
+Learned learn(MlistLearner& learner, const std::vector<Mode>& modes, int trials, double noise = 0) {
+  Learned out;
+  out.first_predicted = learner.predicted_M();
+  for (int k = 0; k < trials && !(k > 0 && learner.converged()); ++k) {
+    out.M.push_back(learner.observe(run(modes, fir_of(learner, learner.next()), noise, 100 + k)));
+  }
+  return out;
+}
+
+MlistSettings settings(double duration_s) {
+  MlistSettings s;
+  s.max_duration_s = duration_s;
+  return s;
+}
+
+TEST(Mlist, TheFirIsNonNegativeSumsToOneAndEndsWithinItsDuration) {
+  const std::vector<Mode> modes{{4.0, 0.05, 1.0, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
+  const auto& a = learner.next();
+  ASSERT_EQ(a.size(), learner.tap_count());
+  double sum = 0;
+  for (double v : a) {
+    EXPECT_GE(v, 0);
+    sum += v;
+  }
+  EXPECT_NEAR(sum, 1, 1e-12);
+  EXPECT_LE(static_cast<double>(a.size() - 1) * learner.tap_spacing_s(), 0.3 + 1e-12);
+  EXPECT_EQ(learner.step(), MlistStep::kFit);
+}
+
+// The delayed-copy prediction is exact for a linear machine: the fit's predicted M is what the
+// shaped trial measures, and two close modes (5.0 and 5.5 Hz, one with little damping) that a
+// shaper designed at one frequency leaves ringing are cancelled together.
+TEST(Mlist, TwoCloseModesAreCancelledTogetherAsPredicted) {
+  const std::vector<Mode> modes{{5.0, 0.02, 1.0, 1}, {5.5, 0.05, 0.8, 1}, {5.5, 0.05, 0.5, 2}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  const double duration = shaper::design(shaper::ShaperKind::kEi3Hump, 5.0, 0.02).back().time_s;
+  MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+  const double M_none = learner.best_M();
+  const double predicted = learner.predicted_M();
+  const double M1 = learner.observe(run(modes, fir_of(learner, learner.next())));
+  EXPECT_NEAR(M1, predicted, 1e-9 * M_none) << "the prediction of a linear machine is exact";
+  const double M_zvd = M_fixed(learner, modes, shaper::ShaperKind::kZvd, 5.25, 0.03);
+  const double M_ei3 = M_fixed(learner, modes, shaper::ShaperKind::kEi3Hump, 5.0, 0.02);
+  // The product's targets (docs/learning.md "MLIST"), met by the fit alone on a linear machine.
+  EXPECT_LT(M1, 0.7 * std::min(M_zvd, M_ei3)) << "M_none " << M_none << ", ZVD " << M_zvd << ", 3-hump EI " << M_ei3;
+  EXPECT_LT(M1, 0.15 * M_none);
+}
+
+// A mode that only another joint's motion excites (joint 1 drives the 7 Hz mode seen on the
+// sensor's z axis, and joint 0 excites it too, through coupling): one FIR on every command
+// cancels both modes on both sensor axes.
+TEST(Mlist, AModeExcitedThroughAnotherAxisIsCancelledByTheSharedShaper) {
+  const std::vector<Mode> modes{{3.5, 0.04, 1.0, 1, 0}, {7.0, 0.03, 1.5, 2, 1}, {7.0, 0.03, -0.6, 2, 0}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  const double duration = shaper::design(shaper::ShaperKind::kEi3Hump, 3.5, 0.04).back().time_s;
+  MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+  const double M_none = learner.best_M();
+  const Signals shaped = run(modes, fir_of(learner, learner.next()));
+  const double M1 = learner.observe(shaped);
+  EXPECT_LT(M1, 0.03 * M_none);
+  // Each sensor axis's vibration is cut, not one traded for the other.
+  for (std::size_t axis : {1U, 2U}) {
+    double before = 0, after = 0;
+    for (auto k = static_cast<std::size_t>(kMove / kDt); k < baseline[axis].size() - 500; ++k) {
+      before += std::abs(baseline[axis][k]);
+      after += std::abs(shaped[axis][k]);
+    }
+    EXPECT_LT(after, 0.05 * before) << "sensor axis " << axis;
+  }
+  // Shaping only at the joint-0 mode's frequency (as a per-axis design would) leaves the 7 Hz one.
+  EXPECT_LT(M1, 0.3 * M_fixed(learner, modes, shaper::ShaperKind::kZvd, 3.5, 0.04));
+}
+
+// A softening mode rings lower at the smaller amplitude a shaped run leaves, so the baseline's
+// prediction is optimistic; the learner's later trials lower M below the first trial's, safely.
+TEST(Mlist, ASofteningModeIsLearnedBeyondItsFirstTrialWithoutEverGettingWorse) {
+  // The spring loses ~12 % of its stiffness at the baseline's deflection.
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1, 0, 1.0e3}, {9.0, 0.04, 0.3, 2, 1, 0}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-4);
+  const double duration = shaper::design(shaper::ShaperKind::kEi3Hump, 5.0, 0.03).back().time_s;
+  MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+  const double M_none = learner.best_M();
+  const Learned l = learn(learner, modes, 9, 1e-4);
+  ASSERT_GE(l.M.size(), 2U);
+  const double first = l.M.front();
+  EXPECT_GT(first, 1.2 * l.first_predicted) << "the softening spring makes the fit optimistic";
+  EXPECT_LT(learner.best_M(), 0.8 * first) << "learning goes beyond the fit";
+  for (double M : l.M) EXPECT_LE(M, 1.5 * first);
+  EXPECT_LT(learner.best_M(), 0.15 * M_none);
+  const double M_ei3 = M_fixed(learner, modes, shaper::ShaperKind::kEi3Hump, 5.0, 0.03);
+  EXPECT_LT(learner.best_M(), 0.7 * M_ei3);
+}
+
+TEST(Mlist, TheSameObservationsGiveTheSameShapersBitForBit) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1, 0, 1.0e3}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-4);
+  MlistLearner a(baseline, kDt, kWindow, settings(0.4)), b(baseline, kDt, kWindow, settings(0.4));
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(a.next(), b.next());
+    const Signals nu = run(modes, fir_of(a, a.next()), 1e-4, 7 + k);
+    EXPECT_EQ(a.observe(nu), b.observe(nu));
+  }
+  EXPECT_EQ(a.next(), b.next());
+  EXPECT_EQ(a.trust_radius(), b.trust_radius());
+}
+
+TEST(Mlist, BadInputIsRefusedByName) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  EXPECT_THROW(MlistLearner(baseline, kDt, kWindow, settings(0)), std::invalid_argument);
+  EXPECT_THROW(MlistLearner(baseline, kDt, {kMove, 10.0}, settings(0.3)), std::invalid_argument);
+  MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
+  Signals short_run = baseline;
+  for (auto& axis : short_run) axis.resize(1000);
+  EXPECT_THROW(learner.observe(short_run), std::invalid_argument);
+  EXPECT_EQ(learner.trials(), 0U) << "a refused run is not counted";
+  EXPECT_EQ(parse_mlist_step(mlist_step_name(MlistStep::kStep)), MlistStep::kStep);
+  EXPECT_THROW(parse_mlist_step("secant"), std::invalid_argument);
+}
+
+}  // namespace mlist_test
+}  // namespace quell::learner

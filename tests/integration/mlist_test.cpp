@@ -1,0 +1,194 @@
+// MLIST end to end at a short residual window (0.8 s): it meets its targets against the fixed
+// shapers and LIST in the same launch, the five-process deployment gives the single process's
+// digests, an external reader sees every MLIST shaper in TrialResult, and a learner killed
+// mid-launch resumes, from learning.db's stored samples, to exactly the uninterrupted end.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "process.hpp"
+#include "quell/dds/entities.hpp"
+#include "quell/dds/participant.hpp"
+#include "quell/dds/qos.hpp"
+#include "quell/dds/topics.hpp"
+
+namespace quell::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+class Mlist : public ::testing::Test {
+ protected:
+  DdsIsolation iso = isolate_dds();
+  std::string dir = test_dir();
+
+  struct Result {
+    int exit_code;
+    nlohmann::json summary;
+    std::string log;
+  };
+  Result launch(const std::string& out, std::vector<std::string> args, const std::string& log_name) {
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN};
+    argv.insert(argv.end(), args.begin(), args.end());
+    if (std::find(args.begin(), args.end(), "--resume") == args.end()) {
+      write_launch_config(dir + "/launch.toml", iso.domain, QUELL_DEPLOY_DIR, 0.8);
+      argv.insert(argv.end(), {"--config", dir + "/launch.toml", "--out", out, "--no-plots"});
+    }
+    Child child(argv, {}, dir + "/" + log_name + ".log");
+    const auto code = child.wait_for(300s);
+    Result r{code.value_or(-1), nullptr, child.log()};
+    if (std::filesystem::exists(out + "/summary.json"))
+      r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    return r;
+  }
+};
+
+std::vector<nlohmann::json> runs_of(const nlohmann::json& summary, const std::string& mode) {
+  std::vector<nlohmann::json> out;
+  for (const auto& run : summary["runs"]) {
+    if (run["mode"] == mode) out.push_back(run);
+  }
+  return out;
+}
+
+double last_impulse_s(const nlohmann::json& run) {
+  double t = 0;
+  for (const auto& [axis, shaper] : run["shaper"].items()) {
+    if (!shaper["T"].empty()) t = std::max(t, shaper["T"].back().get<double>());
+  }
+  return t;
+}
+
+// The targets, on trajectory 2 at 120 kg (where LIST is 4.8 times the best fixed
+// shaper) and trajectory 1 at 60 kg.
+TEST_F(Mlist, BeatsTheBestFixedShaperAndListSafelyWithinItsDelay) {
+  const std::string fixed = "ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei";
+  for (const auto& [trajectory, payload] : {std::pair{"2", "120"}, std::pair{"1", "60"}}) {
+    SCOPED_TRACE(std::string("trajectory ") + trajectory + ", " + payload + " kg");
+    const std::string out = dir + "/t" + trajectory;
+    const auto r = launch(out,
+                          {"--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--mode",
+                           "none," + fixed + ",list,mlist"},
+                          std::string("t") + trajectory);
+    ASSERT_EQ(r.exit_code, 0) << r.log;
+    const auto& result = r.summary["result"];
+    const auto mlist = runs_of(r.summary, "mlist");
+    ASSERT_GE(mlist.size(), 2u);
+    ASSERT_LE(mlist.size(), 10u);
+    EXPECT_EQ(result["mlist_trials"], mlist.size());
+    const double m = mlist.back()["M"], first = mlist.front()["M"];
+    EXPECT_EQ(result["M_mlist"], m) << "M_mlist is the final trial's";
+    EXPECT_EQ(mlist.front()["mlist"]["step"], "fit");
+    EXPECT_EQ(mlist.back()["mlist"]["step"], "best");
+    double best_fixed = 1e300;
+    std::string best_mode;
+    for (const auto& run : r.summary["runs"]) {
+      const std::string mode = run["mode"];
+      if (fixed.find(mode) != std::string::npos && run["M"].get<double>() < best_fixed) {
+        best_fixed = run["M"];
+        best_mode = mode;
+      }
+    }
+    EXPECT_EQ(result["best_fixed"], best_mode);
+    EXPECT_EQ(result["M_best_fixed"], best_fixed);
+    EXPECT_LE(m, 0.7 * best_fixed) << best_mode << "\n" << r.log;
+    EXPECT_LE(m, 0.15 * r.summary["result"]["M_none"].get<double>()) << r.log;
+    EXPECT_LE(m, r.summary["result"]["M_list"].get<double>());
+    EXPECT_LE(m, first) << "never ends worse than its first trial";
+    for (const auto& run : mlist) EXPECT_LE(run["M"].get<double>(), 1.5 * first) << "run " << run["index"];
+    // Its delay: at most 3-hump EI's at the lowest identified mode, the same FIR on every moving axis.
+    // (3-hump EI is designed per axis at that axis's mode: its longest is the lowest mode's.)
+    const double ei3 = last_impulse_s(runs_of(r.summary, "3hump_ei").front());
+    EXPECT_GT(ei3, 0.2);
+    EXPECT_LE(last_impulse_s(mlist.back()), ei3 + 1e-12);
+    EXPECT_NEAR(result["mlist_duration_s"].get<double>(), last_impulse_s(mlist.back()), 1e-15);
+    const auto& final_shaper = mlist.back()["shaper"];
+    for (const char* axis : {"theta2", "theta3"}) {
+      EXPECT_EQ(final_shaper[axis]["type"], "mlist");
+      EXPECT_EQ(final_shaper[axis]["A"], final_shaper["theta2"]["A"]) << "one FIR on every moving axis";
+      double sum = 0;
+      for (double a : final_shaper[axis]["A"]) {
+        EXPECT_GT(a, 0);
+        sum += a;
+      }
+      EXPECT_NEAR(sum, 1, 1e-12);
+    }
+    EXPECT_NE(r.log.find("x the best fixed (" + best_mode + ")"), std::string::npos) << r.log;
+    EXPECT_EQ(result["mlist_settling_s"], mlist.back()["settling_s"]);
+  }
+}
+
+// Five processes give the single process's samples bit for bit; TrialResult carries each MLIST
+// trial's FIR; the learner killed after run 3 resumes, its learner replayed from the samples
+// learning.db keeps, to the uninterrupted end.
+TEST_F(Mlist, FiveProcessesMatchOneAndAKilledLearnerResumesToTheUninterruptedEnd) {
+  const std::vector<std::string> flags{"--trajectory", "2", "--payload", "60", "--mode", "mlist", "--trials", "6"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), flags.begin(), flags.end());
+    return more;
+  };
+  const auto reference = launch(dir + "/reference", with({"--deployment", "single"}), "reference");
+  ASSERT_EQ(reference.exit_code, 0) << reference.log;
+  ASSERT_EQ(runs_of(reference.summary, "mlist").size(), 6u) << reference.log;
+
+  const std::string out = dir + "/interrupted";
+  write_launch_config(dir + "/launch.toml", iso.domain, QUELL_DEPLOY_DIR, 0.8);
+  std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config",  dir + "/launch.toml", "--out", out,
+                                "--deployment",   "processes", "--no-plots"};
+  argv.insert(argv.end(), flags.begin(), flags.end());
+  dds::Participant participant(iso.domain, "watcher");
+  dds::Topic<quell_TrialResult> topic(participant);
+  dds::Reader<quell_TrialResult> reader(participant, topic, dds::qos::for_reader(dds::qos::event(64)));
+  Child launcher(argv, {}, dir + "/interrupted.log");
+  ASSERT_TRUE(launcher.wait_for_log("run   3 mlist", 120s)) << launcher.log();
+  pid_t learner = -1;
+  for (pid_t c : children_of(launcher.pid())) {
+    if (name_of(c) == "quell-learner") learner = c;
+  }
+  ASSERT_GT(learner, 0);
+  ::kill(learner, SIGKILL);
+  const auto code = launcher.wait_for(20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 1) << launcher.log();
+
+  std::vector<quell_TrialResult> seen;
+  reader.take_each([&](const quell_TrialResult& r, const dds_sample_info_t& info) {
+    if (info.valid_data) seen.push_back(r);
+  });
+  ASSERT_GE(seen.size(), 3u) << "runs 0-2 were published before the kill";
+  const auto& ref_runs = reference.summary["runs"];
+  for (const auto& r : seen) {
+    const auto& run = ref_runs[r.run_index];
+    EXPECT_EQ(std::string(r.accel_sha256), run["accel_sha256"].get<std::string>()) << "run " << r.run_index;
+    if (run["mode"] != "mlist") continue;
+    const auto& A = run["shaper"]["theta1"]["A"];
+    const auto& T = run["shaper"]["theta1"]["T"];
+    EXPECT_EQ(r.axis[0].type, quell_SHAPER_MLIST);
+    ASSERT_EQ(r.axis[0].impulse_count, A.size());
+    for (std::size_t k = 0; k < A.size(); ++k) {
+      EXPECT_EQ(r.axis[0].amplitude[k], A[k].get<double>());
+      EXPECT_EQ(r.axis[0].time_s[k], T[k].get<double>());
+    }
+    EXPECT_EQ(r.predicted_M, run["mlist"]["predicted_M"].get<double>());
+  }
+
+  const auto resumed = launch(out, {"--resume", out, "--deployment", "processes"}, "resumed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.log;
+  EXPECT_NE(resumed.log.find("(stored) run   1 mlist"), std::string::npos) << resumed.log;
+  const auto& b = resumed.summary["runs"];
+  ASSERT_EQ(ref_runs.size(), b.size()) << resumed.log;
+  for (std::size_t k = 0; k < ref_runs.size(); ++k) {
+    EXPECT_EQ(ref_runs[k]["accel_sha256"], b[k]["accel_sha256"]) << "run " << k;
+    EXPECT_EQ(ref_runs[k]["shaper"], b[k]["shaper"]) << "run " << k;
+    EXPECT_EQ(ref_runs[k]["mlist"], b[k]["mlist"]) << "run " << k;
+  }
+  EXPECT_EQ(reference.summary["result"], resumed.summary["result"]);
+}
+
+}  // namespace
+}  // namespace quell::test
