@@ -20,3 +20,9 @@ target_link_libraries(quell_rtt_bench PRIVATE quell_common CLI11::CLI11 quell_wa
 add_executable(quell_chain_bench chain.cpp)
 target_compile_definitions(quell_chain_bench PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 target_link_libraries(quell_chain_bench PRIVATE quell_direct quell_learner CLI11::CLI11 quell_warnings)
+
+# A study: the lowest M any FIR of MLIST's family reaches on a launch configuration.
+find_package(NLopt REQUIRED)
+add_executable(quell_fir_floor fir_floor.cpp)
+target_compile_definitions(quell_fir_floor PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+target_link_libraries(quell_fir_floor PRIVATE quell_direct quell_learner CLI11::CLI11 NLopt::nlopt quell_warnings)

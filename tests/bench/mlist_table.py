@@ -2,8 +2,10 @@
 """MLIST against the fixed shapers and LIST on a set of cases: one single-process launch per
 case with every mode, then a table (M / M_none, / best fixed, / list, trials, duration, ...) and
 whether each case meets docs/learning.md's targets. A study, not a test (CI does not run it).
-  tests/bench/mlist_table.py [--launcher build/release/deploy/quell-launch] [--cases all|quick]
+  tests/bench/mlist_table.py [--launcher build/release/deploy/quell-launch] [--cases all|given]
       [--trajectory 1,2] [--payload 0,60,120] [--seed 1] [--jobs 2] [--out DIR]
+--cases all: both trajectories at 0-120 kg (seed 1) and at 0, 60, 120 kg (seeds 2, 3); given: the
+product of --trajectory, --payload and --seed.
 """
 import argparse
 import concurrent.futures
@@ -16,6 +18,8 @@ FIXED = ["ist", "tvist", "zv", "zvd", "mzv", "ei", "2hump_ei", "3hump_ei"]
 
 
 def cases(args):
+    if args.cases not in ("all", "given"):
+        sys.exit(f"mlist_table.py: --cases must be all or given, not {args.cases!r}")
     if args.cases == "all":
         out = [(t, kg, 1) for t in (1, 2) for kg in range(0, 121, 20)]
         out += [(t, kg, s) for s in (2, 3) for t in (1, 2) for kg in (0, 60, 120)]
@@ -33,24 +37,20 @@ def run_case(args, case):
         return case, json.load(f)
 
 
+def last_impulse_s(run):
+    return max((a["T"][-1] if a["T"] else 0) for a in run["shaper"].values())
+
+
 def row(case, summary):
-    runs = summary["runs"]
-    m_none = runs[0]["M"]
-    fixed = {r["mode"]: r["M"] for r in runs if r["mode"] in FIXED}
-    best_mode = min(fixed, key=fixed.get)
-    lst = [r for r in runs if r["mode"] == "list"]
+    runs, result = summary["runs"], summary["result"]
     ml = [r for r in runs if r["mode"] == "mlist"]
-    m_list = lst[-1]["M"]
-    m_ml = ml[-1]["M"]
-    first = ml[0]["M"]
-    worst = max(r["M"] for r in ml)
-    within = next(k + 1 for k, r in enumerate(ml) if r["M"] <= 1.1 * m_ml)
-    dur = max((max(a["T"]) if a["T"] else 0) for a in ml[-1]["shaper"].values() if a["type"] == "mlist")
+    ei3 = next(r for r in runs if r["mode"] == "3hump_ei")
     return {
-        "case": case, "M_none": m_none, "best": fixed[best_mode], "best_mode": best_mode, "list": m_list,
-        "mlist": m_ml, "trials": len(ml), "within10": within, "first": first, "worst": worst, "duration_ms": 1e3 * dur,
-        "settling_s": summary["result"]["mlist_settling_s"], "ei3_settling_s": next(
-            r["settling_s"] for r in runs if r["mode"] == "3hump_ei"),
+        "case": case, "M_none": result["M_none"], "best": result["M_best_fixed"], "best_mode": result["best_fixed"],
+        "list": result["M_list"], "mlist": result["M_mlist"], "trials": result["mlist_trials"],
+        "within10": result["mlist_trials_to_10pct"], "first": ml[0]["M"], "worst": max(r["M"] for r in ml),
+        "duration_ms": 1e3 * result["mlist_duration_s"], "ei3_duration_ms": 1e3 * last_impulse_s(ei3),
+        "settling_s": result["mlist_settling_s"], "ei3_settling_s": ei3["settling_s"],
     }
 
 
@@ -66,20 +66,22 @@ def main():
     args = p.parse_args()
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         results = list(pool.map(lambda c: run_case(args, c), cases(args)))
-    print("| traj | kg | seed | M_none | best fixed | list | mlist | / M_none | / best | / list | trials | within 10 % "
-          "| first | worst / first | duration [ms] | settling [s] (3hump_ei) | ok |")
+    print("| traj | kg | seed | M_none | best fixed | list | mlist | / M_none | / best | / list | trials | trials to 10 % "
+          "| first | worst / first | delay [ms] (3hump_ei's) | settling after t_i [s] (3hump_ei's) | ok |")
     print("|" + "---|" * 17)
     fails = 0
     for case, summary in results:
         r = row(case, summary)
         ok = (r["mlist"] <= 0.7 * r["best"] and r["mlist"] <= 0.15 * r["M_none"] and r["mlist"] <= r["list"]
+              and r["duration_ms"] <= r["ei3_duration_ms"] + 1e-9
               and r["worst"] <= 1.5 * r["first"] and r["mlist"] <= r["first"])
         fails += not ok
         t, kg, seed = case
         print(f"| {t} | {kg} | {seed} | {r['M_none']:.3f} | {r['best']:.3f} ({r['best_mode']}) | {r['list']:.3f} | "
               f"{r['mlist']:.4f} | {r['mlist'] / r['M_none']:.3f} | {r['mlist'] / r['best']:.2f} | "
               f"{r['mlist'] / r['list']:.2f} | {r['trials']} | {r['within10']} | {r['first']:.3f} | "
-              f"{r['worst'] / r['first']:.2f} | {r['duration_ms']:.0f} | {r['settling_s']:.2f} ({r['ei3_settling_s']:.2f}) | "
+              f"{r['worst'] / r['first']:.2f} | {r['duration_ms']:.0f} ({r['ei3_duration_ms']:.0f}) | "
+              f"{r['settling_s']:.2f} ({r['ei3_settling_s']:.2f}) | "
               f"{'yes' if ok else 'NO'} |")
     print(f"\n{len(results) - fails} of {len(results)} cases meet every target")
 

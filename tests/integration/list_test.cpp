@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "launch.hpp"
 #include "process.hpp"
 #include "quell/dds/entities.hpp"
 #include "quell/dds/participant.hpp"
@@ -41,22 +42,12 @@ class List : public ::testing::Test {
     return path;
   }
 
-  struct Result {
-    int exit_code;
-    nlohmann::json summary;
-    std::string log;
-  };
-  Result launch(const std::string& out, std::vector<std::string> args, const std::string& log_name) {
+  LaunchResult launch(const std::string& out, std::vector<std::string> args, const std::string& log_name) {
     std::vector<std::string> argv{QUELL_LAUNCH_BIN};
     argv.insert(argv.end(), args.begin(), args.end());
     if (std::find(args.begin(), args.end(), "--resume") == args.end())
       argv.insert(argv.end(), {"--config", config(), "--out", out});
-    Child child(argv, {}, dir + "/" + log_name + ".log");
-    const auto code = child.wait_for(300s);
-    Result r{code.value_or(-1), nullptr, child.log()};
-    if (std::filesystem::exists(out + "/summary.json"))
-      r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
-    return r;
+    return run_launch(argv, out, dir + "/" + log_name + ".log");
   }
 
   static int stored_runs(const std::string& out) {
@@ -130,10 +121,7 @@ TEST_F(List, AKilledLearnerResumesToTheUninterruptedEnd) {
   argv.insert(argv.end(), flags.begin(), flags.end());
   Child launcher(argv, {}, dir + "/interrupted.log");
   ASSERT_TRUE(launcher.wait_for_log("run   3 list", 120s)) << launcher.log();
-  pid_t learner = -1;
-  for (pid_t c : children_of(launcher.pid())) {
-    if (name_of(c) == "quell-learner") learner = c;
-  }
+  const pid_t learner = child_named(launcher.pid(), "quell-learner");
   ASSERT_GT(learner, 0);
   ::kill(learner, SIGKILL);
   const auto code = launcher.wait_for(20s);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "launch.hpp"
 #include "process.hpp"
 #include "quell/dds/entities.hpp"
 #include "quell/dds/participant.hpp"
@@ -27,24 +28,14 @@ class Mlist : public ::testing::Test {
   DdsIsolation iso = isolate_dds();
   std::string dir = test_dir();
 
-  struct Result {
-    int exit_code;
-    nlohmann::json summary;
-    std::string log;
-  };
-  Result launch(const std::string& out, std::vector<std::string> args, const std::string& log_name) {
+  LaunchResult launch(const std::string& out, std::vector<std::string> args, const std::string& log_name) {
     std::vector<std::string> argv{QUELL_LAUNCH_BIN};
     argv.insert(argv.end(), args.begin(), args.end());
     if (std::find(args.begin(), args.end(), "--resume") == args.end()) {
       write_launch_config(dir + "/launch.toml", iso.domain, QUELL_DEPLOY_DIR, 0.8);
-      argv.insert(argv.end(), {"--config", dir + "/launch.toml", "--out", out, "--no-plots"});
+      argv.insert(argv.end(), {"--config", dir + "/launch.toml", "--out", out});
     }
-    Child child(argv, {}, dir + "/" + log_name + ".log");
-    const auto code = child.wait_for(300s);
-    Result r{code.value_or(-1), nullptr, child.log()};
-    if (std::filesystem::exists(out + "/summary.json"))
-      r.summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
-    return r;
+    return run_launch(argv, out, dir + "/" + log_name + ".log");
   }
 };
 
@@ -64,17 +55,19 @@ double last_impulse_s(const nlohmann::json& run) {
   return t;
 }
 
-// The targets, on trajectory 2 at 120 kg (where LIST is 4.8 times the best fixed
-// shaper) and trajectory 1 at 60 kg.
+// docs/learning.md's targets, on trajectory 2 at 120 kg (the swing's stop loading the arm, the
+// arm's two modes) and trajectory 1 at 60 kg (the arm alone).
 TEST_F(Mlist, BeatsTheBestFixedShaperAndListSafelyWithinItsDelay) {
-  const std::string fixed = "ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei";
+  const std::vector<std::string> fixed{"ist", "tvist", "zv", "zvd", "mzv", "ei", "2hump_ei", "3hump_ei"};
+  std::string modes = "none";
+  for (const auto& m : fixed) modes += "," + m;
   for (const auto& [trajectory, payload] : {std::pair{"2", "120"}, std::pair{"1", "60"}}) {
     SCOPED_TRACE(std::string("trajectory ") + trajectory + ", " + payload + " kg");
     const std::string out = dir + "/t" + trajectory;
-    const auto r = launch(out,
-                          {"--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--mode",
-                           "none," + fixed + ",list,mlist"},
-                          std::string("t") + trajectory);
+    const auto r = launch(
+        out,
+        {"--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--mode", modes + ",list,mlist"},
+        std::string("t") + trajectory);
     ASSERT_EQ(r.exit_code, 0) << r.log;
     const auto& result = r.summary["result"];
     const auto mlist = runs_of(r.summary, "mlist");
@@ -89,7 +82,7 @@ TEST_F(Mlist, BeatsTheBestFixedShaperAndListSafelyWithinItsDelay) {
     std::string best_mode;
     for (const auto& run : r.summary["runs"]) {
       const std::string mode = run["mode"];
-      if (fixed.find(mode) != std::string::npos && run["M"].get<double>() < best_fixed) {
+      if (std::find(fixed.begin(), fixed.end(), mode) != fixed.end() && run["M"].get<double>() < best_fixed) {
         best_fixed = run["M"];
         best_mode = mode;
       }
@@ -107,20 +100,37 @@ TEST_F(Mlist, BeatsTheBestFixedShaperAndListSafelyWithinItsDelay) {
     EXPECT_GT(ei3, 0.2);
     EXPECT_LE(last_impulse_s(mlist.back()), ei3 + 1e-12);
     EXPECT_NEAR(result["mlist_duration_s"].get<double>(), last_impulse_s(mlist.back()), 1e-15);
+    // One FIR on every moving axis (trajectory 1 does not move the swing), non-negative, summing to 1.
     const auto& final_shaper = mlist.back()["shaper"];
-    for (const char* axis : {"theta2", "theta3"}) {
-      EXPECT_EQ(final_shaper[axis]["type"], "mlist");
-      EXPECT_EQ(final_shaper[axis]["A"], final_shaper["theta2"]["A"]) << "one FIR on every moving axis";
-      double sum = 0;
-      for (double a : final_shaper[axis]["A"]) {
-        EXPECT_GT(a, 0);
-        sum += a;
-      }
-      EXPECT_NEAR(sum, 1, 1e-12);
+    const auto& shared = final_shaper["theta2"];
+    EXPECT_EQ(final_shaper["theta1"]["type"], trajectory == std::string("2") ? "mlist" : "none");
+    for (const char* axis : {"theta1", "theta2", "theta3"}) {
+      if (final_shaper[axis]["type"] != "mlist") continue;
+      EXPECT_EQ(final_shaper[axis], shared) << axis;
     }
+    EXPECT_EQ(shared["type"], "mlist");
+    double sum = 0;
+    for (double a : shared["A"]) {
+      EXPECT_GE(a, 0);
+      sum += a;
+    }
+    EXPECT_NEAR(sum, 1, 1e-12);
     EXPECT_NE(r.log.find("x the best fixed (" + best_mode + ")"), std::string::npos) << r.log;
     EXPECT_EQ(result["mlist_settling_s"], mlist.back()["settling_s"]);
   }
+}
+
+// A budget of one trial is the fit to the baseline, not an unshaped run.
+TEST_F(Mlist, OneTrialIsTheFit) {
+  const std::string out = dir + "/one";
+  const auto r =
+      launch(out, {"--deployment", "single", "--trajectory", "2", "--mode", "mlist", "--trials", "1"}, "one");
+  ASSERT_EQ(r.exit_code, 0) << r.log;
+  const auto mlist = runs_of(r.summary, "mlist");
+  ASSERT_EQ(mlist.size(), 1u);
+  EXPECT_EQ(mlist[0]["mlist"]["step"], "fit");
+  EXPECT_GT(mlist[0]["shaper"]["theta2"]["A"].size(), 5u);
+  EXPECT_LT(mlist[0]["M"].get<double>(), 0.5 * r.summary["result"]["M_none"].get<double>());
 }
 
 // Five processes give the single process's samples bit for bit; TrialResult carries each MLIST
@@ -146,10 +156,7 @@ TEST_F(Mlist, FiveProcessesMatchOneAndAKilledLearnerResumesToTheUninterruptedEnd
   dds::Reader<quell_TrialResult> reader(participant, topic, dds::qos::for_reader(dds::qos::event(64)));
   Child launcher(argv, {}, dir + "/interrupted.log");
   ASSERT_TRUE(launcher.wait_for_log("run   3 mlist", 120s)) << launcher.log();
-  pid_t learner = -1;
-  for (pid_t c : children_of(launcher.pid())) {
-    if (name_of(c) == "quell-learner") learner = c;
-  }
+  const pid_t learner = child_named(launcher.pid(), "quell-learner");
   ASSERT_GT(learner, 0);
   ::kill(learner, SIGKILL);
   const auto code = launcher.wait_for(20s);
@@ -166,13 +173,16 @@ TEST_F(Mlist, FiveProcessesMatchOneAndAKilledLearnerResumesToTheUninterruptedEnd
     const auto& run = ref_runs[r.run_index];
     EXPECT_EQ(std::string(r.accel_sha256), run["accel_sha256"].get<std::string>()) << "run " << r.run_index;
     if (run["mode"] != "mlist") continue;
-    const auto& A = run["shaper"]["theta1"]["A"];
-    const auto& T = run["shaper"]["theta1"]["T"];
-    EXPECT_EQ(r.axis[0].type, quell_SHAPER_MLIST);
-    ASSERT_EQ(r.axis[0].impulse_count, A.size());
-    for (std::size_t k = 0; k < A.size(); ++k) {
-      EXPECT_EQ(r.axis[0].amplitude[k], A[k].get<double>());
-      EXPECT_EQ(r.axis[0].time_s[k], T[k].get<double>());
+    const char* const axes[] = {"theta1", "theta2", "theta3"};
+    for (int i = 0; i < 3; ++i) {
+      const auto& A = run["shaper"][axes[i]]["A"];
+      const auto& T = run["shaper"][axes[i]]["T"];
+      EXPECT_EQ(r.axis[i].type, quell_SHAPER_MLIST) << axes[i];
+      ASSERT_EQ(r.axis[i].impulse_count, A.size()) << axes[i];
+      for (std::size_t k = 0; k < A.size(); ++k) {
+        EXPECT_EQ(r.axis[i].amplitude[k], A[k].get<double>());
+        EXPECT_EQ(r.axis[i].time_s[k], T[k].get<double>());
+      }
     }
     EXPECT_EQ(r.predicted_M, run["mlist"]["predicted_M"].get<double>());
   }

@@ -15,7 +15,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const char* const kFigures[] = {"fig-compare.png", "fig-list-trials.png", "fig-m-per-trial.png", "fig-spectrum.png"};
+const char* const kFigures[] = {"fig-compare.png", "fig-list-trials.png", "fig-m-per-trial.png", "fig-spectrum.png",
+                                "fig-mlist-shaper.png"};
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -73,7 +74,7 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
     EXPECT_NE(md.find(std::string("](") + figure + ")"), std::string::npos) << "report.md embeds " << figure;
   }
   // The result table and every run's M as summary.json has them.
-  for (const char* key : {"M_none", "M_ist", "M_tvist", "M_list"})
+  for (const char* key : {"M_none", "M_ist", "M_tvist", "M_list", "M_mlist", "M_best_fixed"})
     EXPECT_NE(md.find("| " + format(summary["result"][key].get<double>()) + " |"), std::string::npos) << key << "\n"
                                                                                                       << md;
   for (const auto& run : summary["runs"]) {

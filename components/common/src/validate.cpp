@@ -45,6 +45,26 @@ std::optional<std::string> first_of(const Checks&... checks) {
   return result;
 }
 
+// Impulses of each shaper type (0: any number, 1 to MAX_IMPULSES).
+int impulses_of_type(int32_t type) {
+  switch (type) {
+    case quell_SHAPER_ZV:
+    case quell_SHAPER_IST:
+    case quell_SHAPER_TVIST:
+    case quell_SHAPER_LIST:
+      return 2;
+    case quell_SHAPER_ZVD:
+    case quell_SHAPER_MZV:
+    case quell_SHAPER_EI:
+      return 3;
+    case quell_SHAPER_EI_2HUMP:
+      return 4;
+    case quell_SHAPER_EI_3HUMP:
+      return 5;
+    default:
+      return 0;  // NONE (its impulses are not used), MLIST
+  }
+}
 std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
   const std::string at = "shaper[" + std::to_string(axis) + "]";
   // The enum's bytes as they came off the wire: a value outside the enum must not be loaded as
@@ -58,6 +78,13 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +
            std::to_string(quell_MAX_IMPULSES) + "]";
   }
+  // Each design's own number of impulses (components/shaper/src/impulses.cpp); only MLIST's FIR
+  // has as many as the topic holds.
+  const int designed = impulses_of_type(type);
+  if (designed > 0 && a.impulse_count != designed) {
+    return at + ".impulse_count = " + std::to_string(a.impulse_count) + ": a shaper of type " + std::to_string(type) +
+           " has " + std::to_string(designed);
+  }
   double sum = 0;
   for (int k = 0; k < a.impulse_count; ++k) {
     const std::string impulse = "[" + std::to_string(k) + "]";
@@ -67,6 +94,10 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
     if (k == 0 && a.time_s[0] != 0) return at + ".time_s[0] = " + number(a.time_s[0]) + ": the first impulse is at 0";
     if (k > 0 && a.time_s[k] < a.time_s[k - 1]) {
       return at + ".time_s" + impulse + " = " + number(a.time_s[k]) + " is before the impulse ahead of it";
+    }
+    // MLIST's FIR is non-negative by its definition (components/learner/include/quell/learner/mlist.hpp).
+    if (type == quell_SHAPER_MLIST && a.amplitude[k] < 0) {
+      return at + ".amplitude" + impulse + " = " + number(a.amplitude[k]) + ": an MLIST shaper has no negative impulse";
     }
     sum += a.amplitude[k];
   }

@@ -98,6 +98,33 @@ TEST(Validate, ShapersOfEveryKindWithTheirOwnImpulsesPass) {
             "");
 }
 
+// MLIST's FIR: up to MAX_IMPULSES non-negative impulses; every other type has its design's count.
+TEST(Validate, AnMlistFirOfEveryImpulsePassesAndOtherTypesKeepTheirCounts) {
+  auto fir = [](quell_AxisShaper& a, int count) {
+    a.type = quell_SHAPER_MLIST;
+    a.impulse_count = static_cast<uint8_t>(count);
+    for (int k = 0; k < count; ++k) a.amplitude[k] = 1.0 / count, a.time_s[k] = 0.006 * k;
+  };
+  EXPECT_EQ(reason_after([&](auto& t) { fir(t.shaper[0], quell_MAX_IMPULSES); }), "");
+  EXPECT_EQ(reason_after([&](auto& t) { fir(t.shaper[2], 1); }), "");
+  EXPECT_EQ(reason_after([&](auto& t) {
+              fir(t.shaper[1], 3);
+              t.shaper[1].amplitude[0] = -0.5;
+              t.shaper[1].amplitude[1] = t.shaper[1].amplitude[2] = 0.75;
+            }),
+            "shaper[1].amplitude[0] = -0.5: an MLIST shaper has no negative impulse");
+  EXPECT_EQ(reason_after([&](auto& t) {
+              fir(t.shaper[0], 40);
+              t.shaper[0].type = quell_SHAPER_LIST;
+            }),
+            "shaper[0].impulse_count = 40: a shaper of type 9 has 2");
+  EXPECT_EQ(reason_after([](auto& t) {
+              const int32_t next = quell_SHAPER_MLIST + 1;
+              std::memcpy(&t.shaper[0].type, &next, sizeof next);
+            }),
+            "shaper[0].type = 11 is no known shaper");
+}
+
 TEST(Validate, StreamSamplesOutsideAnyPhysicalRangeAreRefused) {
   quell_Acceleration a{};
   a.time_s = 1.0;

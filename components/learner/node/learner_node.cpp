@@ -46,10 +46,11 @@ quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& 
     a.phi_valid = r.phi && r.phi_valid[i];
     a.rule = r.rule ? static_cast<quell_UpdateRule>((*r.rule)[i]) : quell_RULE_NONE;
     a.clipped = r.clipped[i];
-    a.impulse_count = static_cast<uint8_t>(std::min<std::size_t>(sh.A.size(), quell_MAX_IMPULSES));
+    // TVIST's T2 varies: the record holds its first impulse's time only, so only that is given.
+    a.impulse_count = static_cast<uint8_t>(std::min({sh.A.size(), sh.T.size(), std::size_t{quell_MAX_IMPULSES}}));
     for (std::size_t k = 0; k < a.impulse_count; ++k) {
       a.amplitude[k] = sh.A[k];
-      a.time_s[k] = k < sh.T.size() ? sh.T[k] : 0.0;
+      a.time_s[k] = sh.T[k];
     }
   }
   quell::lockstep::copy_text(out.accel_sha256, r.accel_sha256);

@@ -124,6 +124,8 @@ quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
 
 namespace {
 quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSequence& seq, double f, double zeta) {
+  if (seq.empty() || seq.size() > quell_MAX_IMPULSES)
+    throw std::logic_error("a shaper of " + std::to_string(seq.size()) + " impulses does not fit a Trial");
   quell_AxisShaper a{};
   a.type = type;
   a.impulse_count = static_cast<uint8_t>(seq.size());
@@ -506,28 +508,24 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
 void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
                          const RunObserver& on_run, const std::vector<RunRecord>& history) {
   // The FIR shaper adds no more delay than 3-hump EI at the lowest identified mode, the longest
-  // of the standard robust shapers a user would try.
+  // of the standard robust shapers a user would try (with no mode identified, the settings'
+  // own duration: the learner needs no identified mode, only the residual).
   std::optional<IdentifiedMode> lowest;
   for (const auto& m : identified_) {
     if (m && (!lowest || m->natural_hz < lowest->natural_hz)) lowest = m;
   }
   MlistSettings settings = config_.mlist;
+  settings.max_taps = std::min<std::size_t>(settings.max_taps, quell_MAX_IMPULSES);
   if (lowest) {
     settings.max_duration_s =
         shaper::design(shaper::ShaperKind::kEi3Hump, lowest->natural_hz, lowest->damping_ratio).back().time_s;
   }
-  std::optional<MlistLearner> learner;
-  if (lowest) learner.emplace(baseline_nu_, config_.dt_s, window_, settings);
+  MlistLearner learner(baseline_nu_, config_.dt_s, window_, settings);
   for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
-    // Nothing rings clearly: one trial, unshaped.
-    const bool final = !learner || k == config_.mlist_trials || (k > 1 && learner->converged());
-    const std::vector<double> unshaped{1.0};
-    const std::vector<double>& a = !learner ? unshaped : final ? learner->best() : learner->next();
-    const double spacing = learner ? learner->tap_spacing_s() : 0;
-    shaper::ImpulseSequence fir;
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      if (a[j] > 0) fir.push_back({a[j], static_cast<double>(j) * spacing});
-    }
+    // The last trial runs the best measured shaper (M_mlist is measured there); a budget of one
+    // trial is the fit's.
+    const bool final = learner.trials() > 0 && (k == config_.mlist_trials || learner.converged());
+    const shaper::ImpulseSequence fir = learner.impulses(final ? learner.best() : learner.next());
     std::array<quell_AxisShaper, 3> shapers = design_shapers("none");
     for (int i = 0; i < 3; ++i) {
       if (moving_[i]) shapers[i] = from_impulses(quell_SHAPER_MLIST, fir, 0, 0);
@@ -535,18 +533,18 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
     const quell_Trial trial = make_trial(index, "mlist", shapers);
     RunRecord r = run_one(index, "mlist", trial, execute, history);
     MlistRecord m;
-    m.step = final ? MlistStep::kBest : learner->step();
-    m.predicted_M = !learner ? runs.front().M : final ? learner->best_M() : learner->predicted_M();
-    if (learner && !final && m.step == MlistStep::kStep) m.trust_radius = learner->trust_radius();
+    m.step = final ? MlistStep::kBest : learner.step();
+    m.predicted_M = final ? learner.best_M() : learner.predicted_M();
+    if (!final && m.step == MlistStep::kStep) m.trust_radius = learner.trust_radius();
     r.mlist = m;
     if (!final) {
       if (r.samples.size() != tick_count_) {
         throw std::runtime_error("learning.db: MLIST run " + std::to_string(index) +
-                                 " has no samples: its learner cannot be replayed");
+                                 " is stored without its samples: its learner cannot be replayed");
       }
-      learner->observe(residual_vibration(r.samples, config_.dt_s));
+      learner.observe(residual_vibration(r.samples, config_.dt_s));
     }
-    runs.push_back(r);
+    runs.push_back(std::move(r));
     on_run(runs.back(), replays(index, history));
     release_samples(runs.back());
     ++index;

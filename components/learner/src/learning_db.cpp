@@ -15,6 +15,9 @@ constexpr int kApplicationId = 0x5155454C;  // "QUEL"
 constexpr int kSchemaVersion = 3;           // 2: each run's record carries M_arm; 3: MLIST runs keep their samples
 constexpr int kBusyTimeoutMs = 2000;
 
+// MLIST's learner reads every trial's signal again on a resume, but for its final one's.
+bool needs_samples(const RunRecord& r) { return r.mode == "mlist" && r.mlist && r.mlist->step != MlistStep::kBest; }
+
 std::string path_in(const std::string& dir) { return (std::filesystem::path(dir) / LearningDb::kFileName).string(); }
 
 [[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what) {
@@ -109,6 +112,10 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
       out.runs.push_back(run_from_json(nlohmann::json::parse(text_column(st.s, 1))));
     } catch (const std::exception& e) {
       throw LearningDbError(path + ": run " + std::to_string(idx) + " cannot be read: " + e.what());
+    }
+    if (needs_samples(out.runs.back()) && sqlite3_column_type(st.s, 2) != SQLITE_BLOB) {
+      throw LearningDbError(path + ": MLIST run " + std::to_string(idx) +
+                            " has no samples: its learner cannot be replayed (the file was altered)");
     }
     if (sqlite3_column_type(st.s, 2) == SQLITE_BLOB) {
       // MLIST's learner needs every trial's signal again: the samples, checked against the
@@ -235,7 +242,7 @@ void LearningDb::append(const RunRecord& r) {
     sqlite3_bind_text(st.s, 21, record.c_str(), -1, SQLITE_TRANSIENT);
     // The samples as the digest reads them: IEEE doubles, little-endian, ax ay az per tick.
     static_assert(std::endian::native == std::endian::little && sizeof(Vector3) == 3 * sizeof(double));
-    if (r.mode == "mlist" && !r.samples.empty()) {
+    if (needs_samples(r) && !r.samples.empty()) {
       sqlite3_bind_blob64(st.s, 22, r.samples.data(), r.samples.size() * sizeof(Vector3), SQLITE_TRANSIENT);
     }
     if (sqlite3_step(st.s) != SQLITE_DONE) fail(db_, path_, "cannot write run " + std::to_string(r.index));

@@ -26,8 +26,7 @@ Signals residual_vibration(const std::vector<Vector3>& raw, double dt_s) {
   return nu;
 }
 
-namespace {
-// Sample indices [first, last] with t_i ≤ n dt ≤ t_f (a hair of slack for rounding).
+// A hair of slack for rounding at both ends.
 std::pair<std::size_t, std::size_t> window_samples(std::size_t size, double dt, const ResidualWindow& w) {
   const auto first = static_cast<std::size_t>(std::ceil(w.start_s / dt - 1e-9));
   const auto last = static_cast<std::size_t>(std::floor((w.start_s + w.length_s) / dt + 1e-9));
@@ -38,7 +37,6 @@ std::pair<std::size_t, std::size_t> window_samples(std::size_t size, double dt, 
   }
   return {first, last};
 }
-}  // namespace
 
 double integrate_window(const std::vector<double>& signal, double dt, const ResidualWindow& w) {
   const auto [first, last] = window_samples(signal.size(), dt, w);

@@ -98,20 +98,23 @@ MlistStep parse_mlist_step(const std::string& name) {
 MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const ResidualWindow& window,
                            MlistSettings settings)
     : dt_(dt_s), settings_(settings) {
-  if (!(dt_s > 0) || !(settings_.tap_spacing_s > 0) || !(settings_.max_duration_s > 0) || settings_.max_taps < 2)
-    throw std::invalid_argument("MLIST: dt, the tap spacing and the duration must be positive, two taps at least");
+  if (!(dt_s > 0) || !(settings_.tap_spacing_s > 0) || !(settings_.max_duration_s >= dt_s) || settings_.max_taps < 2)
+    throw std::invalid_argument(
+        "MLIST: dt and the tap spacing must be positive, the duration a tick at least, two taps");
+  if (!(settings_.prior_weight > 0) || settings_.cg_iterations < 1 || !(settings_.first_radius > 0) ||
+      !(settings_.min_radius > 0) || !(settings_.improvement >= 0))
+    throw std::invalid_argument("MLIST: the prior weight, iterations and radii must be positive");
   const std::size_t size = baseline_nu[0].size();
-  first_ = static_cast<std::size_t>(std::ceil(window.start_s / dt_s - 1e-9));
-  const auto last = static_cast<std::size_t>(std::floor((window.start_s + window.length_s) / dt_s + 1e-9));
-  if (last >= size || first_ >= last)
-    throw std::invalid_argument("MLIST: the residual window is not inside the record");
-  rows_ = last - first_ + 1;
-  // Δ a whole number of ticks (the delayed copies are the recorded samples themselves), grown
-  // until D fits in max_taps impulses.
-  spacing_ticks_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(settings_.tap_spacing_s / dt_s)));
+  const auto [first, last] = window_samples(size, dt_s, window);
+  first_ = first;
+  rows_ = last - first + 1;
+  // Δ a whole number of ticks (the delayed copies are the recorded samples themselves), at most
+  // D, grown until D fits in max_taps impulses.
   const auto duration_ticks = static_cast<std::size_t>(std::floor(settings_.max_duration_s / dt_s + 1e-9));
+  spacing_ticks_ =
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(settings_.tap_spacing_s / dt_s)), 1, duration_ticks);
   while (duration_ticks / spacing_ticks_ + 1 > settings_.max_taps) ++spacing_ticks_;
-  taps_ = std::max<std::size_t>(2, duration_ticks / spacing_ticks_ + 1);
+  taps_ = duration_ticks / spacing_ticks_ + 1;
 
   weights_ = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(rows_), dt_s);
   weights_[0] = weights_[static_cast<Eigen::Index>(rows_ - 1)] = 0.5 * dt_s;
@@ -127,8 +130,9 @@ MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const Residu
   M_ref_ = best_M_ = M_of(e_ref_);
   best_a_.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
   // ε: a thousandth of the baseline's mean ‖ν‖ over the window, so that the smoothed norm is
-  // M's own wherever the residual is above the sensor's noise.
-  smoothing_ = 1e-3 * M_ref_ / std::max(window.length_s, dt_s);
+  // M's own wherever the residual is above the sensor's noise (and never 0: a silent baseline
+  // would make the gradient 0/0).
+  smoothing_ = std::max(1e-3 * M_ref_ / std::max(window.length_s, dt_s), 1e-12);
   radius_ = std::numeric_limits<double>::infinity();
   propose();
 }
@@ -216,15 +220,28 @@ void MlistLearner::refit_response() {
   build_L();
 }
 
+shaper::ImpulseSequence MlistLearner::impulses(const std::vector<double>& a) const {
+  shaper::ImpulseSequence out;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k] > 0) out.push_back({a[k], static_cast<double>(k * spacing_ticks_) * dt_});
+  }
+  return out;
+}
+
 double MlistLearner::M_of(const Eigen::VectorXd& e) const {
   double M = 0;
-  for (std::size_t r = 0; r < rows_; ++r) M += weights_[static_cast<Eigen::Index>(r)] * e.segment<3>(3 * r).norm();
+  for (Eigen::Index r = 0; r < static_cast<Eigen::Index>(rows_); ++r) M += weights_[r] * e.segment<3>(3 * r).norm();
   return M;
 }
 
 Eigen::VectorXd MlistLearner::window_of(const Signals& nu) const {
+  // Every record as long as the baseline's: g is estimated over the whole record.
+  const std::size_t size = baseline_nu_[0].size();
   for (const auto& axis : nu) {
-    if (axis.size() < first_ + rows_) throw std::invalid_argument("MLIST: a run's record is shorter than the window");
+    if (axis.size() != size || axis.size() < first_ + rows_) {
+      throw std::invalid_argument("MLIST: a run's record has " + std::to_string(axis.size()) +
+                                  " samples on an axis, the baseline's " + std::to_string(size));
+    }
   }
   Eigen::VectorXd e(static_cast<Eigen::Index>(3 * rows_));
   for (std::size_t r = 0; r < rows_; ++r) {
@@ -245,14 +262,14 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
   Region region{&a_ref_, radius};
   Optimiser opt(n);
   const std::vector<double> lower(n, 0.0), upper(n, 1.0);
-  nlopt_set_lower_bounds(opt.opt, lower.data());
-  nlopt_set_upper_bounds(opt.opt, upper.data());
-  nlopt_set_min_objective(opt.opt, objective, &o);
-  nlopt_add_equality_constraint(opt.opt, unit_sum, nullptr, 1e-12);
-  if (std::isfinite(radius)) nlopt_add_inequality_constraint(opt.opt, inside_region, &region, 1e-12);
-  nlopt_set_ftol_rel(opt.opt, 1e-10);
-  nlopt_set_xtol_rel(opt.opt, 1e-8);
-  nlopt_set_maxeval(opt.opt, 3000);
+  const bool set_up =
+      nlopt_set_lower_bounds(opt.opt, lower.data()) > 0 && nlopt_set_upper_bounds(opt.opt, upper.data()) > 0 &&
+      nlopt_set_min_objective(opt.opt, objective, &o) > 0 &&
+      nlopt_add_equality_constraint(opt.opt, unit_sum, nullptr, 1e-12) > 0 &&
+      (!std::isfinite(radius) || nlopt_add_inequality_constraint(opt.opt, inside_region, &region, 1e-12) > 0) &&
+      nlopt_set_ftol_rel(opt.opt, 1e-10) > 0 && nlopt_set_xtol_rel(opt.opt, 1e-8) > 0 &&
+      nlopt_set_maxeval(opt.opt, 3000) > 0;
+  if (!set_up) throw std::runtime_error("MLIST: NLopt refused the problem's set-up");
   std::vector<double> x(a_ref_.data(), a_ref_.data() + a_ref_.size());
   double f = 0;
   const nlopt_result result = nlopt_optimize(opt.opt, x.data(), &f);
@@ -270,6 +287,14 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
     sum = 1;
   }
   for (double& v : x) v /= sum;
+  // SLSQP may stop a little outside the region (an evaluation limit, rounding), and the floor
+  // above moves x: pulled back towards a_ref onto the region's boundary, x stays a convex
+  // combination of two points of the simplex.
+  if (std::isfinite(radius)) {
+    Eigen::Map<Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(n));
+    const double distance = (xv - a_ref_).norm();
+    if (distance > radius) xv = a_ref_ + (radius / distance) * (xv - a_ref_);
+  }
   const Eigen::Map<const Eigen::VectorXd> a(x.data(), static_cast<Eigen::Index>(n));
   predicted = M_of(c + L_ * a);
   return x;
@@ -301,8 +326,9 @@ double MlistLearner::observe(const Signals& nu) {
     M_ref_ = M;
     best_a_ = next_;
     best_M_ = M;
-    // The classic trust-region rule on how well the model predicted the gain.
-    if (!first)
+    // The classic trust-region rule, on how well the model predicted the gain: the region
+    // grows only when the step reached its boundary.
+    if (!first && predicted_gain > 0)
       radius_ = ratio > 0.75 ? std::max(radius_, 2 * step_length) : ratio < 0.25 ? 0.5 * step_length : radius_;
   } else if (!first) {
     radius_ = 0.5 * step_length;

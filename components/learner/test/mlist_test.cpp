@@ -82,11 +82,7 @@ Signals run(const std::vector<Mode>& modes, const shaper::ImpulseSequence& fir, 
 }
 
 shaper::ImpulseSequence fir_of(const MlistLearner& learner, const std::vector<double>& a) {
-  shaper::ImpulseSequence out;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k] > 0) out.push_back({a[k], static_cast<double>(k) * learner.tap_spacing_s()});
-  }
-  return out;
+  return learner.impulses(a);
 }
 
 double M_of(const MlistLearner& learner, const Signals& nu) { return learner.M_of(learner.window_of(nu)); }
@@ -210,18 +206,58 @@ TEST(Mlist, TheSameObservationsGiveTheSameShapersBitForBit) {
   EXPECT_EQ(a.trust_radius(), b.trust_radius());
 }
 
-TEST(Mlist, BadInputIsRefusedByName) {
+TEST(Mlist, BadInputIsRefusedByNameAndChangesNothing) {
   const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1}};
   const Signals baseline = run(modes, {{1.0, 0.0}});
-  EXPECT_THROW(MlistLearner(baseline, kDt, kWindow, settings(0)), std::invalid_argument);
-  EXPECT_THROW(MlistLearner(baseline, kDt, {kMove, 10.0}, settings(0.3)), std::invalid_argument);
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, settings(0)); }),
+            "MLIST: dt and the tap spacing must be positive, the duration a tick at least, two taps");
+  EXPECT_NE(message([&] {
+              MlistLearner(baseline, kDt, {kMove, 10.0}, settings(0.3));
+            }).find("is not inside"),
+            std::string::npos);
+  Signals uneven = baseline;
+  uneven[2].pop_back();
+  EXPECT_EQ(message([&] { MlistLearner(uneven, kDt, kWindow, settings(0.3)); }),
+            "MLIST: the baseline's three axes differ in length");
+  MlistSettings no_prior = settings(0.3);
+  no_prior.prior_weight = 0;
+  EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_prior); }),
+            "MLIST: the prior weight, iterations and radii must be positive");
+
   MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
-  Signals short_run = baseline;
-  for (auto& axis : short_run) axis.resize(1000);
-  EXPECT_THROW(learner.observe(short_run), std::invalid_argument);
+  const auto before = learner.next();
+  Signals short_run = baseline;  // past the window, but shorter than the baseline's record
+  for (auto& axis : short_run) axis.resize(axis.size() - 10);
+  EXPECT_NE(message([&] { learner.observe(short_run); }).find("the baseline's 3001"), std::string::npos);
+  Signals one_short = baseline;
+  one_short[1].pop_back();
+  EXPECT_NE(message([&] { learner.observe(one_short); }).find("samples on an axis"), std::string::npos);
+  Signals not_finite = baseline;
+  not_finite[0][100] = std::nan("");
+  EXPECT_EQ(message([&] { learner.observe(not_finite); }), "MLIST: a run's residual vibration is not finite");
   EXPECT_EQ(learner.trials(), 0U) << "a refused run is not counted";
+  EXPECT_EQ(learner.next(), before);
   EXPECT_EQ(parse_mlist_step(mlist_step_name(MlistStep::kStep)), MlistStep::kStep);
   EXPECT_THROW(parse_mlist_step("secant"), std::invalid_argument);
+}
+
+// A baseline with no vibration at all: nothing to learn, and nothing undefined on the way.
+TEST(Mlist, ASilentBaselineLeavesTheCommandUnshaped) {
+  Signals silent;
+  for (auto& axis : silent) axis.assign(static_cast<std::size_t>(kRecord / kDt) + 1, 0.0);
+  MlistLearner learner(silent, kDt, kWindow, settings(0.3));
+  EXPECT_EQ(learner.predicted_M(), 0);
+  learner.observe(silent);
+  EXPECT_TRUE(learner.converged());
+  EXPECT_EQ(learner.best_M(), 0);
 }
 
 }  // namespace mlist_test

@@ -82,5 +82,47 @@ TEST(SummaryJson, IsTheWholeTreesDumpWrittenARunAtATime) {
   }
 }
 
+// A run reads back from its JSON (learning.db's record) exactly, MLIST's fields included; the
+// result block names the best fixed shaper and MLIST's trials, delay and settling.
+TEST(RunJson, AnMlistRunRoundTripsAndTheResultSummarisesIt) {
+  std::vector<RunRecord> runs(5);
+  const char* modes[] = {"none", "zvd", "3hump_ei", "mlist", "mlist"};
+  const double Ms[] = {2.0, 0.5, 0.4, 0.25, 0.2};
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].index = static_cast<uint32_t>(k);
+    runs[k].mode = modes[k];
+    runs[k].M = Ms[k];
+    runs[k].settling_s = 0.1 * static_cast<double>(k);
+  }
+  for (std::size_t k : {3U, 4U}) {
+    for (int i : {1, 2}) {
+      runs[k].shaper[i].type = "mlist";
+      runs[k].shaper[i].A = {0.3, 0.1 + 1e-17, 0.6 - 1e-17};
+      runs[k].shaper[i].T = {0.0, 0.006, 0.348 + 0.01 * static_cast<double>(k)};
+    }
+  }
+  runs[3].mlist = MlistRecord{MlistStep::kFit, 0.1234567890123, std::nullopt};
+  runs[4].mlist = MlistRecord{MlistStep::kBest, 0.21, 0.0625};
+  for (const auto& r : runs) {
+    const RunRecord back = run_from_json(nlohmann::json::parse(run_to_json(r).dump()));
+    EXPECT_EQ(run_to_json(back), run_to_json(r));
+    EXPECT_EQ(back.settling_s, r.settling_s);
+    ASSERT_EQ(back.mlist.has_value(), r.mlist.has_value());
+    if (r.mlist) {
+      EXPECT_EQ(back.mlist->step, r.mlist->step);
+      EXPECT_EQ(back.mlist->predicted_M, r.mlist->predicted_M);
+      EXPECT_EQ(back.mlist->trust_radius, r.mlist->trust_radius);
+    }
+  }
+  const CampaignResult res = result_of(runs);
+  EXPECT_EQ(res.M_mlist, 0.2);
+  EXPECT_EQ(res.mlist_trials, 2U);
+  EXPECT_EQ(res.mlist_trials_to_10pct, 2U);  // 0.25 > 1.1 × 0.2
+  EXPECT_EQ(res.mlist_duration_s, 0.348 + 0.04);
+  EXPECT_EQ(res.mlist_settling_s, 0.4);
+  EXPECT_EQ(res.best_fixed, "3hump_ei");
+  EXPECT_EQ(res.M_best_fixed, 0.4);
+}
+
 }  // namespace
 }  // namespace quell::learner

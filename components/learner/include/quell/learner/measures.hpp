@@ -32,6 +32,10 @@ struct ResidualWindow {
 // ν of each sensor axis from the raw samples (one per tick, dt apart).
 Signals residual_vibration(const std::vector<Vector3>& raw_S, double dt_s);
 
+// The sample indices [first, last] with t_i ≤ n dt ≤ t_f; throws std::invalid_argument when the
+// window is not inside `size` samples.
+std::pair<std::size_t, std::size_t> window_samples(std::size_t size, double dt_s, const ResidualWindow& window);
+
 // ∫ over [t_i, t_f] of `signal` by the trapezoidal rule on the samples inside the window.
 double integrate_window(const std::vector<double>& signal, double dt_s, const ResidualWindow& window);
 

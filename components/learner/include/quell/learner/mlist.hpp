@@ -2,7 +2,7 @@
 // axis's reference, learned from one trial to the next from the measured residual vibration
 // alone (docs/learning.md "MLIST").
 //
-//   u_i(t) = Σ_k a_k r_i(t − k Δ),   a_k ≥ 0,  Σ_k a_k = 1,  k Δ ≤ D          (eq. 15, K impulses)
+//   u_i(t) = Σ_k a_k r_i(t − k Δ),   a_k ≥ 0,  Σ_k a_k = 1,  (K − 1) Δ ≤ D    (eq. 15, K impulses)
 //
 // One shaper on every axis's command delays the whole motion by the same convex combination of
 // delays, so for the robot linearised about its path the tip's residual of a shaped run is the
@@ -11,14 +11,14 @@
 // whatever the modes and however the axes couple. M (eq. 18) of that prediction is a convex
 // function of a, so the baseline's recording alone gives the best shaper of the family (trial
 // 1). Where the robot is not linear (a softening drive rings lower at a smaller amplitude, the
-// pose moves the modes), the measured trials correct the prediction: the learner keeps the best
-// measured trial (a_b, ν_b) and predicts about it
+// pose moves the modes), the measured trials correct the prediction. After each trial the
+// learner re-estimates g, the unshaped response the trials imply (every shaped trial's FIR
+// applied to g should give what that trial measured; g stays near the baseline's where they say
+// nothing), keeps the best measured trial (a_b, ν_b) and predicts about it
 //   ν(a) ≈ ν_b + L (a − a_b)
-// with L the baseline's delayed copies, each later trial's measured difference folded into L by
-// Broyden's rank-one update (the multivariate form of the paper's secant, eq. 19), and steps to
-// the minimum of that prediction's M within a trust region around a_b. A trial that does not
-// lower M shrinks the region and the next step starts again from a_b (the paper's Fig. 6: an
-// improper step is redone, never built upon).
+// with L g's delayed copies, and steps to the minimum of that prediction's M within a trust
+// region around a_b. A trial that does not lower M shrinks the region and the next step starts
+// again from a_b (the paper's Fig. 6: an improper step is redone, never built upon).
 //
 // A pure function of its construction and the sequence of observed residuals (resume replays
 // them).
@@ -29,13 +29,14 @@
 #include <vector>
 
 #include "quell/learner/measures.hpp"
+#include "quell/shaper/impulses.hpp"
 
 namespace quell::learner {
 
 struct MlistSettings {
   double tap_spacing_s = 0.005;  // Δ: the impulses' time grid
   double max_duration_s = 0.35;  // D: the last impulse's latest time (the campaign sets it)
-  std::size_t max_taps = 64;     // impulses at most (Δ grows to fit D)
+  std::size_t max_taps = 64;     // impulses at most (Δ grows to fit D); the campaign caps it at the IDL's
   double first_radius = 0.5;     // the trust region after trial 1, × ‖a_1 − a_unshaped‖
   double min_radius = 1e-3;      // a smaller region ends the learning
   double improvement = 0.01;     // a predicted gain below this (relative) ends the learning
@@ -64,9 +65,13 @@ class MlistLearner {
 
   [[nodiscard]] double tap_spacing_s() const noexcept { return static_cast<double>(spacing_ticks_) * dt_; }
   [[nodiscard]] std::size_t tap_count() const noexcept { return taps_; }
+  // The impulses of amplitudes `a` (one per tap, as next() and best() give them): the taps that
+  // carry any, at their times.
+  [[nodiscard]] shaper::ImpulseSequence impulses(const std::vector<double>& a) const;
 
-  // The measured ν (whole record, as the baseline's) of a trial run with next(); computes the
-  // next proposal. Returns that trial's M.
+  // The measured ν (whole record, as long as the baseline's, finite) of a trial run with
+  // next(); computes the next proposal. Returns that trial's M. A record that is not the
+  // baseline's length or not finite is refused (std::invalid_argument) and changes nothing.
   double observe(const Signals& nu);
 
   [[nodiscard]] const std::vector<double>& best() const noexcept { return best_a_; }

@@ -1,0 +1,200 @@
+// How low can MLIST's shaper family get on the plant itself? A study, not a test: for one
+// launch configuration it runs the baseline, 3-hump EI and MLIST (single-process chain, noise
+// on), then searches the FIR shapers MLIST can express (the same impulse grid and duration:
+// non-negative amplitudes summing to 1, one FIR on every moving axis) for the lowest measured
+// M, by NLopt's derivative-free BOBYQA from MLIST's final shaper. Every evaluation is a trial
+// on the nonlinear plant with the same noise realisation, so M is a deterministic function of
+// the shaper. What it finds bounds from above the floor of the family on that case: how much
+// of a gap is the learning rule's, and how much the family's.
+//   quell_fir_floor --trajectory 2 --payload 100 [--evaluations 3000]
+#include <nlopt.h>
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "direct.hpp"
+#include "quell/accel/config.hpp"
+#include "quell/cli.hpp"
+#include "quell/learner/campaign.hpp"
+#include "quell/learner/launch_config.hpp"
+#include "quell/node.hpp"
+#include "quell/plant/config.hpp"
+#include "quell/shaper/impulses.hpp"
+
+namespace {
+
+using namespace quell;
+
+struct Search {
+  learner::Campaign* campaign;
+  std::function<std::vector<Eigen::Vector3d>(const quell_Trial&)> execute;
+  std::array<bool, 3> moving{};
+  double spacing_s = 0;
+  int evaluations = 0;
+  double best = std::numeric_limits<double>::infinity(), M_none = 1, M_reference = 1;
+  std::vector<double> best_a;
+
+  double measure(const std::vector<double>& x) {
+    double sum = 0;
+    for (double v : x) sum += std::max(v, 0.0);
+    shaper::ImpulseSequence fir;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      if (x[k] > 0 && sum > 0) fir.push_back({x[k] / sum, static_cast<double>(k) * spacing_s});
+    }
+    if (fir.empty()) fir.push_back({1.0, 0.0});
+    std::array<quell_AxisShaper, 3> shapers{};
+    for (int i = 0; i < 3; ++i) {
+      auto& a = shapers[i];
+      a.type = moving[i] ? quell_SHAPER_MLIST : quell_SHAPER_NONE;
+      const auto& seq = moving[i] ? fir : shaper::ImpulseSequence{{1.0, 0.0}};
+      a.impulse_count = static_cast<uint8_t>(seq.size());
+      for (std::size_t k = 0; k < seq.size(); ++k) {
+        a.amplitude[k] = seq[k].amplitude;
+        a.time_s[k] = seq[k].time_s;
+      }
+    }
+    // One index, so one noise realisation: M depends on the shaper alone.
+    const quell_Trial trial = campaign->make_trial(1000, "mlist", shapers);
+    const double M = campaign->measure_run(1000, "mlist", trial, execute(trial)).M;
+    ++evaluations;
+    if (M < best) {
+      best = M;
+      best_a = x;
+    }
+    if (evaluations % 200 == 0) {
+      std::printf("%5d trials: lowest M %.4f = %.3f x M_none = %.3f x MLIST's final\n", evaluations, best,
+                  best / M_none, best / M_reference);
+      std::fflush(stdout);
+    }
+    return M;
+  }
+};
+
+double objective(unsigned n, const double* x, double*, void* data) {
+  return static_cast<Search*>(data)->measure(std::vector<double>(x, x + n));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quell_fir_floor: the lowest M of any MLIST-family FIR shaper, found by a search on the plant"};
+  learner::LaunchFlags flags;
+  learner::add_launch_flags(app, flags);
+  int evaluations = 3000;
+  bool warp = false;
+  app.add_option("--evaluations", evaluations, "trials the search may spend")
+      ->transform(decimal<int>())
+      ->check(CLI::Range(10, 100000));
+  app.add_flag("--warp", warp,
+               "first evaluate MLIST's fit (its first trial's FIR) with its impulse times scaled by 0.85-1 and "
+               "smoothed by a moving average of 0-7 impulses: what a frequency and a width learned on top of it give");
+  return run_program("quell_fir_floor", app, argc, argv, [&] {
+    auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    config.campaign.modes = {"3hump_ei", "mlist"};
+    launch::ChainConfig chain;
+    chain.plant = plant::load_plant_config(config.plant_config);
+    chain.servo = config.campaign.servo;
+    chain.accel = accel::load_accel_config(config.accel_config);
+    learner::Campaign campaign(config.campaign);
+    Search search;
+    search.campaign = &campaign;
+    search.execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
+    learner::Signals baseline;
+    double M_ei3 = 0;
+    std::vector<learner::RunRecord> mlist;
+    campaign.run(search.execute, [&](const learner::RunRecord& r, bool) {
+      if (r.mode == "none") {
+        search.M_none = r.M;
+        baseline = learner::residual_vibration(r.samples, config.campaign.dt_s);
+      }
+      if (r.mode == "3hump_ei") M_ei3 = r.M;
+      if (r.mode == "mlist") mlist.push_back(r);
+    });
+    if (mlist.empty() || mlist.back().shaper[1].type != "mlist") {
+      std::fprintf(stderr, "quell_fir_floor: MLIST found no mode to shape on this configuration\n");
+      return kExitBadInput;
+    }
+    // MLIST's grid, as its learner builds it.
+    learner::MlistSettings settings = config.campaign.mlist;
+    double lowest_hz = std::numeric_limits<double>::infinity(), zeta = 0;
+    for (const auto& m : campaign.identified()) {
+      if (m && m->natural_hz < lowest_hz) {
+        lowest_hz = m->natural_hz;
+        zeta = m->damping_ratio;
+      }
+    }
+    settings.max_duration_s = shaper::design(shaper::ShaperKind::kEi3Hump, lowest_hz, zeta).back().time_s;
+    const learner::MlistLearner grid(baseline, config.campaign.dt_s, campaign.window(), settings);
+    search.spacing_s = grid.tap_spacing_s();
+    for (int i = 0; i < 3; ++i) search.moving[i] = mlist.back().shaper[i].type == "mlist";
+    const auto& final_shaper = mlist.back().shaper[1];
+    std::vector<double> x(grid.tap_count(), 0.0);
+    for (std::size_t k = 0; k < final_shaper.A.size(); ++k) {
+      const auto tap = static_cast<std::size_t>(std::lround(final_shaper.T[k] / search.spacing_s));
+      x.at(tap) += final_shaper.A[k];
+    }
+    search.M_reference = mlist.back().M;
+    if (warp) {
+      // The fit's FIR on the grid, then each (scale, width): times × scale, rounded to the grid;
+      // amplitudes averaged over `width` neighbouring impulses (the FIR convolved with a box),
+      // cut at D.
+      std::vector<double> fit(grid.tap_count(), 0.0);
+      for (std::size_t k = 0; k < mlist.front().shaper[1].A.size(); ++k)
+        fit.at(static_cast<std::size_t>(std::lround(mlist.front().shaper[1].T[k] / search.spacing_s))) +=
+            mlist.front().shaper[1].A[k];
+      std::printf("warp of the fit (M %.4f): rows scale, columns moving-average width in impulses\n",
+                  mlist.front().M);
+      for (double scale : {1.0, 0.95, 0.9, 0.85}) {
+        std::printf("  %.2f:", scale);
+        for (std::size_t width : {1U, 2U, 3U, 5U, 7U}) {
+          std::vector<double> y(fit.size(), 0.0);
+          for (std::size_t k = 0; k < fit.size(); ++k) {
+            const auto at = static_cast<std::size_t>(std::lround(static_cast<double>(k) * scale));
+            for (std::size_t j = 0; j < width && at + j < y.size(); ++j) y[at + j] += fit[k] / static_cast<double>(width);
+          }
+          std::printf("  %.4f", search.measure(y));
+          std::fflush(stdout);
+        }
+        std::printf("\n");
+      }
+    }
+    std::printf(
+        "M_none %.4f, 3hump_ei %.4f, MLIST's final %.4f (%.3f x M_none) after %zu trials; %zu impulses "
+        "every %.1f ms\n",
+        search.M_none, M_ei3, search.M_reference, search.M_reference / search.M_none, mlist.size(), grid.tap_count(),
+        1e3 * search.spacing_s);
+    const std::vector<double> start_a = x;
+    const auto n = static_cast<unsigned>(x.size());
+    nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, n);
+    const std::vector<double> lower(n, 0.0), upper(n, 1.0);
+    nlopt_set_lower_bounds(opt, lower.data());
+    nlopt_set_upper_bounds(opt, upper.data());
+    nlopt_set_min_objective(opt, objective, &search);
+    nlopt_set_maxeval(opt, evaluations);
+    const std::vector<double> step(n, 0.02);
+    nlopt_set_initial_step(opt, step.data());
+    double f = 0;
+    const nlopt_result result = nlopt_optimize(opt, x.data(), &f);
+    nlopt_destroy(opt);
+    // The shaper found beside the one it started from, impulse by impulse.
+    double sum = 0;
+    for (double v : search.best_a) sum += v;
+    std::printf("impulse [ms]: start -> found\n");
+    for (std::size_t k = 0; k < search.best_a.size(); ++k) {
+      const double start = k < start_a.size() ? start_a[k] : 0;
+      if (start > 0 || search.best_a[k] > 0)
+        std::printf("  %6.1f: %.4f -> %.4f\n", 1e3 * static_cast<double>(k) * search.spacing_s, start,
+                    search.best_a[k] / sum);
+    }
+    std::printf("floor  M = %.4f = %.3f x M_none = %.3f x 3hump_ei = %.3f x MLIST's final (%d trials, NLopt %d)\n",
+                search.best, search.best / search.M_none, search.best / M_ei3, search.best / search.M_reference,
+                search.evaluations, static_cast<int>(result));
+    return kExitOk;
+  });
+}
