@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -93,7 +94,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10, 100000));
   app.add_flag("--warp", warp,
                "first evaluate MLIST's fit (its first trial's FIR) with its impulse times scaled by 0.85-1 and "
-               "smoothed by a moving average of 0-7 impulses: what a frequency and a width learned on top of it give");
+               "smoothed by a moving average of 1-7 impulses: what a frequency and a width learned on top of it give");
   return run_program("quell_fir_floor", app, argc, argv, [&] {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"3hump_ei", "mlist"};
@@ -117,10 +118,10 @@ int main(int argc, char** argv) {
       if (r.mode == "mlist") mlist.push_back(r);
     });
     if (mlist.empty() || mlist.back().shaper[1].type != "mlist") {
-      std::fprintf(stderr, "quell_fir_floor: MLIST found no mode to shape on this configuration\n");
+      std::fprintf(stderr, "quell_fir_floor: needs a trajectory that moves the arm (theta2)\n");
       return kExitBadInput;
     }
-    // MLIST's grid, as its learner builds it.
+    // MLIST's grid, as its learner builds it (Campaign::run_mlist).
     learner::MlistSettings settings = config.campaign.mlist;
     double lowest_hz = std::numeric_limits<double>::infinity(), zeta = 0;
     for (const auto& m : campaign.identified()) {
@@ -129,7 +130,8 @@ int main(int argc, char** argv) {
         zeta = m->damping_ratio;
       }
     }
-    settings.max_duration_s = shaper::design(shaper::ShaperKind::kEi3Hump, lowest_hz, zeta).back().time_s;
+    if (std::isfinite(lowest_hz))
+      settings.max_duration_s = shaper::design(shaper::ShaperKind::kEi3Hump, lowest_hz, zeta).back().time_s;
     const learner::MlistLearner grid(baseline, config.campaign.dt_s, campaign.window(), settings);
     search.spacing_s = grid.tap_spacing_s();
     for (int i = 0; i < 3; ++i) search.moving[i] = mlist.back().shaper[i].type == "mlist";
@@ -139,24 +141,30 @@ int main(int argc, char** argv) {
       const auto tap = static_cast<std::size_t>(std::lround(final_shaper.T[k] / search.spacing_s));
       x.at(tap) += final_shaper.A[k];
     }
-    search.M_reference = mlist.back().M;
+    // The references again with the search's own noise realisation, so that every ratio below
+    // compares shapers, not noise.
+    auto on_grid = [&](const learner::AxisShaperRecord& a) {
+      std::vector<double> y(grid.tap_count(), 0.0);
+      for (std::size_t k = 0; k < a.A.size(); ++k)
+        y.at(static_cast<std::size_t>(std::lround(a.T[k] / search.spacing_s))) += a.A[k];
+      return y;
+    };
+    search.M_reference = search.measure(on_grid(mlist.back().shaper[1]));
+    const double M_fit = search.measure(on_grid(mlist.front().shaper[1]));
     if (warp) {
       // The fit's FIR on the grid, then each (scale, width): times × scale, rounded to the grid;
       // amplitudes averaged over `width` neighbouring impulses (the FIR convolved with a box),
       // cut at D.
-      std::vector<double> fit(grid.tap_count(), 0.0);
-      for (std::size_t k = 0; k < mlist.front().shaper[1].A.size(); ++k)
-        fit.at(static_cast<std::size_t>(std::lround(mlist.front().shaper[1].T[k] / search.spacing_s))) +=
-            mlist.front().shaper[1].A[k];
-      std::printf("warp of the fit (M %.4f): rows scale, columns moving-average width in impulses\n",
-                  mlist.front().M);
+      const std::vector<double> fit = on_grid(mlist.front().shaper[1]);
+      std::printf("warp of the fit (M %.4f): rows scale, columns moving-average width in impulses\n", M_fit);
       for (double scale : {1.0, 0.95, 0.9, 0.85}) {
         std::printf("  %.2f:", scale);
         for (std::size_t width : {1U, 2U, 3U, 5U, 7U}) {
           std::vector<double> y(fit.size(), 0.0);
           for (std::size_t k = 0; k < fit.size(); ++k) {
             const auto at = static_cast<std::size_t>(std::lround(static_cast<double>(k) * scale));
-            for (std::size_t j = 0; j < width && at + j < y.size(); ++j) y[at + j] += fit[k] / static_cast<double>(width);
+            for (std::size_t j = 0; j < width && at + j < y.size(); ++j)
+              y[at + j] += fit[k] / static_cast<double>(width);
           }
           std::printf("  %.4f", search.measure(y));
           std::fflush(stdout);
@@ -165,13 +173,14 @@ int main(int argc, char** argv) {
       }
     }
     std::printf(
-        "M_none %.4f, 3hump_ei %.4f, MLIST's final %.4f (%.3f x M_none) after %zu trials; %zu impulses "
-        "every %.1f ms\n",
-        search.M_none, M_ei3, search.M_reference, search.M_reference / search.M_none, mlist.size(), grid.tap_count(),
-        1e3 * search.spacing_s);
+        "M_none %.4f, 3hump_ei %.4f (the launch's noise); with the search's noise: MLIST's final %.4f (%.3f x "
+        "M_none) after %zu trials, its fit %.4f; %zu impulses every %.1f ms\n",
+        search.M_none, M_ei3, search.M_reference, search.M_reference / search.M_none, mlist.size(), M_fit,
+        grid.tap_count(), 1e3 * search.spacing_s);
     const std::vector<double> start_a = x;
     const auto n = static_cast<unsigned>(x.size());
     nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, n);
+    if (!opt) throw std::runtime_error("NLopt could not create its BOBYQA optimiser");
     const std::vector<double> lower(n, 0.0), upper(n, 1.0);
     nlopt_set_lower_bounds(opt, lower.data());
     nlopt_set_upper_bounds(opt, upper.data());

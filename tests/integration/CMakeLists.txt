@@ -74,7 +74,7 @@ gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integr
 
 # MLIST end to end: its targets, deployments, TrialResult, resume.
 add_executable(mlist_test mlist_test.cpp)
-target_link_libraries(mlist_test PRIVATE quell_test_support quell_common nlohmann_json::nlohmann_json quell_warnings)
+target_link_libraries(mlist_test PRIVATE quell_test_support quell_common nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
 target_compile_definitions(mlist_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")

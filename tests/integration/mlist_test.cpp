@@ -4,6 +4,7 @@
 // mid-launch resumes, from learning.db's stored samples, to exactly the uninterrupted end.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -198,6 +199,57 @@ TEST_F(Mlist, FiveProcessesMatchOneAndAKilledLearnerResumesToTheUninterruptedEnd
     EXPECT_EQ(ref_runs[k]["mlist"], b[k]["mlist"]) << "run " << k;
   }
   EXPECT_EQ(reference.summary["result"], resumed.summary["result"]);
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs `sql` on DIR/learning.db.
+void alter(const std::string& dir, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/learning.db").c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK) << (error ? error : "");
+  sqlite3_free(error);
+  sqlite3_close(db);
+}
+
+// A launch stopped after MLIST's final trial (stored without samples: it teaches the learner
+// nothing) resumes through it to the uninterrupted end; a learning trial's row that lost its
+// samples is refused before anything runs, and the file is left as it was.
+TEST_F(Mlist, TheFinalTrialReplaysWithoutSamplesAndALearningTrialWithoutThemIsRefused) {
+  const std::vector<std::string> flags{"--deployment", "single", "--trajectory", "1",        "--payload",
+                                       "60",           "--mode", "mlist,zv",     "--trials", "4"};
+  const auto reference = launch(dir + "/reference", flags, "reference");
+  ASSERT_EQ(reference.exit_code, 0) << reference.log;
+  const auto mlist = runs_of(reference.summary, "mlist");
+  ASSERT_EQ(mlist.back()["mlist"]["step"], "best");
+  const auto final_index = mlist.back()["index"].get<int>();
+
+  // As if stopped after MLIST's final trial: the zv run missing, the launch unfinished.
+  for (const char* name : {"/cut", "/stripped"}) {
+    std::filesystem::create_directories(dir + name);
+    std::filesystem::copy_file(dir + "/reference/learning.db", dir + name + "/learning.db");
+    alter(dir + name, "UPDATE launch SET value = 'running' WHERE key = 'state'; DELETE FROM runs WHERE mode = 'zv'");
+  }
+  alter(dir + "/stripped", "UPDATE runs SET samples = NULL WHERE idx = 2");
+
+  const auto resumed = launch(dir + "/cut", {"--resume", dir + "/cut"}, "resumed");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.log;
+  EXPECT_NE(resumed.log.find("(stored) run   " + std::to_string(final_index) + " mlist"), std::string::npos)
+      << resumed.log;
+  const auto& a = reference.summary["runs"];
+  const auto& b = resumed.summary["runs"];
+  ASSERT_EQ(a.size(), b.size()) << resumed.log;
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]) << "run " << k;
+
+  const std::string before = bytes_of(dir + "/stripped/learning.db");
+  const auto refused = launch(dir + "/stripped", {"--resume", dir + "/stripped"}, "refused");
+  EXPECT_EQ(refused.exit_code, 2) << refused.log;
+  EXPECT_NE(refused.log.find("MLIST run 2 has no samples"), std::string::npos) << refused.log;
+  EXPECT_EQ(bytes_of(dir + "/stripped/learning.db"), before);
 }
 
 }  // namespace

@@ -254,10 +254,8 @@ RunRecord Campaign::measure_run(uint32_t index, const std::string& mode, const q
   r.M_axis = m.M_axis;
   r.M_arm = m.M_arm;
   const std::vector<double> norm = norm_of(nu);
-  const auto first = static_cast<std::size_t>(std::ceil(window_.start_s / config_.dt_s - 1e-9));
+  const auto [first, last] = window_samples(norm.size(), config_.dt_s, window_);
   if (index == 0) {
-    const auto last =
-        std::min(norm.size() - 1, static_cast<std::size_t>((window_.start_s + window_.length_s) / config_.dt_s + 1e-9));
     baseline_peak_ = *std::max_element(norm.begin() + static_cast<std::ptrdiff_t>(first),
                                        norm.begin() + static_cast<std::ptrdiff_t>(last) + 1);
   }

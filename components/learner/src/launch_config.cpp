@@ -92,8 +92,9 @@ std::vector<std::string> expand_modes(const std::string& mode) {
     start = end + 1;
     if (name.empty()) continue;
     if (!is_mode(name)) {
-      throw ConfigError("--mode: unknown mode '" + name +
-                        "' (all, or a comma list of none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
+      throw ConfigError(
+          "--mode: unknown mode '" + name +
+          "' (all, or a comma list of none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
     }
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
   }

@@ -242,7 +242,9 @@ void LearningDb::append(const RunRecord& r) {
     sqlite3_bind_text(st.s, 21, record.c_str(), -1, SQLITE_TRANSIENT);
     // The samples as the digest reads them: IEEE doubles, little-endian, ax ay az per tick.
     static_assert(std::endian::native == std::endian::little && sizeof(Vector3) == 3 * sizeof(double));
-    if (needs_samples(r) && !r.samples.empty()) {
+    if (needs_samples(r) && r.samples.empty())
+      throw LearningDbError(path_ + ": MLIST run " + std::to_string(r.index) + " came without its samples");
+    if (needs_samples(r)) {
       sqlite3_bind_blob64(st.s, 22, r.samples.data(), r.samples.size() * sizeof(Vector3), SQLITE_TRANSIENT);
     }
     if (sqlite3_step(st.s) != SQLITE_DONE) fail(db_, path_, "cannot write run " + std::to_string(r.index));

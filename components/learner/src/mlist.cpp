@@ -277,6 +277,15 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
     // No better point found: stay at the reference.
     x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
   }
+  // SLSQP may stop a little outside the region (an evaluation limit, rounding): pulled back
+  // towards a_ref onto the region's boundary, x stays a convex combination of two points of the
+  // simplex. Then the impulses below the floor are dropped and the rest renormalised (which can
+  // leave x outside the region by at most the floor's share).
+  if (std::isfinite(radius)) {
+    Eigen::Map<Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(n));
+    const double distance = (xv - a_ref_).norm();
+    if (distance > radius) xv = a_ref_ + (radius / distance) * (xv - a_ref_);
+  }
   double sum = 0;
   for (double& v : x) {
     v = v < kTapFloor ? 0.0 : std::min(v, 1.0);
@@ -287,14 +296,6 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
     sum = 1;
   }
   for (double& v : x) v /= sum;
-  // SLSQP may stop a little outside the region (an evaluation limit, rounding), and the floor
-  // above moves x: pulled back towards a_ref onto the region's boundary, x stays a convex
-  // combination of two points of the simplex.
-  if (std::isfinite(radius)) {
-    Eigen::Map<Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(n));
-    const double distance = (xv - a_ref_).norm();
-    if (distance > radius) xv = a_ref_ + (radius / distance) * (xv - a_ref_);
-  }
   const Eigen::Map<const Eigen::VectorXd> a(x.data(), static_cast<Eigen::Index>(n));
   predicted = M_of(c + L_ * a);
   return x;
@@ -326,8 +327,9 @@ double MlistLearner::observe(const Signals& nu) {
     M_ref_ = M;
     best_a_ = next_;
     best_M_ = M;
-    // The classic trust-region rule, on how well the model predicted the gain: the region
-    // grows only when the step reached its boundary.
+    // The classic trust-region rule, on how well the model predicted the gain: a good
+    // prediction sets the region to twice the step at least (it grows when the step went
+    // beyond half of it), a poor one to half the step.
     if (!first && predicted_gain > 0)
       radius_ = ratio > 0.75 ? std::max(radius_, 2 * step_length) : ratio < 0.25 ? 0.5 * step_length : radius_;
   } else if (!first) {

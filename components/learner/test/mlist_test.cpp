@@ -254,10 +254,15 @@ TEST(Mlist, ASilentBaselineLeavesTheCommandUnshaped) {
   Signals silent;
   for (auto& axis : silent) axis.assign(static_cast<std::size_t>(kRecord / kDt) + 1, 0.0);
   MlistLearner learner(silent, kDt, kWindow, settings(0.3));
+  std::vector<double> unshaped(learner.tap_count(), 0.0);
+  unshaped[0] = 1;
   EXPECT_EQ(learner.predicted_M(), 0);
+  EXPECT_EQ(learner.next(), unshaped);
   learner.observe(silent);
   EXPECT_TRUE(learner.converged());
   EXPECT_EQ(learner.best_M(), 0);
+  EXPECT_EQ(learner.best(), unshaped);
+  EXPECT_EQ(learner.next(), unshaped);
 }
 
 }  // namespace mlist_test

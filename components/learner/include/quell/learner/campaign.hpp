@@ -95,7 +95,7 @@ class Campaign {
   explicit Campaign(CampaignConfig config);
 
   // Runs the baseline and every mode; `on_run` sees each run as it completes. `history` holds
-  // the runs of an interrupted launch (learning.db, without samples): the baseline is executed
+  // the runs of an interrupted launch (learning.db; samples only for MLIST's learning trials): the baseline is executed
   // again and must reproduce its digest, the others are replayed, each checked against the
   // Trial this launch would run, and the launch continues from the first run missing.
   std::vector<RunRecord> run(const TrialExecutor& execute, const RunObserver& on_run,
