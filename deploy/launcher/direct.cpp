@@ -2,10 +2,21 @@
 
 #include <chrono>
 
+#include "quell/accel/config.hpp"
+#include "quell/plant/config.hpp"
 #include "quell/plant/simulation.hpp"
 #include "quell/shaper/trial_shaper.hpp"
 
 namespace quell::launch {
+
+ChainConfig load_chain(const std::string& plant_config, const servo::ServoParams& servo,
+                       const std::string& accel_config) {
+  ChainConfig chain;
+  chain.plant = plant::load_plant_config(plant_config);
+  chain.servo = servo;
+  chain.accel = accel::load_accel_config(accel_config);
+  return chain;
+}
 
 std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config, DirectTiming* timing) {
   using Clock = std::chrono::steady_clock;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "Trial.h"
@@ -19,6 +20,11 @@ struct ChainConfig {
   servo::ServoParams servo = servo::ServoParams::defaults();
   accel::AccelParams accel;
 };
+
+// The chain of a launch: the plant and accelerometer files read (they throw on a bad one), the
+// servo's gains as resolved.
+ChainConfig load_chain(const std::string& plant_config, const servo::ServoParams& servo,
+                       const std::string& accel_config);
 
 // Where a trial's wall time went, for tests/bench (quell_chain_bench): the plant's share is
 // the floor of a lockstep tick's computing, on the very trials a launch runs.

@@ -24,10 +24,7 @@ namespace {
 int run(const quell::learner::LaunchConfig& config, const quell::learner::LaunchFlags& flags, const char* argv0) {
   try {
     if (config.campaign.deployment != "single") return quell::launch::run_processes(config, flags, argv0);
-    quell::launch::ChainConfig chain;
-    chain.plant = quell::plant::load_plant_config(config.plant_config);
-    chain.servo = config.campaign.servo;
-    chain.accel = quell::accel::load_accel_config(config.accel_config);
+    const auto chain = quell::launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     quell::learner::Campaign campaign(config.campaign);
     quell::learner::run_launch(config, campaign,
                                [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });

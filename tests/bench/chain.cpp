@@ -24,10 +24,7 @@ int main(int argc, char** argv) {
   learner::add_launch_flags(app, flags);
   return run_program("quell_chain_bench", app, argc, argv, [&] {
     const auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
-    launch::ChainConfig chain;
-    chain.plant = plant::load_plant_config(config.plant_config);
-    chain.servo = config.campaign.servo;
-    chain.accel = accel::load_accel_config(config.accel_config);
+    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     learner::Campaign campaign(config.campaign);
     std::vector<launch::DirectTiming> runs;
     campaign.run(

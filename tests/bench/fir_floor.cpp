@@ -98,10 +98,7 @@ int main(int argc, char** argv) {
   return run_program("quell_fir_floor", app, argc, argv, [&] {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"3hump_ei", "mlist"};
-    launch::ChainConfig chain;
-    chain.plant = plant::load_plant_config(config.plant_config);
-    chain.servo = config.campaign.servo;
-    chain.accel = accel::load_accel_config(config.accel_config);
+    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     learner::Campaign campaign(config.campaign);
     Search search;
     search.campaign = &campaign;

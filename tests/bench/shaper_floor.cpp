@@ -72,10 +72,7 @@ int main(int argc, char** argv) {
   return run_program("quell_shaper_floor", app, argc, argv, [&] {
     auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
-    launch::ChainConfig chain;
-    chain.plant = plant::load_plant_config(config.plant_config);
-    chain.servo = config.campaign.servo;
-    chain.accel = accel::load_accel_config(config.accel_config);
+    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     learner::Campaign campaign(config.campaign);
     auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
     double M_none = 0;
