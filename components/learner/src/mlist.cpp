@@ -101,9 +101,9 @@ MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const Residu
   if (!(dt_s > 0) || !(settings_.tap_spacing_s > 0) || !(settings_.max_duration_s >= dt_s) || settings_.max_taps < 2)
     throw std::invalid_argument(
         "MLIST: dt and the tap spacing must be positive, the duration a tick at least, two taps");
-  if (!(settings_.prior_weight > 0) || settings_.cg_iterations < 1 || !(settings_.first_radius > 0) ||
-      !(settings_.min_radius > 0) || !(settings_.improvement >= 0))
-    throw std::invalid_argument("MLIST: the prior weight, iterations and radii must be positive");
+  if (!(settings_.prior_weight > 0) || settings_.cg_iterations < 1 || settings_.remembered_trials < 1 ||
+      !(settings_.first_radius > 0) || !(settings_.min_radius > 0) || !(settings_.improvement >= 0))
+    throw std::invalid_argument("MLIST: the prior weight, iterations, remembered trials and radii must be positive");
   const std::size_t size = baseline_nu[0].size();
   const auto [first, last] = window_samples(size, dt_s, window);
   first_ = first;
@@ -317,6 +317,10 @@ double MlistLearner::observe(const Signals& nu) {
   const double step_length = s.norm();
   observed_a_.push_back(next_);
   observed_nu_.push_back(nu);
+  if (observed_a_.size() > settings_.remembered_trials) {
+    observed_a_.erase(observed_a_.begin());
+    observed_nu_.erase(observed_nu_.begin());
+  }
   const double predicted_gain = M_ref_ - predicted_M_;
   const double ratio = predicted_gain > 0 ? (M_ref_ - M) / predicted_gain : -1;
   const bool first = trials_ == 0;

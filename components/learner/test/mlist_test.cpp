@@ -230,7 +230,11 @@ TEST(Mlist, BadInputIsRefusedByNameAndChangesNothing) {
   MlistSettings no_prior = settings(0.3);
   no_prior.prior_weight = 0;
   EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_prior); }),
-            "MLIST: the prior weight, iterations and radii must be positive");
+            "MLIST: the prior weight, iterations, remembered trials and radii must be positive");
+  MlistSettings no_memory = settings(0.3);
+  no_memory.remembered_trials = 0;
+  EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_memory); }),
+            "MLIST: the prior weight, iterations, remembered trials and radii must be positive");
 
   MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
   const auto before = learner.next();
@@ -247,6 +251,28 @@ TEST(Mlist, BadInputIsRefusedByNameAndChangesNothing) {
   EXPECT_EQ(learner.next(), before);
   EXPECT_EQ(parse_mlist_step(mlist_step_name(MlistStep::kStep)), MlistStep::kStep);
   EXPECT_THROW(parse_mlist_step("secant"), std::invalid_argument);
+}
+
+// A long budget: g is estimated from the latest trials only, and every proposal stays a valid FIR.
+TEST(Mlist, ALongBudgetKeepsLearningFromTheLatestTrials) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1, 0, 1.0e3}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-4);
+  MlistSettings s = settings(0.2);
+  s.remembered_trials = 3;
+  MlistLearner learner(baseline, kDt, kWindow, s);
+  double first = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double M = learner.observe(run(modes, fir_of(learner, learner.next()), 1e-4, 30 + k));
+    if (k == 0) first = M;
+    double sum = 0;
+    for (double a : learner.next()) {
+      ASSERT_GE(a, 0);
+      sum += a;
+    }
+    EXPECT_NEAR(sum, 1, 1e-12);
+  }
+  EXPECT_EQ(learner.trials(), 6U);
+  EXPECT_LE(learner.best_M(), first);
 }
 
 // A baseline with no vibration at all: nothing to learn, and nothing undefined on the way.

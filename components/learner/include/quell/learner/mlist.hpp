@@ -34,14 +34,15 @@
 namespace quell::learner {
 
 struct MlistSettings {
-  double tap_spacing_s = 0.005;  // Δ: the impulses' time grid
-  double max_duration_s = 0.35;  // D: the last impulse's latest time (the campaign sets it)
-  std::size_t max_taps = 64;     // impulses at most (Δ grows to fit D); the campaign caps it at the IDL's
-  double first_radius = 0.5;     // the trust region after trial 1, × ‖a_1 − a_unshaped‖
-  double min_radius = 1e-3;      // a smaller region ends the learning
-  double improvement = 0.01;     // a predicted gain below this (relative) ends the learning
-  double prior_weight = 0.01;    // λ: the baseline's weight against the shaped trials' in g
-  int cg_iterations = 300;       // conjugate-gradient iterations of g's normal equations
+  double tap_spacing_s = 0.005;        // Δ: the impulses' time grid
+  double max_duration_s = 0.35;        // D: the last impulse's latest time (the campaign sets it)
+  std::size_t max_taps = 64;           // impulses at most (Δ grows to fit D); the campaign caps it at the IDL's
+  double first_radius = 0.5;           // the trust region after trial 1, × ‖a_1 − a_unshaped‖
+  double min_radius = 1e-3;            // a smaller region ends the learning
+  double improvement = 0.01;           // a predicted gain below this (relative) ends the learning
+  double prior_weight = 0.01;          // λ: the baseline's weight against the shaped trials' in g
+  int cg_iterations = 300;             // conjugate-gradient iterations of g's normal equations
+  std::size_t remembered_trials = 16;  // g from the latest this many trials (memory and time stay bounded)
 };
 
 // How an MLIST trial's shaper was found.
