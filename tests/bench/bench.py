@@ -213,7 +213,7 @@ def main():
         # As the lockstep runs: ping (the plant) and pong (the servo) both woken by waitsets;
         # and, for reference, pong answering from a listener in the receive thread, which the
         # servo gave up (a write there that meets back-pressure blocks the very thread that
-        # must take the acknowledgements: README, "Performance").
+        # must take the acknowledgements: docs/performance.md).
         ours = rtt_ours(11, count, "waitset")
         theirs = rtt_ddsperf(12, 3 if args.quick else 10, ours["sample_bytes"], "waitset")
         ours_l = rtt_ours(18, count, "listener")

@@ -1,6 +1,6 @@
 // quell_fastdds_accel: an Eclipse Fast DDS program that plays Quell's accelerometer, as a
 // real sensor's driver on another vendor's DDS would, in a launch started with
-// `--external accel`. It follows the trial handshake of README "The deterministic cycle
+// `--external accel`. It follows the trial handshake of docs/architecture.md "The deterministic cycle
 // handshake" (components/common: Session, TickInput, TickOutput, enter_trial) on its own:
 //
 //   Trial k (latched) ──▶ PlantState reader matched to the plant ──▶ Status READY k

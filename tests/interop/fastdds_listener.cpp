@@ -4,7 +4,7 @@
 //     the lockstep back): per trial, ticks 0, 1, 2, ... in order, finite values, our robot;
 //   - TrialResult (event: reliable, transient-local, keep-last 64): finite M, our robot, and
 //     its accel_sha256 equal to the SHA-256 of the samples this program received for that
-//     trial (README "Measures": x, y, z doubles little-endian in tick order), which proves
+//     trial (docs/architecture.md "The chain of a trial": x, y, z doubles little-endian in tick order), which proves
 //     that every sample arrived, bit for bit.
 // Exit 0 once --expect-trials results and their complete samples arrived; 1 on a failed
 // check or after --timeout-s, naming what is missing; 2 on a bad command line.

@@ -1,5 +1,5 @@
 // Quell's DDS conventions in Eclipse Fast DDS 2.9, for programs that join a Quell deployment
-// from outside (README "Topics", components/common/src/qos.cpp): a participant on loopback
+// from outside (docs/architecture.md "Topics", components/common/src/qos.cpp): a participant on loopback
 // only, Quell's QoS profiles, and the identity tag "quell:component=NAME;robot=N" on every
 // reader and writer, with the identities of the remote endpoints each one has matched.
 //
@@ -60,7 +60,7 @@ fdds::DataReaderQos latched_reader_qos(const Identity& who);
 // Event (TrialResult): reliable, transient-local, keep-last `depth`.
 fdds::DataReaderQos event_reader_qos(const Identity& who, int32_t depth);
 // A watcher of a lockstep stream: reliable and volatile like it, but keep-last `depth`, so
-// that it never holds the lockstep back (README "Topics").
+// that it never holds the lockstep back (docs/architecture.md "Topics").
 fdds::DataReaderQos watcher_reader_qos(const Identity& who, int32_t depth);
 
 // Participant ids (ports 7400 + 250 domain + 10 + 2 id) for Fast DDS programs: in

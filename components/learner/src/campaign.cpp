@@ -17,7 +17,7 @@ namespace {
 constexpr double kPhaseFrequencyTolerance = 0.15;
 constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
 // θ3 tries its own shaper at the arm's upper mode (run_list) when θ3's baseline spectrum peaks
-// again between 1.15 and 2 times its identified frequency, at least 20 % as high (README
+// again between 1.15 and 2 times its identified frequency, at least 20 % as high (docs/learning.md
 // "LIST": trajectory 2's final pose, 1.5 times, 24-85 % with a 1.5 s window). Beyond twice
 // (trajectory 1's pose: 14-15 Hz against 5-6 Hz, 9-43 % high) θ3's share of the lower mode is
 // what counts: shaped at the upper one, it let the lower mode ring 7-11 times more.

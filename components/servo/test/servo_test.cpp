@@ -117,7 +117,7 @@ double motor_held_ring(double deflection_rad) {
 // 10 % of the motor-held mode at the same amplitude: the servo holds the motor stiffly enough
 // that what is left is the structure's vibration. (The spring is nonlinear, so frequencies
 // are compared at equal amplitude; the servo's smoother motor leaves less deflection than a
-// perfectly held motor does, README "Servo".)
+// perfectly held motor does, docs/model.md "Servo".)
 TEST(ServoClosedLoop, SwingResidualStaysTheMotorHeldMode) {
   const shaper::Trajectory move({"swing-60", {Vector3(-30, 57, 36) * kDeg, Vector3(30, 57, 36) * kDeg}, {1.0}, 0.25});
   const auto run = run_closed_loop(with_payload(120), ServoParams::defaults(), [&](double t) { return move.at(t); }, 2500);

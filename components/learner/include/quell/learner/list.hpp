@@ -16,7 +16,7 @@
 // said "straddling" and eq. 20 made M grow, the step is redone with eq. 19; either way φ has
 // misled, and the rest of the phase goes by trial and error alone.
 //
-// Choices where the paper is silent (README "LIST"):
+// Choices where the paper is silent (docs/learning.md "LIST"):
 // - A phase's first trial after its starting point is a probe in the direction φ points to
 //   (T2 shorter when φ > 0; A1 smaller when cos φ > 0), else longer T2 / smaller A1. Its size is
 //   the distance to the optimum the V model gives, best M / slope, with the slope of this

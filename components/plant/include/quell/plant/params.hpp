@@ -1,6 +1,6 @@
 // Parameters of the 3-axis flexible-joint robot (paper section 2, Fig. 1, Fig. 2, Table 1).
 // Table 1 gives the lengths and masses; everything else is a choice documented here and in
-// README.md ("Plant model").
+// docs/model.md ("Plant model").
 #pragma once
 
 #include <array>

@@ -65,7 +65,7 @@ class Trajectory {
 
 // The paper's Table 3 trajectories. 1: θ2 90°→57°, θ3 0°→36° in 1.0 s (the swing axis does
 // not move). 2: (58.6°, 26°, 0°) → via (0°, 90°, 0°) → (−45°, 132°, 14°); the paper gives no
-// durations: 1.0 s and 0.75 s (README).
+// durations: 1.0 s and 0.75 s (docs/architecture.md "The chain of a trial").
 TrajectorySpec table3_trajectory(int number);
 
 // A user's trajectory file (ARCHITECTURE.md's TOML): name, points_deg, durations_s, and the
