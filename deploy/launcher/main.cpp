@@ -41,7 +41,7 @@ int run(const quell::learner::LaunchConfig& config, const quell::learner::Launch
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"quell-launch: baseline, IST, TVIST and LIST on the simulated robot"};
+  CLI::App app{"quell-launch: the baseline, fixed shapers, IST, TVIST, LIST and MLIST on the simulated robot"};
   quell::learner::LaunchFlags flags;
   quell::learner::add_launch_flags(app, flags);
   if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;

@@ -53,16 +53,6 @@ std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode
   return drowned;
 }
 
-bool is_mode(const std::string& name) {
-  if (name == "none" || name == "ist" || name == "tvist" || name == "list" || name == "mlist") return true;
-  try {
-    shaper::parse_shaper_kind(name);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-}
-
 std::string accel_digest(const std::vector<Vector3>& samples) {
   Sha256 sha;
   for (const auto& s : samples) {
@@ -138,46 +128,58 @@ quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSeque
   return a;
 }
 
-quell_ShaperType idl_type(shaper::ShaperKind kind) {
-  switch (kind) {
-    case shaper::ShaperKind::kNone:
-      return quell_SHAPER_NONE;
-    case shaper::ShaperKind::kZv:
-      return quell_SHAPER_ZV;
-    case shaper::ShaperKind::kZvd:
-      return quell_SHAPER_ZVD;
-    case shaper::ShaperKind::kMzv:
-      return quell_SHAPER_MZV;
-    case shaper::ShaperKind::kEi:
-      return quell_SHAPER_EI;
-    case shaper::ShaperKind::kEi2Hump:
-      return quell_SHAPER_EI_2HUMP;
-    case shaper::ShaperKind::kEi3Hump:
-      return quell_SHAPER_EI_3HUMP;
-  }
-  return quell_SHAPER_NONE;
-}
+// The kind's IDL type, through the one name table (a fixed shaper's mode is its kind's name).
+quell_ShaperType idl_type(shaper::ShaperKind kind) { return shaper_type_of(shaper::to_string(kind)); }
 
-// The names of summary.json and the command line, one per IDL shaper type.
-constexpr std::pair<quell_ShaperType, const char*> kShaperTypeNames[] = {
-    {quell_SHAPER_NONE, "none"},         {quell_SHAPER_ZV, "zv"},      {quell_SHAPER_ZVD, "zvd"},
-    {quell_SHAPER_MZV, "mzv"},           {quell_SHAPER_EI, "ei"},      {quell_SHAPER_EI_2HUMP, "2hump_ei"},
-    {quell_SHAPER_EI_3HUMP, "3hump_ei"}, {quell_SHAPER_IST, "ist"},    {quell_SHAPER_TVIST, "tvist"},
-    {quell_SHAPER_LIST, "list"},         {quell_SHAPER_MLIST, "mlist"}};
+constexpr ModeInfo kModes[] = {
+    {"none", quell_SHAPER_NONE, false, true},      {"ist", quell_SHAPER_IST, false, true},
+    {"tvist", quell_SHAPER_TVIST, false, true},    {"list", quell_SHAPER_LIST, true, true},
+    {"mlist", quell_SHAPER_MLIST, true, true},     {"zv", quell_SHAPER_ZV, false, false},
+    {"zvd", quell_SHAPER_ZVD, false, false},       {"mzv", quell_SHAPER_MZV, false, false},
+    {"ei", quell_SHAPER_EI, false, false},         {"2hump_ei", quell_SHAPER_EI_2HUMP, false, false},
+    {"3hump_ei", quell_SHAPER_EI_3HUMP, false, false}};
+
+const ModeInfo* find_mode(const std::string& name) {
+  for (const auto& m : kModes) {
+    if (name == m.name) return &m;
+  }
+  return nullptr;
+}
 }  // namespace
 
+std::span<const ModeInfo> modes() { return kModes; }
+
+std::string mode_list() {
+  std::string out;
+  for (const auto& m : kModes) out += (out.empty() ? "" : ", ") + std::string(m.name);
+  return out;
+}
+
+std::vector<std::string> all_modes() {
+  std::vector<std::string> out;
+  for (const auto& m : kModes) {
+    if (m.in_all) out.emplace_back(m.name);
+  }
+  return out;
+}
+
+bool is_fixed_mode(const std::string& name) {
+  const ModeInfo* m = find_mode(name);
+  return m && !m->learns && m->type != quell_SHAPER_NONE;
+}
+
+bool is_mode(const std::string& name) { return find_mode(name) != nullptr; }
+
 const char* shaper_type_name(quell_ShaperType type) {
-  for (const auto& [t, name] : kShaperTypeNames) {
-    if (t == type) return name;
+  for (const auto& m : kModes) {
+    if (m.type == type) return m.name;
   }
   return "?";
 }
 
 quell_ShaperType shaper_type_of(const std::string& name) {
-  for (const auto& [t, n] : kShaperTypeNames) {
-    if (name == n) return t;
-  }
-  return quell_SHAPER_NONE;
+  const ModeInfo* m = find_mode(name);
+  return m ? m->type : quell_SHAPER_NONE;
 }
 
 RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial) {

@@ -14,23 +14,30 @@
 #include "quell/digest.hpp"
 #include "quell/learner/learning_db.hpp"
 #include "quell/lockstep/session.hpp"
+#include "quell/lockstep/validate.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
 
 namespace quell::learner {
+
+namespace {
+// The trial budget's range (run.trials and --trials).
+constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;
+constexpr double kMaxPayload_kg = lockstep::limits::kMaxPayload_kg;
+}  // namespace
 
 LaunchConfig load_launch_config(const std::string& path) {
   LaunchConfig c;
   ConfigReader r(path);
   std::string trajectory = c.campaign.trajectory_label;
   r.text("run.trajectory", trajectory, 4096);
-  r.number("run.payload_kg", c.campaign.payload_kg, 0, 200, "kg");
+  r.number("run.payload_kg", c.campaign.payload_kg, 0, kMaxPayload_kg, "kg");
   int64_t seed = static_cast<int64_t>(c.campaign.seed);
   r.integer("run.seed", seed, 0, INT64_MAX);
   r.text("run.mode", c.mode, 256);
   r.text("run.deployment", c.campaign.deployment, 16);
-  r.integer("run.trials", c.list_trials, 1, 1000);
-  r.number("run.dt_s", c.campaign.dt_s, 1e-4, 0.01, "s");
+  r.integer("run.trials", c.list_trials, kMinTrials, kMaxTrials);
+  r.number("run.dt_s", c.campaign.dt_s, lockstep::limits::kMinDt_s, lockstep::limits::kMaxDt_s, "s");
   r.number("run.residual_window_s", c.campaign.residual_window_s, 0.2, 10, "s");
   r.text("run.out", c.out_dir, 4096);
   r.text("run.external", c.external_list, 256);
@@ -80,11 +87,8 @@ LaunchConfig load_launch_config(const std::string& path) {
 }
 
 std::vector<std::string> expand_modes(const std::string& mode) {
+  if (mode == "all") return all_modes();
   std::vector<std::string> out{"none"};
-  if (mode == "all") {
-    out.insert(out.end(), {"ist", "tvist", "list", "mlist"});
-    return out;
-  }
   std::string::size_type start = 0;
   while (start <= mode.size()) {
     const auto end = std::min(mode.find(',', start), mode.size());
@@ -92,9 +96,7 @@ std::vector<std::string> expand_modes(const std::string& mode) {
     start = end + 1;
     if (name.empty()) continue;
     if (!is_mode(name)) {
-      throw ConfigError(
-          "--mode: unknown mode '" + name +
-          "' (all, or a comma list of none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
+      throw ConfigError("--mode: unknown mode '" + name + "' (all, or a comma list of " + mode_list() + ")");
     }
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
   }
@@ -139,12 +141,11 @@ namespace quell::learner {
 void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--config", f.config_file, "launch configuration (TOML); default deploy/default.toml");
   app.add_option("--out", f.out, "output folder (summary.json, runs/, ...)");
-  app.add_option("--mode", f.mode,
-                 "all, or a comma list of none, ist, tvist, list, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
+  app.add_option("--mode", f.mode, "all, or a comma list of " + mode_list());
   app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
   // Given or not is told apart by the optionals: any value typed, -1 too, is a value to check.
   app.add_option_function<double>(
-         "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-200")
+         "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-" + std::to_string(static_cast<int>(kMaxPayload_kg)))
       ->transform(decimal_number());
   app.add_option_function<int64_t>(
          "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST's and MLIST's trial budget, each")
@@ -153,7 +154,7 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
          "--seed", [&f](const int64_t& n) { f.seed = n; }, "seed of every random source")
       ->transform(decimal<int64_t>());
   app.add_option("--deployment", f.deployment, "processes, single or netns");
-  app.add_flag("--secure", f.secure, "DDS Security (issue #7)");
+  app.add_flag("--secure", f.secure, "DDS Security (docs/security.md)");
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
   app.add_option("--external", f.external,
                  "components played from outside, not started: comma list of plant, servo, shaper, accel");
@@ -279,8 +280,12 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (given.plots != 0) config.plots = given.plots > 0;
   if (!given.external.empty()) config.external_list = given.external;
   if (f.payload) {
-    if (!(*f.payload >= 0 && *f.payload <= 200))
-      throw ConfigError("--payload must be in [0, 200] kg, got " + std::to_string(*f.payload));
+    if (!(*f.payload >= 0 && *f.payload <= kMaxPayload_kg)) {
+      char got[32];
+      std::snprintf(got, sizeof got, "%g", *f.payload);
+      throw ConfigError("--payload must be in [0, " + std::to_string(static_cast<int>(kMaxPayload_kg)) + "] kg, got " +
+                        got);
+    }
     config.campaign.payload_kg = *f.payload;
   }
   if (f.seed) {
@@ -288,8 +293,9 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
     config.campaign.seed = static_cast<uint64_t>(*f.seed);
   }
   if (f.trials) {
-    if (*f.trials < 1 || *f.trials > 1000)
-      throw ConfigError("--trials must be in [1, 1000], got " + std::to_string(*f.trials));
+    if (*f.trials < kMinTrials || *f.trials > kMaxTrials)
+      throw ConfigError("--trials must be in [" + std::to_string(kMinTrials) + ", " + std::to_string(kMaxTrials) +
+                        "], got " + std::to_string(*f.trials));
     config.list_trials = *f.trials;
   }
   if (f.secure) config.secure = true;

@@ -146,7 +146,7 @@ CampaignResult result_of(const std::vector<RunRecord>& runs) {
   }
   // The best fixed shaper of the launch: the lowest M of a mode that does not learn.
   for (const auto& run : runs) {
-    if (run.mode == "none" || run.mode == "list" || run.mode == "mlist") continue;
+    if (!is_fixed_mode(run.mode)) continue;
     if (!r.M_best_fixed || run.M < *r.M_best_fixed) {
       r.M_best_fixed = run.M;
       r.best_fixed = run.mode;

@@ -7,11 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "command_line.hpp"
 #include "process.hpp"
 #include "quell/config.hpp"
+#include "quell/learner/campaign.hpp"
+#include "quell/shaper/impulses.hpp"
 
 namespace quell::learner {
 namespace {
@@ -80,6 +83,34 @@ TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   }
 }
 
+// One table names the modes: every shaper kind of the library is a fixed mode carrying its own
+// IDL type, names and types are unique, `all` is the table's selection, and the refusal of an
+// unknown mode lists the table.
+TEST(LaunchConfig, OneTableNamesEveryModeAndShaperKind) {
+  std::set<std::string> names;
+  std::set<int> types;
+  for (const auto& m : modes()) {
+    EXPECT_TRUE(names.insert(m.name).second) << m.name;
+    EXPECT_TRUE(types.insert(static_cast<int>(m.type)).second) << m.name;
+    EXPECT_EQ(shaper_type_of(m.name), m.type);
+    EXPECT_STREQ(shaper_type_name(m.type), m.name);
+  }
+  for (auto kind : {shaper::ShaperKind::kZv, shaper::ShaperKind::kZvd, shaper::ShaperKind::kMzv,
+                    shaper::ShaperKind::kEi, shaper::ShaperKind::kEi2Hump, shaper::ShaperKind::kEi3Hump}) {
+    EXPECT_TRUE(is_fixed_mode(shaper::to_string(kind))) << shaper::to_string(kind);
+  }
+  EXPECT_TRUE(is_mode(shaper::to_string(shaper::ShaperKind::kNone)));
+  for (const char* name : {"none", "list", "mlist", "all", "ZV", ""}) EXPECT_FALSE(is_fixed_mode(name)) << name;
+  EXPECT_TRUE(is_fixed_mode("ist"));
+  EXPECT_TRUE(is_fixed_mode("tvist"));
+  EXPECT_EQ(expand_modes("all"), (std::vector<std::string>{"none", "ist", "tvist", "list", "mlist"}));
+  EXPECT_EQ(expand_modes("mlist,zv,mlist"), (std::vector<std::string>{"none", "mlist", "zv"}));
+  EXPECT_EQ(mode_list(), "none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
+  LaunchFlags f;
+  f.mode = "none,zvv";
+  EXPECT_EQ(error_of(f), "--mode: unknown mode 'zvv' (all, or a comma list of " + mode_list() + ")");
+}
+
 TEST(LaunchConfig, BadValuesAreNamed) {
   LaunchFlags f;
   f.external = "accel,learner";
@@ -110,7 +141,7 @@ TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
   };
   EXPECT_EQ(parse({"--seed", "-1"}).second, "--seed must be in [0, 2^63 - 1], got -1");
   EXPECT_EQ(parse({"--trials", "-1"}).second, "--trials must be in [1, 1000], got -1");
-  EXPECT_EQ(parse({"--payload", "-1"}).second, "--payload must be in [0, 200] kg, got -1.000000");
+  EXPECT_EQ(parse({"--payload", "-1"}).second, "--payload must be in [0, 200] kg, got -1");
   EXPECT_NE(parse({"--seed", "0x10"}).second.find("'0x10' is not a decimal integer"), std::string::npos);
   EXPECT_NE(parse({"--seed", "9223372036854775808"}).second.find("'9223372036854775808' is out of range"),
             std::string::npos);

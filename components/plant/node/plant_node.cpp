@@ -50,21 +50,6 @@ quell_PlantState to_message(const quell::plant::PlantSample& s, uint32_t robot, 
   return m;
 }
 
-// What the plant needs of a Trial, checked: a bad one ends the run with a clear error rather
-// than a simulation of nonsense.
-std::string trial_problem(const quell_Trial& t) {
-  if (!(t.dt_s > 0 && t.dt_s <= 0.1)) return "dt_s must be in (0, 0.1] s, got " + std::to_string(t.dt_s);
-  if (t.tick_count == 0) return "tick_count must be positive";
-  if (!(t.payload_kg >= 0 && t.payload_kg <= 500))
-    return "payload_kg must be in [0, 500] kg, got " + std::to_string(t.payload_kg);
-  if (t.point_count < 1 || t.point_count > quell_MAX_POINTS)
-    return "point_count must be in [1, 8], got " + std::to_string(t.point_count);
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(t.points_rad[0][i])) return "points_rad[0][" + std::to_string(i) + "] is not finite";
-  }
-  return {};
-}
-
 // One trial's ticks, integrated as each JointTorque arrives (lockstep::TicksOnArrival): tick n's
 // torque in, the step over the tick, PlantState(n + 1) out at once. Its batched copy may wait
 // (its readers take 32 ticks at a time, and one that is stopped holds the writer back): that
@@ -182,9 +167,6 @@ int main(int argc, char** argv) {
                                                                 quell::dds::qos::Partition::kRobotBatched);
     quell::lockstep::TicksOnArrival on_arrival({torque_in.reader().handle()});
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
-      if (const auto problem = trial_problem(trial); !problem.empty()) {
-        throw quell::dds::LockstepError("invalid Trial " + std::to_string(trial.number) + ": " + problem);
-      }
       auto params = config.robot;
       params.payload_kg = trial.payload_kg;
       const Vector3 start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);

@@ -75,7 +75,7 @@ class TvistCommands {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"quell-shaper: trajectories and input shapers (none, ZV...3-hump EI, IST, TVIST, LIST), on DDS"};
+  CLI::App app{"quell-shaper: trajectories and input shapers (none, ZV...3-hump EI, IST, TVIST, LIST, MLIST), on DDS"};
   quell::NodeOptions options;
   quell::add_node_options(app, options);
   std::string plant_config;

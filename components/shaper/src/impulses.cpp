@@ -77,15 +77,18 @@ double residual_vibration(const ImpulseSequence& impulses, double omega, double 
   return std::sqrt(c * c + s * s);
 }
 
+namespace {
+constexpr ShaperKind kKinds[] = {ShaperKind::kNone, ShaperKind::kZv,  ShaperKind::kZvd,    ShaperKind::kMzv,
+                                 ShaperKind::kEi,   ShaperKind::kEi2Hump, ShaperKind::kEi3Hump};
+}  // namespace
+
 ShaperKind parse_shaper_kind(const std::string& name) {
-  if (name == "none") return ShaperKind::kNone;
-  if (name == "zv") return ShaperKind::kZv;
-  if (name == "zvd") return ShaperKind::kZvd;
-  if (name == "mzv") return ShaperKind::kMzv;
-  if (name == "ei") return ShaperKind::kEi;
-  if (name == "2hump_ei") return ShaperKind::kEi2Hump;
-  if (name == "3hump_ei") return ShaperKind::kEi3Hump;
-  throw std::invalid_argument("unknown shaper '" + name + "' (none, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei)");
+  std::string known;
+  for (ShaperKind kind : kKinds) {
+    if (name == to_string(kind)) return kind;
+    known += (known.empty() ? "" : ", ") + std::string(to_string(kind));
+  }
+  throw std::invalid_argument("unknown shaper '" + name + "' (" + known + ")");
 }
 
 const char* to_string(ShaperKind kind) noexcept {

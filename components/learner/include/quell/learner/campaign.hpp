@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,22 @@ class Campaign {
   double baseline_peak_ = 0;  // the baseline's largest ‖ν‖ in the window (settling_s)
 };
 
+// Every mode a launch can run, the one table of their names (the command line, summary.json,
+// learning.db, TrialResult), in the order the command line lists them.
+struct ModeInfo {
+  const char* name;
+  quell_ShaperType type;  // the IDL shaper type its trials carry
+  bool learns;            // LIST and MLIST: trial after trial; the rest are fixed shapers (and none)
+  bool in_all;            // run by --mode all
+};
+std::span<const ModeInfo> modes();
+// "none, ist, tvist, list, mlist, zv, ..." (help texts and errors).
+std::string mode_list();
+// The modes `--mode all` runs: "none, ist, tvist, list, mlist".
+std::vector<std::string> all_modes();
+// A fixed shaper: neither the baseline nor a learning mode (the best fixed shaper of a launch).
+bool is_fixed_mode(const std::string& name);
+
 // The name of an IDL shaper type in summary.json ("zv", "list", ...; "?" for none known), and
 // back (quell_SHAPER_NONE for a name that is none).
 const char* shaper_type_name(quell_ShaperType type);
@@ -148,7 +165,7 @@ quell_ShaperType shaper_type_of(const std::string& name);
 // The run record of `trial` before it is measured: index, mode and the shaper of each axis.
 RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial);
 
-// "ist", "tvist", "list", "mlist" and the shaper names are modes; anything else is refused.
+// A name of modes(); anything else is refused.
 bool is_mode(const std::string& name);
 
 // SHA-256 of the samples as IEEE doubles, little-endian, ax ay az per tick.
