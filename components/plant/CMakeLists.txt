@@ -1,4 +1,4 @@
-# The plant: the flexible-joint robot model (paper eqs. 1-14) and its CVODE integration.
+# The plant: the flexible-joint robot model (the paper's eq. 1 to eq. 14) and its CVODE integration.
 add_library(quell_plant
   src/stiffness.cpp
   src/params.cpp

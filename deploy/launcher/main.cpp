@@ -1,4 +1,4 @@
-// quell-launch: runs a launch (ARCHITECTURE.md's command-line contract). deploy/launch builds
+// quell-launch: runs a launch (docs/architecture.md "Contracts"). deploy/launch builds
 // it and calls it. Exit codes: 0 success, 2 bad input (nothing started), 1 a failure during
 // the run (the message names the process and the reason), 130 stopped by Ctrl-C / SIGTERM.
 #include <CLI/CLI.hpp>

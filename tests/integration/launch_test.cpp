@@ -146,10 +146,9 @@ std::optional<long long> udp_datagrams_sent() {
 // The streams off the plant-servo path (PlantState's batched copy to the accelerometer and a
 // shaper without TVIST, JointCommand without TVIST, Acceleration) leave a batch of ticks per
 // datagram: a tick costs the PlantState to the servo and the servo's JointTorque, 2
-// datagrams, plus 4/32 for the batches and the acknowledgements and heartbeats (measured 2.6,
-// and ~0.25 more under the sanitizers, whose slower ticks see more of the timed ones; one
-// datagram per sample was 6.4, and any one off-path stream sent per tick adds 1). Counted in
-// the test's own network namespace, where nothing else sends.
+// datagrams, plus 4/32 for the batches, and the acknowledgements and heartbeats (the sanitizers'
+// slower ticks see more of the timed ones); any one off-path stream sent per tick adds 1.
+// Counted in the test's own network namespace, where nothing else sends.
 TEST_F(Launch, OffPathStreamsSendABatchOfTicksPerDatagram) {
   if (std::getenv("QUELL_TEST_PRIVATE_NETWORK") == nullptr)
     GTEST_SKIP() << "needs the test's private network namespace (root)";

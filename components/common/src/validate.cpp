@@ -106,7 +106,7 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
   if (auto r = first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
                         in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", "")))
     return r;
-  // The two-impulse shapers of the paper (eqs. 15-17, 21): A1 in [0.5, 1] and T2 > 0.
+  // The two-impulse shapers of the paper (eq. 15, eq. 16, eq. 17, eq. 21): A1 in [0.5, 1] and T2 > 0.
   const bool two_impulse = a.type == quell_SHAPER_ZV || a.type == quell_SHAPER_IST || a.type == quell_SHAPER_TVIST ||
                            a.type == quell_SHAPER_LIST;
   if (two_impulse) {

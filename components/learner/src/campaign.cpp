@@ -17,10 +17,9 @@ namespace {
 constexpr double kPhaseFrequencyTolerance = 0.15;
 constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
 // θ3 tries its own shaper at the arm's upper mode (run_list) when θ3's baseline spectrum peaks
-// again between 1.15 and 2 times its identified frequency, at least 20 % as high (docs/learning.md
-// "LIST": trajectory 2's final pose, 1.5 times, 24-85 % with a 1.5 s window). Beyond twice
-// (trajectory 1's pose: 14-15 Hz against 5-6 Hz, 9-43 % high) θ3's share of the lower mode is
-// what counts: shaped at the upper one, it let the lower mode ring 7-11 times more.
+// again between 1.15 and 2 times its identified frequency, at least 20 % as high. Beyond twice,
+// θ3's share of the lower mode is what counts: shaped at the upper one, it lets the lower mode
+// ring more than without shaping (docs/learning.md "LIST", "The arm's upper mode").
 constexpr double kUpperModeSeparation = 0.15;
 constexpr double kUpperModeMaxRatio = 2.0;
 constexpr double kUpperModeMinRelative = 0.2;
@@ -31,8 +30,7 @@ constexpr double kArmSplitMaxGrowth = 1.5;  // see run_list
 bool replays(uint32_t index, const std::vector<RunRecord>& history) { return index > 0 && index < history.size(); }
 
 // Once `on_run` has seen a run (its CSV is written), only the baseline's samples are needed
-// again (φ against it): a long launch keeps its memory flat (tests/bench: +9 MB over 98 runs
-// in the learner before).
+// again (φ against it): a long launch keeps its memory flat (docs/performance.md).
 void release_samples(RunRecord& run) {
   if (run.index > 0) std::vector<Vector3>().swap(run.samples);
 }
@@ -380,7 +378,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   }
   std::vector<Group> groups;
   auto initial = [&](const std::vector<int>& axes) {
-    // Step 1: A1, T2 from eqs. 16-17 at the identified ω, ζ (their mean over a group).
+    // Step 1: A1, T2 from eq. 16 and eq. 17 at the identified ω, ζ (their mean over a group).
     double f = 0, zeta = 0;
     for (int i : axes) {
       f += identified_[i]->natural_hz / static_cast<double>(axes.size());
@@ -404,13 +402,11 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   // The arm's upper mode. One shaper on θ2 and θ3 cancels the lower mode both ring at; where
   // the upper mode rings clearly too (trajectory 2), it stays. The elbow moves most in it
   // (θ2/θ3 amplitude 0.4-0.7 there, 1.4-1.7 in the lower mode), so the trial after Step 1
-  // shapes θ3 from eqs. 16-17 at that mode (its peak as the damped frequency, θ3's ζ) with θ2
+  // shapes θ3 from eq. 16 and eq. 17 at that mode (its peak as the damped frequency, θ3's ζ) with θ2
   // held, while the other problems go on. θ2 and θ3 then learn apart (θ2's A1 also takes up the
   // lower mode θ3 no longer cancels) unless M_arm grew more than kArmSplitMaxGrowth
   // times: out of step, the two joints can excite the lower mode more than no shaping at all
-  // (trajectory 1: 7-11 ×; trajectory 2: 0.83-1.20 ×). The check uses stored results only, so a
-  // resume replays it. (θ2 tried at a lower mode where the group sits at the upper one,
-  // trajectory 2 at 100 kg, did worse: 0.82 against 0.71 × M_none; not done.)
+  // (docs/learning.md "LIST"). The check uses stored results only, so a resume replays it.
   enum class ArmSplit { kNotTried, kTrying, kDecided };
   const auto arm = static_cast<std::size_t>(
       std::find_if(groups.begin(), groups.end(), [](const Group& g) { return g.axes.size() == 2; }) - groups.begin());

@@ -24,8 +24,8 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
         }
         if (replayed) std::printf("(stored) ");
         print_run(r);
-        // summary.json holds no samples. Not clear(): that keeps the buffer, ~24 B per tick of
-        // every run (the learner grew ~4 MB over a 98-run launch, heaptrack).
+        // summary.json holds no samples. Not clear(): that keeps the buffer, 24 B per tick of
+        // every run for the whole launch.
         RunRecord kept = r;
         std::vector<Vector3>().swap(kept.samples);
         so_far.push_back(std::move(kept));

@@ -159,9 +159,8 @@ void write_summary_json(std::ostream& out, const nlohmann::json& config, const n
                         const nlohmann::json& result, const std::vector<RunRecord>& runs) {
   // The text of json::dump(2) of {config, identified, result, runs} (keys in that order, as its
   // sorted objects print them), one run at a time: summary.json is rewritten after every run,
-  // and the tree of every run so far, with its text as one string, fragmented the learner's
-  // heap: RSS grew ~25 kB per run (16.4 -> 21.6 MB over 197 runs) while the live heap stayed
-  // under 2.7 MB (heaptrack).
+  // and a tree of every run so far, with its text as one string, fragments the learner's heap
+  // run after run (docs/performance.md).
   out << "{\n  \"config\": ";
   write_nested(out, config, 1);
   out << ",\n  \"identified\": ";
@@ -280,8 +279,7 @@ void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
   char name[64];
   std::snprintf(name, sizeof name, "%03u-%s.csv", run.index, run.mode.c_str());
   // Each sample as the shortest text that reads back to the same double (std::to_chars): exact
-  // like %.17g, and several times faster than printf, which cost ~4 ms of a trial's 3000 rows
-  // between trials.
+  // like %.17g, and several times faster than printf, which the learner pays between trials.
   std::string text = "t,ax,ay,az\n";
   text.reserve(text.size() + run.samples.size() * 72);
   char line[160];

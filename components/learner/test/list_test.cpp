@@ -71,7 +71,7 @@ struct LearningRun {
   AxisLearner learner;
 };
 
-// Learns on the oscillator from eqs. 16-17 at a wrong frequency; `phase` says whether φ is given,
+// Learns on the oscillator from eq. 16 and eq. 17 at a wrong frequency; `phase` says whether φ is given,
 // `noise` adds a floor and jitter to M, `mislead` flips φ on that trial (1-based).
 LearningRun learn(const Oscillator& osc, double identified_hz, bool phase, double noise, int trials, int mislead = 0) {
   const auto zv = shaper::design(shaper::ShaperKind::kZv, identified_hz, osc.zeta);

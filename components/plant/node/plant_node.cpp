@@ -5,8 +5,7 @@
 //
 // Each step runs in JointTorque's data-available listener, in Cyclone's receive thread, as the
 // torque arrives (lockstep/on_arrival.hpp): no hand-over to a node thread on the plant-servo
-// path. Five-process trajectory-2 launch, medians of 3 alternated launches against the plant on
-// its own thread (2026-12-17): 163 -> 134 and 129 -> 112 µs per tick. PlantState is written
+// path (docs/performance.md has what that saves per tick). PlantState is written
 // there without waiting (WriteFrom::kListener): a state that readers hold back goes to the
 // node's thread, which waits for them as any writer would.
 //

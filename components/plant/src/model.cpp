@@ -8,7 +8,7 @@ namespace quell::plant {
 RobotModel::RobotModel(RobotParams params) : params_(std::move(params)) {}
 
 namespace {
-// Shorthands of eqs. 8-14. L = l_d - l_b: the tip's distance in front of the elbow.
+// Shorthands of eq. 8, eq. 10, eq. 11 and eq. 14. L = l_d - l_b: the tip's distance in front of the elbow.
 struct Terms {
   double A, B, C, M44, M66, L;
 };
@@ -39,7 +39,7 @@ Matrix3 RobotModel::inertia(const Vector3& q) const {
   Matrix3 M = Matrix3::Zero();
   M(0, 0) = t.A * c2 * c2 + t.B * c3 * c3 + k.m_c_kg * rc * rc + k.m_d_kg * rd * rd + params_.payload_kg * rp * rp;  // eq. 8
   M(1, 1) = t.M44;
-  M(1, 2) = M(2, 1) = t.C * std::cos(q[1] - q[2]);  // eqs. 11, 12
+  M(1, 2) = M(2, 1) = t.C * std::cos(q[1] - q[2]);  // eq. 11, and eq. 12: M64 = M46
   M(2, 2) = t.M66;
   return M;
 }
@@ -140,10 +140,12 @@ void RobotModel::derivative(const State& x, const Vector3& tau, State& dx) const
     const double deflection = theta_m[i] / d.gear_ratio - theta[i];
     const double deflection_rate = theta_m_dot[i] / d.gear_ratio - theta_dot[i];
     spring[i] = d.stiffness.torque(deflection) + d.spring_damping_Nms * deflection_rate;
+    // eq. 1, eq. 3, eq. 5: the motor side, whose inertia is J_m (eq. 7: M11, eq. 9: M33, eq. 13: M55).
     motor_accel[i] = (tau[i] - d.motor_viscous_Nms * theta_m_dot[i] - spring[i] / d.gear_ratio) / d.motor_inertia_kgm2;
   }
   Vector3 link_viscous;
   for (int i = 0; i < 3; ++i) link_viscous[i] = params_.drives[i].link_viscous_Nms * theta_dot[i];
+  // eq. 2, eq. 4, eq. 6: the link side, M(θ) θ̈ = s − b θ̇ − N − G.
   const Vector3 h = spring - link_viscous - coriolis(theta, theta_dot) - gravity(theta);
   const Matrix3 M = inertia(theta);
   // M is block diagonal: the swing axis apart, a 2x2 block for θ2, θ3.

@@ -3,9 +3,8 @@
 //
 // Tick n is computed in the readers' data-available listener, in Cyclone's receive thread, the
 // moment its last input arrives (PlantState(n): the shaper sends commands tens of ticks
-// ahead; lockstep/on_arrival.hpp). Handing the sample to a thread of the node's own costs a
-// futex wake and a thread wake-up per tick: the five-process tick went from 147 to 126 µs
-// (median of three alternated launches, same machine, 2026-12-16). The plant does the same.
+// ahead; lockstep/on_arrival.hpp). Handing the sample to a thread of the node's own would cost a
+// futex wake and a thread wake-up per tick (docs/performance.md). The plant does the same.
 // The node's thread sets each trial up, watches for stalls and peers' faults, and reports.
 //
 // JointTorque is written there without waiting (WriteFrom::kListener): a torque that readers

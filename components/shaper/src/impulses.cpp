@@ -26,7 +26,7 @@ ImpulseSequence design(ShaperKind kind, double frequency_hz, double zeta, double
   const double period = 1.0 / (frequency_hz * df);  // damped period T_d
   const double K = std::exp(-zeta * std::numbers::pi / df);
   switch (kind) {
-    case ShaperKind::kZv:  // eqs. 16-17: A1 = 1/(1+K), T2 = π/(ω √(1−ζ²)) = T_d/2
+    case ShaperKind::kZv:  // eq. 16 and eq. 17: A1 = 1/(1+K), T2 = π/(ω √(1−ζ²)) = T_d/2
       return normalised({1.0, K}, {0.0, 0.5}, period);
     case ShaperKind::kZvd:
       return normalised({1.0, 2 * K, K * K}, {0.0, 0.5, 1.0}, period);

@@ -23,7 +23,7 @@ TrajectorySpec trajectory_of(const quell_Trial& trial) {
 }
 
 namespace {
-// T2 of eqs. 17 and 21: half the damped period of a mode of natural frequency `f_hz`.
+// T2 of eq. 17 and eq. 21: half the damped period of a mode of natural frequency `f_hz`.
 double half_damped_period_s(double f_hz, double zeta) { return 0.5 / (f_hz * std::sqrt(1 - zeta * zeta)); }
 
 ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
@@ -81,7 +81,7 @@ JointSample TrialShaper::command(uint32_t tick, const std::optional<Vector3>& pr
   const double t = tick * dt_;
   if (!tvist_.any()) return shaped_->at(t);
   if (previous_link_angles) {
-    // Eq. 21: T2(t) = π / (ω(θ(t)) √(1 − ζ²)) = 1 / (2 f_d(θ)), from the measured pose.
+    // eq. 21: T2(t) = π / (ω(θ(t)) √(1 − ζ²)) = 1 / (2 f_d(θ)), from the measured pose.
     // T2 may change by at most half a tick per tick: the delayed reference r(t − T2(t)) then
     // always moves forward in time (d(t − T2)/dt ≥ 1/2), however fast the pose changes.
     const Vector3 f = map_->frequency_hz(*previous_link_angles);

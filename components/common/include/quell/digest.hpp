@@ -1,4 +1,4 @@
-// SHA-256 of a stream of values: the determinism witness (ARCHITECTURE.md: accel_sha256 is
+// SHA-256 of a stream of values: the determinism witness (docs/architecture.md "Outputs of a launch": accel_sha256 is
 // the SHA-256 of raw samples, IEEE doubles, little-endian, in tick order).
 #pragma once
 

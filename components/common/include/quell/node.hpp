@@ -12,8 +12,8 @@
 
 namespace quell {
 
-// Exit codes of every component (ARCHITECTURE.md): 0 success, 1 a failure during the run,
-// 2 bad input (nothing started), 130 stopped by SIGINT/SIGTERM.
+// Exit codes of every component (docs/architecture.md "Commands and exit codes"): 0 success, 1 a failure during the
+// run, 2 bad input (nothing started), 130 stopped by SIGINT/SIGTERM.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
@@ -55,7 +55,7 @@ int serve_trials(lockstep::Session& session, RunTrial&& run_trial) {
   }
 }
 
-// How a component that serves ticks enters a trial (the handshake of ARCHITECTURE.md): its
+// How a component that serves ticks enters a trial (docs/architecture.md "The deterministic cycle handshake"): its
 // inputs matched and expecting this trial's ticks, READY reported, the coordinator's RUNNING
 // awaited, then its output's readers. `Output` is a TickOutput, `Inputs` TickInputs.
 template <class Output, class... Inputs>

@@ -1,4 +1,4 @@
-// QoS profiles named by purpose (ARCHITECTURE.md, "Topics"), and an owning dds_qos_t.
+// QoS profiles named by purpose (docs/architecture.md "Topics"), and an owning dds_qos_t.
 #pragma once
 
 #include <dds/dds.h>

@@ -1,8 +1,8 @@
 // Ticks computed where their inputs arrive: in the readers' data-available listener, which
 // Cyclone runs in its receive thread, rather than on a node thread that the receive thread
-// would have to wake. On this project's 2-vCPU machine a futex wake and a thread switch cost
-// ~10-20 µs per tick and per hop (docs/performance.md); the plant, the servo and a TVIST
-// shaper each save one per tick.
+// would have to wake: a futex wake and a thread switch per tick and per hop are a large part of
+// a tick on two cores (docs/performance.md); the plant, the servo and a TVIST shaper each save
+// one per tick.
 //
 // What runs in the listener must never wait on DDS: the receive thread it blocks is the one
 // that takes the acknowledgements a blocked writer waits for. Work that may wait (the plant's

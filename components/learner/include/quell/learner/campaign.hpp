@@ -1,4 +1,4 @@
-// A launch's campaign of trials (ARCHITECTURE.md): the unshaped baseline first (run 0: the
+// A launch's campaign of trials (docs/architecture.md "Outputs of a launch"): the unshaped baseline first (run 0: the
 // identification and φ need it), then each requested mode. For every run it builds the Trial,
 // has it executed (over DDS by the learner node, or in one process), and measures the
 // residual vibration of the raw Acceleration samples it gets back.
@@ -36,7 +36,7 @@ struct CampaignConfig {
   std::string deployment = "processes";
   uint32_t list_trials = 10;             // LIST's trial budget, its final trial included
   std::array<bool, 3> list_fixed_ist{};  // axes held at conventional IST during LIST
-  // A user's own Step 1 per axis ([list] initial_a1, initial_t2_s), in place of eqs. 16-17.
+  // A user's own Step 1 per axis ([list] initial_a1, initial_t2_s), in place of eq. 16 and eq. 17.
   std::array<std::optional<double>, 3> list_initial_a1{}, list_initial_t2_s{};
   ListSettings list;
   uint32_t mlist_trials = 10;  // MLIST's trial budget, its final trial included
@@ -86,8 +86,8 @@ using RunObserver = std::function<void(const RunRecord&, bool replayed)>;
 // Which axes' φ a louder neighbour drowns: another problem's axis (the swing against θ2, θ3)
 // identified within 15 % of the axis's frequency, with a larger M_axis in the baseline. The
 // axis's joint-space vibration then carries the neighbour's mode at its own frequency, and φ
-// reads the mixture (trajectory 2: the swing at 6.7 Hz, M_axis 0.73, beside the arm's lower
-// mode at 6.4 Hz, 1.7): its LIST phases go by trial and error.
+// reads the mixture (trajectory 2's swing beside the arm's lower mode: docs/learning.md "LIST"):
+// its LIST phases go by trial and error.
 std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
                                    const Vector3& baseline_M_axis);
 

@@ -1,4 +1,4 @@
-// The band-pass that turns raw acceleration into residual vibration ν(t) (ARCHITECTURE.md,
+// The band-pass that turns raw acceleration into residual vibration ν(t) (docs/architecture.md
 // "Measures"): a Butterworth band-pass of order 2 (4 poles), 2-30 Hz, designed exactly as
 // scipy.signal.butter(2, [2, 30], 'bandpass', fs) does (analog prototype, low-pass to
 // band-pass, bilinear transform with pre-warped edges), run forward and backward as

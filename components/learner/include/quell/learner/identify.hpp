@@ -1,4 +1,4 @@
-// Identification of a residual vibration's mode from the unshaped run (what eqs. 16-17 need):
+// Identification of a residual vibration's mode from the unshaped run (what eq. 16 and eq. 17 need):
 // the frequency from the spectrum's peak (Hann window, zero-padded FFT with FFTW, parabolic
 // interpolation of the log magnitude), then frequency and damping together from a least-squares
 // fit of a damped sine to the window (Levenberg-Marquardt), started from that peak and the decay

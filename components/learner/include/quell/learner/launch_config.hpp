@@ -1,4 +1,4 @@
-// What a launch runs (ARCHITECTURE.md "Command-line contract"): deploy/default.toml's keys,
+// What a launch runs (docs/architecture.md "The launch: flags and deploy/default.toml"): deploy/default.toml's keys,
 // each overridden by its command-line flag. Shared by quell-launch and quell-learner.
 #pragma once
 
@@ -50,7 +50,7 @@ shaper::TrajectorySpec resolve_trajectory(const std::string& which);
 // Fills campaign.trajectory and campaign.modes from the other fields; call after overrides.
 void finalise(LaunchConfig& config);
 
-// The command-line flags of a launch (ARCHITECTURE.md), each overriding a key of the file.
+// The command-line flags of a launch (docs/architecture.md), each overriding a key of the file.
 struct LaunchFlags {
   std::string config_file, out, mode, trajectory, deployment;
   std::optional<double> payload;  // each empty when not given

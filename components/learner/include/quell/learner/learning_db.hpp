@@ -1,6 +1,6 @@
-// learning.db (ARCHITECTURE.md "Output contract"): every trial of a launch as it completes, in
-// SQLite (WAL, synchronous FULL, one transaction per trial), so that a launch stopped at any
-// point (kill -9 included) loses no completed trial and `--resume DIR` continues it.
+// learning.db (docs/architecture.md "Outputs of a launch", docs/learning.md "learning.db"): every trial of a launch as
+// it completes, in SQLite (WAL, synchronous FULL, one transaction per trial), so that a launch stopped at any point
+// (kill -9 included) loses no completed trial and `--resume DIR` continues it.
 //
 //   launch(key, value)   fingerprint, description (what the fingerprint covers, one line per
 //                        item), flags (the launch's command line as JSON), state running|finished

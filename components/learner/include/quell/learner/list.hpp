@@ -3,7 +3,7 @@
 // whose A1 and T2 are tuned from one trial to the next from the measured residual vibration
 // alone. Each moving axis is its own SISO problem (the paper's decoupling), learned from its
 // own M_axis and φ_axis:
-//   Step 1  A1, T2 from eqs. 16-17 (ω, ζ identified from the unshaped run);
+//   Step 1  A1, T2 from eq. 16 and eq. 17 (ω, ζ identified from the unshaped run);
 //   Step 2  A1 fixed, T2 varied until M is minimal;  Step 3  T2 fixed at its best, A1 varied;
 //   Step 4  steps 2 and 3 alternate until M stops improving.
 // Each new value comes from the previous two trials of the phase:
@@ -28,7 +28,7 @@
 //   axis's best M_axis by less than `improvement` (relative).
 // - Guards: A1 in [0.5, 1]; T2 within (1 ± t2_band) of its initial value; and a trust region:
 //   a step at most twice the phase's previous step (the measured M has a floor that the V model
-//   of eqs. 19-20 lacks, so eq. 19 overshoots where M is flat). An update outside is clipped,
+//   of eq. 19 and eq. 20 lacks, so eq. 19 overshoots where M is flat). An update outside is clipped,
 //   and recorded as clipped.
 #pragma once
 
@@ -43,10 +43,10 @@ enum class UpdateRule { kNone, kInitial, kProbe, kSecant, kWeightedAverage, kRet
 const char* rule_name(UpdateRule rule);
 UpdateRule parse_rule(const std::string& name);  // throws std::invalid_argument
 
-// Eq. 19: the secant through (p_{k−1}, M_{k−1}), (p_k, M_k) continued to M = 0. Empty when
+// eq. 19: the secant through (p_{k−1}, M_{k−1}), (p_k, M_k) continued to M = 0. Empty when
 // M_{k−1} = M_k (the secant is flat: no root).
 std::optional<double> secant_update(double p_previous, double M_previous, double p_last, double M_last);
-// Eq. 20: the average of the two weighted by the other's M.
+// eq. 20: the average of the two weighted by the other's M.
 double weighted_average_update(double p_previous, double M_previous, double p_last, double M_last);
 
 struct ListSettings {

@@ -1,4 +1,4 @@
-// Residual-vibration measures (paper section 3.1, ARCHITECTURE.md "Measures").
+// Residual-vibration measures (paper section 3.1, docs/architecture.md "Measures").
 //
 //   ν(t)     raw acceleration minus its mean over the trial, band-passed 2-30 Hz (filter.hpp)
 //   M        = ∫_{t_i}^{t_f} ‖ν‖ dt (eq. 18, trapezoidal rule, ‖·‖ over the 3 sensor axes)
@@ -6,8 +6,7 @@
 //            angle, mapped to joint space with the inverse Jacobian at the final configuration
 //            (a = J q̈ at rest), q̈_i mapped back to the tip: ν_i = J_i q̈_i, M_i = ∫ ‖ν_i‖ dt
 //   M_arm    θ2 and θ3 together: ∫ ‖J_2 q̈_2 + J_3 q̈_3‖ dt, the tip vibration of the arm (its two
-//            shares can oppose at the tip: on trajectory 1, M_arm ≈ M ≈ 0.11 m/s where
-//            M_axis of θ2 and θ3 are 0.18 and 0.21)
+//            shares can oppose at the tip, so M_arm can be well below M_axis of either)
 //   φ_i      phase of axis i's vibration q̈_i against the unshaped baseline's, at the axis's
 //            identified frequency, over the residual window (single-bin DFT with a Hann taper),
 //            in (−π, π]

@@ -1,4 +1,4 @@
-// The output files of a launch (ARCHITECTURE.md "Output contract"): summary.json and
+// The output files of a launch (docs/architecture.md "Outputs of a launch"): summary.json and
 // runs/NNN-MODE.csv.
 #pragma once
 

@@ -1,15 +1,15 @@
-// The flexible-joint robot's equations of motion (paper eqs. 1-14), as pure functions.
+// The flexible-joint robot's equations of motion (the paper's eq. 1 to eq. 14), as pure functions.
 //
 // State x (12): θ_m (3, motor angles at the motor shaft) | θ (3, link angles) | dθ_m/dt | dθ/dt.
 // Angles follow Table 3: θ1 swing about the vertical; θ2 the lower arm (link a) from the
 // horizontal (90° = upright); θ3 the forearm (link d, driven through b and c) from the
 // horizontal, positive raised.
 //
-//   J_m,i θ̈_m,i + b_m,i θ̇_m,i + s_i / r_i = τ_i                       (eqs. 1, 3, 5)
-//   M(θ) θ̈ + b θ̇ - s + N(θ, θ̇) + G(θ) = 0                             (eqs. 2, 4, 6)
+//   J_m,i θ̈_m,i + b_m,i θ̇_m,i + s_i / r_i = τ_i                       (eq. 1, eq. 3, eq. 5)
+//   M(θ) θ̈ + b θ̇ - s + N(θ, θ̇) + G(θ) = 0                             (eq. 2, eq. 4, eq. 6)
 //   s_i = K_T,i(δ_i) + b_k,i δ̇_i,   δ_i = θ_r,i = θ_m,i / r_i - θ_i
 //
-// with eq. 6's typo (K_T3 - θ_r3) read as K_T3 θ_r3. M(θ) is eqs. 7-14 (M22 the swing inertia,
+// with eq. 6's typo (K_T3 - θ_r3) read as K_T3 θ_r3. M(θ) is eq. 7 to eq. 14 (M22 the swing inertia,
 // M44, M46 = M64, M66 the parallelogram); N and G come from the same Lagrangian:
 //   N = Ṁ θ̇ - ½ ∂(θ̇ᵀ M θ̇)/∂θ   (Christoffel symbols of M),   G = ∂V/∂θ.
 //
@@ -40,7 +40,8 @@ class RobotModel {
 
   [[nodiscard]] const RobotParams& params() const noexcept { return params_; }
 
-  // Link-side inertia matrix M(θ), eqs. 7-14 (the motor inertias M11, M33, M55 are J_m).
+  // Link-side inertia matrix M(θ), eq. 8, eq. 10, eq. 11, eq. 12, eq. 14 (the motor inertias M11,
+  // M33, M55 of eq. 7, eq. 9, eq. 13 are J_m, in derivative()).
   [[nodiscard]] Matrix3 inertia(const Vector3& theta) const;
   // ∂M/∂θ_k and ∂²M/∂θ_k∂θ_l.
   [[nodiscard]] Matrix3 inertia_derivative(const Vector3& theta, int k) const;

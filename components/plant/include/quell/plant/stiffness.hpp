@@ -8,7 +8,7 @@
 //   U(δ)  = ½ k_high δ² - (k_high - k_low) δ_c (δ atan(δ/δ_c) - ½ δ_c ln(1 + (δ/δ_c)²))
 //
 // so k(0) = k_low, k → k_high for |δ| ≫ δ_c, and U' = τ, τ' = k exactly. δ is the link-side
-// deflection θ_r = θ_m / r - θ (paper eqs. 1-6, which this replaces K_T θ_r by τ(θ_r) in).
+// deflection θ_r = θ_m / r - θ (the paper's eq. 1 to eq. 6, in which this replaces K_T θ_r by τ(θ_r)).
 // The swing axis carries no gravity preload, so its small residual vibration sits on the soft
 // part: its frequency drops as the amplitude decays (paper section 4.1).
 #pragma once

@@ -1,6 +1,6 @@
 // Input shapers as impulse sequences (paper eq. 15): u(t) = Σ A_i r(t − T_i), Σ A_i = 1.
 //
-// ZV is the paper's two-impulse shaper, eqs. 16-17. The others are the robust shapers of the
+// ZV is the paper's two-impulse shaper, eq. 16 and eq. 17. The others are the robust shapers of the
 // input-shaping literature (Singer & Seering 1990; Singhose et al. 1994, 1996), with their
 // usual closed-form damping corrections: ZV and ZVD are exact for any ζ; MZV, EI, 2-hump and
 // 3-hump EI are exact at ζ = 0 and close for the few-percent damping here. EI shapers are

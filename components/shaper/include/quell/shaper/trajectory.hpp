@@ -36,9 +36,9 @@ struct JointLimits {
 
 struct TrajectorySpec {
   std::string name;
-  std::vector<Vector3> points_rad;      // at least two
-  std::vector<double> durations_s;      // one per segment
-  double ramp_fraction = 0.25;          // t_a / D of every segment, in (0, 0.5]
+  std::vector<Vector3> points_rad;  // at least two
+  std::vector<double> durations_s;  // one per segment
+  double ramp_fraction = 0.25;      // t_a / D of every segment, in (0, 0.5]
 };
 
 class Trajectory {
@@ -68,7 +68,7 @@ class Trajectory {
 // durations: 1.0 s and 0.75 s (docs/architecture.md "The chain of a trial").
 TrajectorySpec table3_trajectory(int number);
 
-// A user's trajectory file (ARCHITECTURE.md's TOML): name, points_deg, durations_s, and the
+// A user's trajectory file (docs/architecture.md "Trajectory files"): name, points_deg, durations_s, and the
 // optional ramp_fraction and [limits] (max_speed_deg_s, max_acceleration_deg_s2, each a
 // number or a list of 3). Errors name the file, line and key.
 TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits);
