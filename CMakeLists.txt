@@ -40,6 +40,7 @@ target_compile_options(quell_warnings INTERFACE
 
 enable_testing()
 include(GoogleTest)
+include(cmake/QuellRooms.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(components)

@@ -1,4 +1,5 @@
-add_subdirectory(common)
+add_subdirectory(base)
+add_subdirectory(dds)
 add_subdirectory(plant)
 add_subdirectory(shaper)
 add_subdirectory(servo)

@@ -1,7 +1,7 @@
 # The chain in one process (--deployment single), shared by the launcher and the studies.
 add_library(quell_direct STATIC launcher/direct.cpp)
 target_include_directories(quell_direct PUBLIC launcher)
-target_link_libraries(quell_direct PUBLIC quell_servo quell_accel quell_plant quell_common PRIVATE quell_warnings)
+target_link_libraries(quell_direct PUBLIC quell_trial_shaper quell_servo quell_accel quell_plant quell_dds PRIVATE quell_warnings)
 
 # The launcher: runs a launch in one process or as five supervised processes.
 add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp
@@ -18,6 +18,6 @@ target_compile_definitions(quell-launch PRIVATE
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"
   QUELL_ACCEL_BIN="$<TARGET_FILE:quell-accel>"
   QUELL_LEARNER_BIN="$<TARGET_FILE:quell-learner>")
-target_link_libraries(quell-launch PRIVATE quell_direct quell_learner quell_servo quell_accel quell_shaper quell_plant
-                      quell_common CLI11::CLI11 quell_warnings)
+target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_servo quell_accel quell_shaper quell_plant
+                      quell_dds CLI11::CLI11 quell_warnings)
 add_dependencies(quell-launch quell-plant quell-servo quell-shaper quell-accel quell-learner)

@@ -9,7 +9,7 @@
     a few tools must fit).
   - QUELL_DDS_TAG isolates parallel runs (tests) on one domain.
   - A killed peer's participant is dropped after LeaseDuration; its writers lose liveliness
-    sooner, after their own lease (components/common/include/quell/dds/qos.hpp).
+    sooner, after their own lease (components/dds/include/quell/dds/qos.hpp).
   - A deleted writer waits at most WriterLingerDuration for acknowledgements: peers on
     loopback ack in well under a millisecond, and a dead peer never does, so a process that
     fails because a peer died does not hang on to it for the default second.

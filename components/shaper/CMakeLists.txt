@@ -1,19 +1,22 @@
 # The shaper. quell_motion: reference trajectories and input shapers (pure, no robot model);
-# quell_shaper: what the shaper process computes per Trial (with TVIST's frequency map from
-# the closed-loop model); and the node.
+# quell_shaper: TVIST's frequency map from the closed-loop model (pure); quell_trial_shaper:
+# what the shaper process computes per Trial (it reads the IDL's Trial); and the node.
 add_library(quell_motion
   src/trajectory.cpp
   src/trajectory_file.cpp
   src/impulses.cpp
   src/shaped_reference.cpp)
 target_include_directories(quell_motion PUBLIC include)
-target_link_libraries(quell_motion PUBLIC Eigen3::Eigen quell_common PRIVATE quell_warnings)
+target_link_libraries(quell_motion PUBLIC Eigen3::Eigen quell_base PRIVATE quell_warnings)
+quell_assert_no_middleware(quell_motion)
 
-add_library(quell_shaper
-  src/frequency_map.cpp
-  src/trial_shaper.cpp)
+add_library(quell_shaper src/frequency_map.cpp)
 target_include_directories(quell_shaper PUBLIC include)
 target_link_libraries(quell_shaper PUBLIC quell_motion quell_servo quell_plant PRIVATE quell_warnings)
+quell_assert_no_middleware(quell_shaper)
+
+add_library(quell_trial_shaper src/trial_shaper.cpp)
+target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_topics PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test
   test/trajectory_test.cpp
@@ -24,4 +27,4 @@ target_link_libraries(quell_shaper_test PRIVATE quell_shaper quell_test_support 
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 add_executable(quell-shaper node/shaper_node.cpp)
-target_link_libraries(quell-shaper PRIVATE quell_shaper quell_plant quell_common quell_warnings)
+target_link_libraries(quell-shaper PRIVATE quell_trial_shaper quell_plant quell_dds quell_warnings)

@@ -5,7 +5,7 @@
 # loaders, the TOML reader, the validators and the tick rule. Everywhere (the plant, the DDS
 # layer) it made the whole sanitized suite about a quarter slower (comparison tracing).
 set(quell_fuzzed_sources
-  components/common/src/config.cpp components/common/src/validate.cpp components/common/src/tick_sequence.cpp
+  components/base/src/config.cpp components/dds/src/validate.cpp components/dds/src/tick_sequence.cpp
   components/plant/src/config.cpp components/plant/src/params.cpp components/accel/src/config.cpp
   components/shaper/src/trajectory.cpp components/shaper/src/trajectory_file.cpp)
 foreach(source ${quell_fuzzed_sources})
@@ -16,9 +16,9 @@ foreach(source ${quell_fuzzed_sources})
 endforeach()
 
 add_executable(config_fuzzer config_fuzzer.cpp)
-target_link_libraries(config_fuzzer PRIVATE quell_plant quell_accel quell_motion quell_common quell_warnings)
+target_link_libraries(config_fuzzer PRIVATE quell_plant quell_accel quell_motion quell_dds quell_warnings)
 add_executable(sample_fuzzer sample_fuzzer.cpp)
-target_link_libraries(sample_fuzzer PRIVATE quell_common quell_warnings)
+target_link_libraries(sample_fuzzer PRIVATE quell_dds quell_warnings)
 foreach(fuzzer config_fuzzer sample_fuzzer)
   target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)

@@ -1,9 +1,9 @@
 # Multi-process tests of the DDS layer and the cycle handshake.
 add_executable(lockstep_peer lockstep_peer.cpp)
-target_link_libraries(lockstep_peer PRIVATE quell_common CLI11::CLI11 quell_warnings)
+target_link_libraries(lockstep_peer PRIVATE quell_dds CLI11::CLI11 quell_warnings)
 
 add_executable(lockstep_test lockstep_test.cpp)
-target_link_libraries(lockstep_test PRIVATE quell_common quell_test_support quell_warnings)
+target_link_libraries(lockstep_test PRIVATE quell_dds quell_test_support quell_warnings)
 add_dependencies(lockstep_test lockstep_peer)
 gtest_discover_tests(lockstep_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
 
@@ -22,7 +22,7 @@ gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integrat
 # LIST end to end: learning, learning.db, resume.
 find_package(SQLite3 REQUIRED)
 add_executable(list_test list_test.cpp)
-target_link_libraries(list_test PRIVATE quell_test_support quell_common nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
+target_link_libraries(list_test PRIVATE quell_test_support quell_dds nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
 target_compile_definitions(list_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
@@ -52,7 +52,7 @@ gtest_discover_tests(fault_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integrati
 
 # Topic data from outside: bad samples and an impossible Trial written into a launch.
 add_executable(topic_injector topic_injector.cpp)
-target_link_libraries(topic_injector PRIVATE quell_common CLI11::CLI11 quell_warnings)
+target_link_libraries(topic_injector PRIVATE quell_dds CLI11::CLI11 quell_warnings)
 add_executable(topic_input_test topic_input_test.cpp)
 target_link_libraries(topic_input_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
 target_compile_definitions(topic_input_test PRIVATE
@@ -74,7 +74,7 @@ gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integr
 
 # MLIST end to end: its targets, deployments, TrialResult, resume.
 add_executable(mlist_test mlist_test.cpp)
-target_link_libraries(mlist_test PRIVATE quell_test_support quell_common nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
+target_link_libraries(mlist_test PRIVATE quell_test_support quell_dds nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)
 target_compile_definitions(mlist_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")

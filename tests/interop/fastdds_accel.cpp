@@ -1,7 +1,7 @@
 // quell_fastdds_accel: an Eclipse Fast DDS program that plays Quell's accelerometer, as a
 // real sensor's driver on another vendor's DDS would, in a launch started with
 // `--external accel`. It follows the trial handshake of docs/architecture.md "The deterministic cycle
-// handshake" (components/common: Session, TickInput, TickOutput, enter_trial) on its own:
+// handshake" (components/dds: Session, TickInput, TickOutput, enter_trial) on its own:
 //
 //   Trial k (latched) ──▶ PlantState reader matched to the plant ──▶ Status READY k
 //   learner's Status RUNNING k, every component it lists reported k
@@ -122,7 +122,7 @@ class Accel {
   }
 
  private:
-  // Quell's nodes' liveliness lease for a stall timeout (components/common/src/node.cpp).
+  // Quell's nodes' liveliness lease for a stall timeout (components/dds/src/node.cpp).
   [[nodiscard]] std::chrono::milliseconds lease() const {
     return std::chrono::milliseconds(o_.stall_timeout_ms * 2 / 5);
   }

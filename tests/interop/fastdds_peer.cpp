@@ -28,7 +28,7 @@ using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 using namespace std::chrono_literals;
 
-// The same numbers as components/common/include/quell/dds/qos.hpp.
+// The same numbers as components/dds/include/quell/dds/qos.hpp.
 constexpr int32_t kMaxSamplesPerInstance = 256;
 constexpr int32_t kMaxInstances = 64;
 constexpr auto kMaxBlockingTime = 2s;

@@ -1,5 +1,5 @@
 // Quell's DDS conventions in Eclipse Fast DDS 2.9, for programs that join a Quell deployment
-// from outside (docs/architecture.md "Topics", components/common/src/qos.cpp): a participant on loopback
+// from outside (docs/architecture.md "Topics", components/dds/src/qos.cpp): a participant on loopback
 // only, Quell's QoS profiles, and the identity tag "quell:component=NAME;robot=N" on every
 // reader and writer, with the identities of the remote endpoints each one has matched.
 //
@@ -39,7 +39,7 @@ namespace quell::fastdds {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::GUID_t;
 
-// What a user-data tag names (components/common/src/entities.cpp identity_of): component
+// What a user-data tag names (components/dds/src/entities.cpp identity_of): component
 // empty for an entity without Quell's tag (a tool).
 struct Identity {
   std::string component;
@@ -48,9 +48,9 @@ struct Identity {
 Identity parse_identity(const std::vector<uint8_t>& user_data);
 std::vector<uint8_t> identity_tag(const std::string& component, std::optional<uint32_t> robot);
 
-// Quell's QoS profiles (components/common/include/quell/dds/qos.hpp), tagged with `who`.
+// Quell's QoS profiles (components/dds/include/quell/dds/qos.hpp), tagged with `who`.
 // Writers have automatic liveliness with `lease`: Quell's is 2/5 of the stall timeout
-// (components/common/src/node.cpp), 400 ms at the default 1 s; readers request none.
+// (components/dds/src/node.cpp), 400 ms at the default 1 s; readers request none.
 // Lockstep stream: reliable, keep-all with 256 samples per robot, volatile.
 fdds::DataWriterQos stream_writer_qos(const Identity& who, std::chrono::milliseconds lease);
 fdds::DataReaderQos stream_reader_qos(const Identity& who);

@@ -1,5 +1,6 @@
-# The DDS layer: RAII entities, QoS profiles, waitset with shutdown guard, and the lockstep
-# cycle handshake (tick level: TickInput/TickOutput; trial level: Session).
+# The DDS layer: RAII entities, QoS profiles, waitset with shutdown guard, the validation of
+# topic samples, the lockstep cycle handshake (tick level: TickInput/TickOutput; trial level:
+# Session), and the nodes' common shape (node.hpp).
 
 # The loopback configuration is compiled in, from the one file users see.
 set(QUELL_LOOPBACK_XML ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml)
@@ -7,7 +8,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QUELL_LOOPBACK_
 file(READ ${QUELL_LOOPBACK_XML} QUELL_LOOPBACK_CONFIG)
 configure_file(quell_loopback_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/quell_loopback_config.hpp @ONLY)
 
-add_library(quell_common
+add_library(quell_dds
   src/error.cpp
   src/validate.cpp
   src/qos.cpp
@@ -18,24 +19,20 @@ add_library(quell_common
   src/peer_table.cpp
   src/session.cpp
   src/on_arrival.cpp
-  src/digest.cpp
-  src/node.cpp
-  src/config.cpp)
-target_include_directories(quell_common
+  src/node.cpp)
+target_include_directories(quell_dds
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(quell_common PUBLIC quell_topics CycloneDDS::ddsc OpenSSL::Crypto CLI11::CLI11 PRIVATE tomlplusplus::tomlplusplus quell_warnings)
+target_link_libraries(quell_dds PUBLIC quell_base quell_topics CycloneDDS::ddsc CLI11::CLI11 PRIVATE quell_warnings)
 
-add_executable(quell_common_test
+add_executable(quell_dds_test
   test/qos_test.cpp
   test/errors_test.cpp
   test/entities_test.cpp
   test/tick_sequence_test.cpp
   test/validate_test.cpp
   test/peer_table_test.cpp
-  test/digest_test.cpp
-  test/config_test.cpp
   test/cli_test.cpp)
-target_compile_definitions(quell_common_test PRIVATE QUELL_LOOPBACK_XML_PATH="${QUELL_LOOPBACK_XML}")
-target_link_libraries(quell_common_test PRIVATE quell_common quell_test_support quell_warnings)
-gtest_discover_tests(quell_common_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+target_compile_definitions(quell_dds_test PRIVATE QUELL_LOOPBACK_XML_PATH="${QUELL_LOOPBACK_XML}")
+target_link_libraries(quell_dds_test PRIVATE quell_dds quell_test_support quell_warnings)
+gtest_discover_tests(quell_dds_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
