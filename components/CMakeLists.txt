@@ -1,6 +1,7 @@
 add_subdirectory(base)
 add_subdirectory(dds)
 add_subdirectory(plant)
+add_subdirectory(motion)
 add_subdirectory(shaper)
 add_subdirectory(servo)
 add_subdirectory(accel)

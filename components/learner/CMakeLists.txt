@@ -8,7 +8,7 @@ find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 add_library(quell_learner src/filter.cpp src/measures.cpp src/identify.cpp src/list.cpp src/mlist.cpp)
 target_include_directories(quell_learner PUBLIC include PRIVATE ${FFTW3_INCLUDE_DIR})
-target_link_libraries(quell_learner PUBLIC Eigen3::Eigen quell_motion PRIVATE ${FFTW3_LIBRARY} NLopt::nlopt quell_warnings)
+target_link_libraries(quell_learner PUBLIC Eigen3::Eigen quell_impulses PRIVATE ${FFTW3_LIBRARY} NLopt::nlopt quell_warnings)
 quell_assert_no_middleware(quell_learner)
 
 add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp

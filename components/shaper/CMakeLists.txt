@@ -1,25 +1,21 @@
-# The shaper. quell_motion: reference trajectories and input shapers (pure, no robot model);
-# quell_shaper: TVIST's frequency map from the closed-loop model (pure); quell_trial_shaper:
-# what the shaper process computes per Trial (it reads the IDL's Trial); and the node.
-add_library(quell_motion
-  src/trajectory.cpp
-  src/trajectory_file.cpp
-  src/impulses.cpp
-  src/shaped_reference.cpp)
-target_include_directories(quell_motion PUBLIC include)
-target_link_libraries(quell_motion PUBLIC Eigen3::Eigen quell_base PRIVATE quell_warnings)
-quell_assert_no_middleware(quell_motion)
+# The shaper. quell_impulses: the input shapers' impulses and a trajectory shaped by them
+# (pure); quell_shaper: TVIST's frequency map from the closed-loop model (pure);
+# quell_trial_shaper: what the shaper process computes per Trial (it reads the IDL's Trial); and
+# the node.
+add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp)
+target_include_directories(quell_impulses PUBLIC include)
+target_link_libraries(quell_impulses PUBLIC quell_motion PRIVATE quell_warnings)
+quell_assert_no_middleware(quell_impulses)
 
 add_library(quell_shaper src/frequency_map.cpp)
 target_include_directories(quell_shaper PUBLIC include)
-target_link_libraries(quell_shaper PUBLIC quell_motion quell_servo quell_plant PRIVATE quell_warnings)
+target_link_libraries(quell_shaper PUBLIC quell_impulses quell_servo quell_plant PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_shaper)
 
 add_library(quell_trial_shaper src/trial_shaper.cpp)
 target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_topics PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test
-  test/trajectory_test.cpp
   test/impulses_test.cpp
   test/shaped_reference_test.cpp
   test/map_debug_test.cpp)

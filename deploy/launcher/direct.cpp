@@ -33,7 +33,7 @@ std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainCon
   std::optional<Eigen::Vector3d> previous_link;
   for (uint32_t n = 0; n < trial.tick_count; ++n) {
     const plant::PlantSample s = plant.sample();
-    const shaper::JointSample command = shaper.command(n, previous_link);
+    const motion::JointSample command = shaper.command(n, previous_link);
     const servo::ServoOutput torque = servo.update(command, s.motor_angle_rad, s.motor_rate_rad_s);
     samples.push_back(sensor.measure(s.a_WTip_W_m_s2, s.link_angle_rad[0]));
     previous_link = s.link_angle_rad;

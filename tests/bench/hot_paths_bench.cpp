@@ -8,15 +8,15 @@
 
 #include "quell/learner/filter.hpp"
 #include "quell/learner/list.hpp"
+#include "quell/motion/trajectory.hpp"
 #include "quell/shaper/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 #include "quell/shaper/shaped_reference.hpp"
-#include "quell/shaper/trajectory.hpp"
 
 namespace {
 
 void BM_ShaperTick(benchmark::State& state) {
-  const quell::shaper::Trajectory trajectory(quell::shaper::table3_trajectory(2));
+  const quell::motion::Trajectory trajectory(quell::motion::table3_trajectory(2));
   const auto zv = quell::shaper::design(quell::shaper::ShaperKind::kZv, 5.7, 0.05);
   const quell::shaper::ShapedReference shaped(trajectory, {zv, zv, zv});
   long tick = 0;
@@ -28,7 +28,7 @@ void BM_ShaperTick(benchmark::State& state) {
 BENCHMARK(BM_ShaperTick);
 
 void BM_ShaperTickTimeVarying(benchmark::State& state) {
-  const quell::shaper::Trajectory trajectory(quell::shaper::table3_trajectory(2));
+  const quell::motion::Trajectory trajectory(quell::motion::table3_trajectory(2));
   const auto zv = quell::shaper::design(quell::shaper::ShaperKind::kZv, 5.7, 0.05);
   const quell::shaper::ShapedReference shaped(trajectory, {zv, zv, zv});
   const quell::shaper::Vector3 a1(0.56, 0.56, 0.56), t2(0.088, 0.087, 0.086), rate(1e-3, 0, -1e-3);
@@ -70,7 +70,7 @@ void BM_FrequencyMapTrajectory2(benchmark::State& state) {
   auto robot = quell::plant::RobotParams::defaults();
   robot.payload_kg = 120;
   const auto servo = quell::servo::ServoParams::defaults();
-  const auto points = quell::shaper::table3_trajectory(2).points_rad;
+  const auto points = quell::motion::table3_trajectory(2).points_rad;
   for (auto _ : state) {
     const quell::shaper::FrequencyMap map(robot, servo, 1e-3, points, Eigen::Vector3d(5.97, 5.94, 8.75));
     benchmark::DoNotOptimize(map.frequency_hz(points.back()));

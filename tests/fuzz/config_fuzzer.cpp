@@ -10,8 +10,8 @@
 
 #include "quell/accel/config.hpp"
 #include "quell/config.hpp"
+#include "quell/motion/trajectory.hpp"
 #include "quell/plant/config.hpp"
-#include "quell/shaper/trajectory.hpp"
 
 namespace {
 
@@ -41,8 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   loads_or_refuses([&] { (void)quell::plant::load_plant_config(path); });
   loads_or_refuses([&] { (void)quell::accel::load_accel_config(path); });
   loads_or_refuses([&] {
-    auto limits = quell::shaper::JointLimits::defaults();
-    (void)quell::shaper::load_trajectory_file(path, limits);
+    auto limits = quell::motion::JointLimits::defaults();
+    (void)quell::motion::load_trajectory_file(path, limits);
   });
   // The reader itself, with every kind of value a key can hold.
   loads_or_refuses([&] {

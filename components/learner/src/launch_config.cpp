@@ -103,14 +103,14 @@ std::vector<std::string> expand_modes(const std::string& mode) {
   return out;
 }
 
-shaper::TrajectorySpec resolve_trajectory(const std::string& which) {
-  if (which == "1") return shaper::table3_trajectory(1);
-  if (which == "2") return shaper::table3_trajectory(2);
+motion::TrajectorySpec resolve_trajectory(const std::string& which) {
+  if (which == "1") return motion::table3_trajectory(1);
+  if (which == "2") return motion::table3_trajectory(2);
   if (!std::filesystem::exists(which)) {
     throw ConfigError("--trajectory: '" + which + "' is neither 1, 2 nor an existing trajectory file");
   }
-  shaper::JointLimits limits = shaper::JointLimits::defaults();
-  return shaper::load_trajectory_file(which, limits);
+  motion::JointLimits limits = motion::JointLimits::defaults();
+  return motion::load_trajectory_file(which, limits);
 }
 
 void finalise(LaunchConfig& c) {
@@ -145,7 +145,8 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
   // Given or not is told apart by the optionals: any value typed, -1 too, is a value to check.
   app.add_option_function<double>(
-         "--payload", [&f](const double& kg) { f.payload = kg; }, "payload [kg], 0-" + std::to_string(static_cast<int>(kMaxPayload_kg)))
+         "--payload", [&f](const double& kg) { f.payload = kg; },
+         "payload [kg], 0-" + std::to_string(static_cast<int>(kMaxPayload_kg)))
       ->transform(decimal_number());
   app.add_option_function<int64_t>(
          "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST's and MLIST's trial budget, each")

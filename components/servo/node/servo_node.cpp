@@ -57,7 +57,7 @@ class ServoTicks {
   }
 
   void write_tick(const quell_JointCommand& c, const quell_PlantState& s) {
-    quell::shaper::JointSample reference;
+    quell::motion::JointSample reference;
     for (int i = 0; i < 3; ++i) {
       reference.position_rad[i] = c.position_rad[i];
       reference.velocity_rad_s[i] = c.velocity_rad_s[i];

@@ -3,7 +3,7 @@
 namespace quell::servo {
 
 ClosedLoopRun run_closed_loop(const plant::RobotParams& robot, const ServoParams& servo_params,
-                              const std::function<shaper::JointSample(double)>& reference, uint32_t ticks,
+                              const std::function<motion::JointSample(double)>& reference, uint32_t ticks,
                               double dt_s) {
   plant::PlantSimulation plant(robot, reference(0.0).position_rad, dt_s);
   Servo servo(servo_params, plant.model(), dt_s);

@@ -25,7 +25,7 @@ Vector3 Servo::motor_reference(const Vector3& u) const {
   return ref;
 }
 
-ServoOutput Servo::update(const shaper::JointSample& reference, const Vector3& theta_m, const Vector3& theta_m_dot) {
+ServoOutput Servo::update(const motion::JointSample& reference, const Vector3& theta_m, const Vector3& theta_m_dot) {
   const Vector3& u = reference.position_rad;
   const Vector3 gravity = model_.gravity(u);
   const plant::Matrix3 inertia = model_.inertia(u);
@@ -35,12 +35,12 @@ ServoOutput Servo::update(const shaper::JointSample& reference, const Vector3& t
     const auto& g = params_.axes[i];
     const auto& d = model_.params().drives[i];
     const double r = d.gear_ratio;
-    const double rate_ref = g.position_gain_1_s * (motor_ref[i] - theta_m[i]) +
-                            g.velocity_feedforward * r * reference.velocity_rad_s[i];
+    const double rate_ref =
+        g.position_gain_1_s * (motor_ref[i] - theta_m[i]) + g.velocity_feedforward * r * reference.velocity_rad_s[i];
     const double rate_error = rate_ref - theta_m_dot[i];
-    const double feedforward = g.acceleration_feedforward *
-                                   (d.motor_inertia_kgm2 * r + inertia(i, i) / r) * reference.acceleration_rad_s2[i] +
-                               gravity[i] / r;
+    const double feedforward =
+        g.acceleration_feedforward * (d.motor_inertia_kgm2 * r + inertia(i, i) / r) * reference.acceleration_rad_s2[i] +
+        gravity[i] / r;
     const double candidate_integral = integral_[i] + g.velocity_integral_Nm * dt_ * rate_error;
     const double unclipped = g.velocity_gain_Nms * rate_error + candidate_integral + feedforward;
     const double clipped = std::clamp(unclipped, -g.torque_limit_Nm, g.torque_limit_Nm);

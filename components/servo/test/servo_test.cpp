@@ -16,7 +16,6 @@
 namespace quell::servo {
 namespace {
 
-
 plant::RobotParams with_payload(double kg) {
   auto p = plant::RobotParams::defaults();
   p.payload_kg = kg;
@@ -26,7 +25,7 @@ plant::RobotParams with_payload(double kg) {
 TEST(Servo, TorqueLimitAndAntiWindup) {
   const plant::RobotModel model(with_payload(0));
   Servo servo(ServoParams::defaults(), model, 1e-3);
-  shaper::JointSample far;
+  motion::JointSample far;
   far.position_rad = Vector3(0.5, 57 * kDeg, 36 * kDeg);  // 0.5 rad away on the swing axis
   const Vector3 motor = servo.motor_reference(Vector3(0, 57 * kDeg, 36 * kDeg));
   ServoOutput out{};
@@ -35,7 +34,7 @@ TEST(Servo, TorqueLimitAndAntiWindup) {
   EXPECT_EQ(out.saturated[0], 1.0);
   EXPECT_EQ(servo.integrator()[0], 0.0) << "no wind-up while saturated";
   // Once the error reverses, the torque leaves the limit at once.
-  shaper::JointSample back;
+  motion::JointSample back;
   back.position_rad = Vector3(-0.5, 57 * kDeg, 36 * kDeg);
   out = servo.update(back, motor, Vector3::Zero());
   EXPECT_DOUBLE_EQ(out.torque_Nm[0], -ServoParams::defaults().axes[0].torque_limit_Nm);
@@ -45,7 +44,7 @@ TEST(Servo, HoldsTheEquilibriumWithGravityFeedforwardAlone) {
   const plant::RobotModel model(with_payload(120));
   Servo servo(ServoParams::defaults(), model, 1e-3);
   const Vector3 theta(0.1, 57 * kDeg, 36 * kDeg);
-  shaper::JointSample ref;
+  motion::JointSample ref;
   ref.position_rad = theta;
   const plant::State rest = model.equilibrium(theta);
   const ServoOutput out = servo.update(ref, rest.segment<3>(0), Vector3::Zero());
@@ -61,7 +60,7 @@ TEST(Servo, HoldsTheEquilibriumWithGravityFeedforwardAlone) {
 // loop gain ×1.5 and ×0.67 (gain margin).
 TEST(ServoClosedLoop, StableWithMarginEverywhere) {
   const auto params = ServoParams::defaults();
-  const auto limits = shaper::JointLimits::defaults();
+  const auto limits = motion::JointLimits::defaults();
   int checked = 0;
   double worst_zeta = 1, worst_radius = 0;
   for (double payload : {0.0, 60.0, 120.0}) {
@@ -119,8 +118,9 @@ double motor_held_ring(double deflection_rad) {
 // are compared at equal amplitude; the servo's smoother motor leaves less deflection than a
 // perfectly held motor does, docs/model.md "Servo".)
 TEST(ServoClosedLoop, SwingResidualStaysTheMotorHeldMode) {
-  const shaper::Trajectory move({"swing-60", {Vector3(-30, 57, 36) * kDeg, Vector3(30, 57, 36) * kDeg}, {1.0}, 0.25});
-  const auto run = run_closed_loop(with_payload(120), ServoParams::defaults(), [&](double t) { return move.at(t); }, 2500);
+  const motion::Trajectory move({"swing-60", {Vector3(-30, 57, 36) * kDeg, Vector3(30, 57, 36) * kDeg}, {1.0}, 0.25});
+  const auto run = run_closed_loop(
+      with_payload(120), ServoParams::defaults(), [&](double t) { return move.at(t); }, 2500);
   std::vector<double> deflection;
   double peak = 0;
   for (std::size_t n = 1000; n < run.samples.size(); ++n) {
@@ -161,17 +161,20 @@ TEST(ServoClosedLoop, LinearSwingModeWithinTenPercentOfMotorHeld) {
 // the following second (when it has decayed a little) is what we compare.
 TEST(ServoClosedLoop, LinkOnTargetWhenTheCommandEnds) {
   for (int number : {1, 2}) {
-    const shaper::Trajectory traj(shaper::table3_trajectory(number));
+    const motion::Trajectory traj(motion::table3_trajectory(number));
     for (double payload : {0.0, 60.0, 120.0}) {
       const auto end = static_cast<uint32_t>(std::lround(traj.duration() / 1e-3));
-      const auto run = run_closed_loop(with_payload(payload), ServoParams::defaults(), [&](double t) { return traj.at(t); }, end + 1000);
+      const auto run = run_closed_loop(
+          with_payload(payload), ServoParams::defaults(), [&](double t) { return traj.at(t); }, end + 1000);
       Vector3 mean = Vector3::Zero();
       for (uint32_t n = end; n < end + 1000; ++n) mean += run.samples[n].link_angle_rad / 1000.0;
       const Vector3 at_end = run.samples[end].link_angle_rad - traj.spec().points_rad.back();
       const Vector3 error = mean - traj.spec().points_rad.back();
-      std::printf("trajectory %d, %3.0f kg: link error at the end %+.3f %+.3f %+.3f deg, its mean over 1 s %+.4f %+.4f %+.4f deg\n",
-                  number, payload, at_end[0] / kDeg, at_end[1] / kDeg, at_end[2] / kDeg, error[0] / kDeg, error[1] / kDeg,
-                  error[2] / kDeg);
+      std::printf(
+          "trajectory %d, %3.0f kg: link error at the end %+.3f %+.3f %+.3f deg, its mean over 1 s %+.4f %+.4f %+.4f "
+          "deg\n",
+          number, payload, at_end[0] / kDeg, at_end[1] / kDeg, at_end[2] / kDeg, error[0] / kDeg, error[1] / kDeg,
+          error[2] / kDeg);
       EXPECT_LT(error.cwiseAbs().maxCoeff(), 0.2 * kDeg) << "trajectory " << number << ", " << payload << " kg";
       EXPECT_EQ(run.saturated_ticks, 0) << "torque limits reached";
     }
@@ -186,13 +189,14 @@ TEST(ServoClosedLoop, StepResponseBandwidthAndSteadyStateError) {
   for (int axis = 0; axis < 3; ++axis) {
     Vector3 target = start;
     target[axis] += 0.2 * kDeg;
-    const auto run = run_closed_loop(with_payload(120), ServoParams::defaults(),
-                                     [&](double t) {
-                                       shaper::JointSample s;
-                                       s.position_rad = t < 0.05 ? start : target;
-                                       return s;
-                                     },
-                                     6050);
+    const auto run = run_closed_loop(
+        with_payload(120), ServoParams::defaults(),
+        [&](double t) {
+          motion::JointSample s;
+          s.position_rad = t < 0.05 ? start : target;
+          return s;
+        },
+        6050);
     double t10 = 0, t90 = 0;
     for (std::size_t n = 50; n < run.samples.size(); ++n) {
       const double progress = (run.samples[n].link_angle_rad[axis] - start[axis]) / (0.2 * kDeg);

@@ -15,7 +15,7 @@
 
 namespace {
 
-quell_JointCommand to_message(const quell::shaper::JointSample& r, uint32_t robot, uint32_t trial, uint32_t tick) {
+quell_JointCommand to_message(const quell::motion::JointSample& r, uint32_t robot, uint32_t trial, uint32_t tick) {
   quell_JointCommand c{};
   c.robot = robot;
   c.trial = trial;

@@ -4,7 +4,7 @@
 
 namespace quell::shaper {
 
-ShapedReference::ShapedReference(const Trajectory& trajectory, std::array<ImpulseSequence, 3> axes)
+ShapedReference::ShapedReference(const motion::Trajectory& trajectory, std::array<ImpulseSequence, 3> axes)
     : trajectory_(trajectory), axes_(std::move(axes)), end_time_(trajectory.duration()) {
   for (const auto& seq : axes_) {
     if (seq.empty()) throw std::invalid_argument("an axis has no impulses");
@@ -14,15 +14,16 @@ ShapedReference::ShapedReference(const Trajectory& trajectory, std::array<Impuls
       sum += impulse.amplitude;
       end_time_ = std::max(end_time_, trajectory.duration() + impulse.time_s);
     }
-    if (std::abs(sum - 1) > 1e-9) throw std::invalid_argument("impulse amplitudes must sum to 1, got " + std::to_string(sum));
+    if (std::abs(sum - 1) > 1e-9)
+      throw std::invalid_argument("impulse amplitudes must sum to 1, got " + std::to_string(sum));
   }
 }
 
-JointSample ShapedReference::at(double t) const {
-  JointSample out;
+motion::JointSample ShapedReference::at(double t) const {
+  motion::JointSample out;
   for (int i = 0; i < 3; ++i) {
     for (const auto& impulse : axes_[i]) {
-      const JointSample r = trajectory_.at(t - impulse.time_s);
+      const motion::JointSample r = trajectory_.at(t - impulse.time_s);
       out.position_rad[i] += impulse.amplitude * r.position_rad[i];
       out.velocity_rad_s[i] += impulse.amplitude * r.velocity_rad_s[i];
       out.acceleration_rad_s2[i] += impulse.amplitude * r.acceleration_rad_s2[i];
@@ -31,11 +32,12 @@ JointSample ShapedReference::at(double t) const {
   return out;
 }
 
-JointSample ShapedReference::at_time_varying(double t, const Vector3& a1, const Vector3& t2_s, const Vector3& t2_rate) const {
-  JointSample out;
-  const JointSample now = trajectory_.at(t);
+motion::JointSample ShapedReference::at_time_varying(double t, const Vector3& a1, const Vector3& t2_s,
+                                                     const Vector3& t2_rate) const {
+  motion::JointSample out;
+  const motion::JointSample now = trajectory_.at(t);
   for (int i = 0; i < 3; ++i) {
-    const JointSample late = trajectory_.at(t - t2_s[i]);
+    const motion::JointSample late = trajectory_.at(t - t2_s[i]);
     out.position_rad[i] = a1[i] * now.position_rad[i] + (1 - a1[i]) * late.position_rad[i];
     const double chain = 1 - t2_rate[i];  // d(t − T2(t))/dt
     out.velocity_rad_s[i] = a1[i] * now.velocity_rad_s[i] + (1 - a1[i]) * late.velocity_rad_s[i] * chain;

@@ -7,12 +7,12 @@
 
 namespace quell::shaper {
 
-TrajectorySpec trajectory_of(const quell_Trial& trial) {
+motion::TrajectorySpec trajectory_of(const quell_Trial& trial) {
   if (trial.point_count < 2 || trial.point_count > quell_MAX_POINTS) {
     throw std::invalid_argument("Trial " + std::to_string(trial.number) + ": point_count must be in [2, 8], got " +
                                 std::to_string(trial.point_count));
   }
-  TrajectorySpec spec;
+  motion::TrajectorySpec spec;
   spec.name = "trial";
   for (int k = 0; k < trial.point_count; ++k) {
     spec.points_rad.emplace_back(trial.points_rad[k][0], trial.points_rad[k][1], trial.points_rad[k][2]);
@@ -34,7 +34,8 @@ ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
   }
   ImpulseSequence seq;
   for (int k = 0; k < axis.impulse_count; ++k) {
-    if (!std::isfinite(axis.amplitude[k]) || !std::isfinite(axis.time_s[k]) || axis.time_s[k] < 0 || axis.time_s[k] > 10) {
+    if (!std::isfinite(axis.amplitude[k]) || !std::isfinite(axis.time_s[k]) || axis.time_s[k] < 0 ||
+        axis.time_s[k] > 10) {
       throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse " + std::to_string(k) +
                                   " has an impossible amplitude or time");
     }
@@ -54,7 +55,8 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const plant::RobotParams& rob
       // A1 from eq. 16 (in amplitude[0]); T2(t) from the map anchored at the identified frequency.
       if (!(axis.frequency_hz > 0) || !(axis.damping_ratio >= 0 && axis.damping_ratio < 1) ||
           !(axis.amplitude[0] > 0.4 && axis.amplitude[0] <= 1)) {
-        throw std::invalid_argument("axis " + std::to_string(i + 1) + ": TVIST needs frequency > 0, 0 <= zeta < 1, A1 in (0.4, 1]");
+        throw std::invalid_argument("axis " + std::to_string(i + 1) +
+                                    ": TVIST needs frequency > 0, 0 <= zeta < 1, A1 in (0.4, 1]");
       }
       tvist_[i] = true;
       a1_[i] = axis.amplitude[0];
@@ -77,7 +79,7 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const plant::RobotParams& rob
   }
 }
 
-JointSample TrialShaper::command(uint32_t tick, const std::optional<Vector3>& previous_link_angles) {
+motion::JointSample TrialShaper::command(uint32_t tick, const std::optional<Vector3>& previous_link_angles) {
   const double t = tick * dt_;
   if (!tvist_.any()) return shaped_->at(t);
   if (previous_link_angles) {
@@ -93,8 +95,8 @@ JointSample TrialShaper::command(uint32_t tick, const std::optional<Vector3>& pr
       t2_[i] = next;
     }
   }
-  JointSample fixed = shaped_->at(t);
-  const JointSample varying = shaped_->at_time_varying(t, a1_, t2_, t2_rate_);
+  motion::JointSample fixed = shaped_->at(t);
+  const motion::JointSample varying = shaped_->at_time_varying(t, a1_, t2_, t2_rate_);
   for (int i = 0; i < 3; ++i) {
     if (!tvist_[i]) continue;
     fixed.position_rad[i] = varying.position_rad[i];

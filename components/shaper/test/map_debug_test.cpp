@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
+#include "quell/motion/trajectory.hpp"
 #include "quell/shaper/frequency_map.hpp"
-#include "quell/shaper/trajectory.hpp"
 
 namespace quell::shaper {
 namespace {
@@ -13,7 +13,7 @@ namespace {
 TEST(FrequencyMap, AnchoredAtTheFinalPoseAndSmoothAlongTrajectoryTwo) {
   auto robot = plant::RobotParams::defaults();
   robot.payload_kg = 120;
-  const Trajectory traj(table3_trajectory(2));
+  const motion::Trajectory traj(motion::table3_trajectory(2));
   const auto& pts = traj.spec().points_rad;
   const Vector3 anchor(5.85, 5.70, 5.87);
   const FrequencyMap map(robot, servo::ServoParams::defaults(), 1e-3, pts.back(), anchor, 0.45, 2.31, 0, 0.25);

@@ -8,13 +8,14 @@ namespace quell::shaper {
 namespace {
 
 TEST(ShapedReference, IsTheWeightedSumOfDelayedReferences) {
-  const Trajectory traj(table3_trajectory(1));
+  const motion::Trajectory traj(motion::table3_trajectory(1));
   const auto zv = design(ShaperKind::kZv, 3.5, 0.03);
   const ShapedReference shaped(traj, {ImpulseSequence{{1.0, 0.0}}, zv, zv});
   EXPECT_NEAR(shaped.end_time(), 1.0 + zv[1].time_s, 1e-15);
   for (double t : {0.0, 0.1, 0.3, 0.77, 1.05, 1.2}) {
-    const JointSample s = shaped.at(t);
-    const double expected = zv[0].amplitude * traj.at(t).position_rad[1] + zv[1].amplitude * traj.at(t - zv[1].time_s).position_rad[1];
+    const motion::JointSample s = shaped.at(t);
+    const double expected =
+        zv[0].amplitude * traj.at(t).position_rad[1] + zv[1].amplitude * traj.at(t - zv[1].time_s).position_rad[1];
     EXPECT_DOUBLE_EQ(s.position_rad[1], expected) << t;
     EXPECT_DOUBLE_EQ(s.position_rad[0], traj.at(t).position_rad[0]) << "an unshaped axis is the reference";
   }
@@ -23,21 +24,22 @@ TEST(ShapedReference, IsTheWeightedSumOfDelayedReferences) {
 }
 
 TEST(ShapedReference, TimeVaryingWithConstantDelayIsTheFixedShaper) {
-  const Trajectory traj(table3_trajectory(2));
+  const motion::Trajectory traj(motion::table3_trajectory(2));
   const auto two = two_impulse(0.52, 0.14);
   const ShapedReference shaped(traj, {two, two, two});
   for (double t : {0.05, 0.5, 1.1, 1.8}) {
-    const JointSample a = shaped.at(t);
-    const JointSample b = shaped.at_time_varying(t, Vector3::Constant(0.52), Vector3::Constant(0.14));
+    const motion::JointSample a = shaped.at(t);
+    const motion::JointSample b = shaped.at_time_varying(t, Vector3::Constant(0.52), Vector3::Constant(0.14));
     EXPECT_NEAR((a.position_rad - b.position_rad).norm(), 0.0, 1e-15);
     EXPECT_NEAR((a.velocity_rad_s - b.velocity_rad_s).norm(), 0.0, 1e-15);
   }
 }
 
 TEST(ShapedReference, RefusesSequencesThatDoNotSumToOne) {
-  const Trajectory traj(table3_trajectory(1));
-  EXPECT_THROW(ShapedReference(traj, {ImpulseSequence{{0.5, 0.0}}, ImpulseSequence{{1.0, 0.0}}, ImpulseSequence{{1.0, 0.0}}}),
-               std::invalid_argument);
+  const motion::Trajectory traj(motion::table3_trajectory(1));
+  EXPECT_THROW(
+      ShapedReference(traj, {ImpulseSequence{{0.5, 0.0}}, ImpulseSequence{{1.0, 0.0}}, ImpulseSequence{{1.0, 0.0}}}),
+      std::invalid_argument);
 }
 
 }  // namespace

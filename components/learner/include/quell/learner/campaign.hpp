@@ -15,14 +15,14 @@
 #include "quell/learner/list.hpp"
 #include "quell/learner/measures.hpp"
 #include "quell/learner/mlist.hpp"
+#include "quell/motion/trajectory.hpp"
 #include "quell/plant/params.hpp"
 #include "quell/servo/servo.hpp"
-#include "quell/shaper/trajectory.hpp"
 
 namespace quell::learner {
 
 struct CampaignConfig {
-  shaper::TrajectorySpec trajectory;
+  motion::TrajectorySpec trajectory;
   std::string trajectory_label = "1";  // as given on the command line
   double payload_kg = 120;
   uint64_t seed = 1;
@@ -128,7 +128,7 @@ class Campaign {
                  const std::vector<RunRecord>& history);
 
   CampaignConfig config_;
-  shaper::Trajectory trajectory_;
+  motion::Trajectory trajectory_;
   ResidualWindow window_;
   uint32_t tick_count_;
   Matrix3 jacobian_final_;

@@ -45,7 +45,7 @@ LaunchConfig load_launch_config(const std::string& path);
 std::vector<std::string> expand_modes(const std::string& mode);
 
 // The trajectory: "1", "2" (Table 3) or a trajectory file (load_trajectory_file).
-shaper::TrajectorySpec resolve_trajectory(const std::string& which);
+motion::TrajectorySpec resolve_trajectory(const std::string& which);
 
 // Fills campaign.trajectory and campaign.modes from the other fields; call after overrides.
 void finalise(LaunchConfig& config);

@@ -13,19 +13,19 @@
 
 #include <array>
 
+#include "quell/motion/trajectory.hpp"
 #include "quell/plant/model.hpp"
-#include "quell/shaper/trajectory.hpp"
 
 namespace quell::servo {
 
 using Vector3 = Eigen::Vector3d;
 
 struct AxisGains {
-  double position_gain_1_s = 0;         // K_p [1/s]
-  double velocity_gain_Nms = 0;         // K_v [N·m·s/rad], motor side
-  double velocity_integral_Nm = 0;      // K_i [N·m/rad], motor side (N·m per rad of velocity error·s)
-  double torque_limit_Nm = 0;           // τ_max at the motor [N·m]
-  double velocity_feedforward = 1.0;    // k_v [1]
+  double position_gain_1_s = 0;           // K_p [1/s]
+  double velocity_gain_Nms = 0;           // K_v [N·m·s/rad], motor side
+  double velocity_integral_Nm = 0;        // K_i [N·m/rad], motor side (N·m per rad of velocity error·s)
+  double torque_limit_Nm = 0;             // τ_max at the motor [N·m]
+  double velocity_feedforward = 1.0;      // k_v [1]
   double acceleration_feedforward = 1.0;  // k_a [1]
 };
 
@@ -47,7 +47,7 @@ class Servo {
 
   // One tick: reference (shaped link-side position, velocity, acceleration) and measured
   // motor angles and rates → motor torques.
-  ServoOutput update(const shaper::JointSample& reference, const Vector3& motor_angle_rad,
+  ServoOutput update(const motion::JointSample& reference, const Vector3& motor_angle_rad,
                      const Vector3& motor_rate_rad_s);
 
   void reset();

@@ -8,25 +8,27 @@
 
 #include <array>
 
+#include "quell/motion/trajectory.hpp"
 #include "quell/shaper/impulses.hpp"
-#include "quell/shaper/trajectory.hpp"
 
 namespace quell::shaper {
 
+using Vector3 = Eigen::Vector3d;
+
 class ShapedReference {
  public:
-  ShapedReference(const Trajectory& trajectory, std::array<ImpulseSequence, 3> axes);
+  ShapedReference(const motion::Trajectory& trajectory, std::array<ImpulseSequence, 3> axes);
 
-  [[nodiscard]] JointSample at(double t) const;
+  [[nodiscard]] motion::JointSample at(double t) const;
   // TVIST: the two-impulse form with this tick's A1, T2 and dT2/dt for every axis.
-  [[nodiscard]] JointSample at_time_varying(double t, const Vector3& a1, const Vector3& t2_s,
-                                            const Vector3& t2_rate = Vector3::Zero()) const;
+  [[nodiscard]] motion::JointSample at_time_varying(double t, const Vector3& a1, const Vector3& t2_s,
+                                                    const Vector3& t2_rate = Vector3::Zero()) const;
   // When the shaped reference comes to rest: the trajectory's end plus the longest delay.
   [[nodiscard]] double end_time() const noexcept { return end_time_; }
   [[nodiscard]] const std::array<ImpulseSequence, 3>& axes() const noexcept { return axes_; }
 
  private:
-  const Trajectory& trajectory_;
+  const motion::Trajectory& trajectory_;
   std::array<ImpulseSequence, 3> axes_;
   double end_time_;
 };

@@ -15,7 +15,7 @@
 namespace quell::shaper {
 
 // The trajectory of a Trial (throws std::invalid_argument on a bad one).
-TrajectorySpec trajectory_of(const quell_Trial& trial);
+motion::TrajectorySpec trajectory_of(const quell_Trial& trial);
 
 class TrialShaper {
  public:
@@ -23,15 +23,15 @@ class TrialShaper {
   TrialShaper(const quell_Trial& trial, const plant::RobotParams& robot, const servo::ServoParams& servo);
 
   // The command of `tick`; `previous_link_angles` are PlantState(tick−1)'s (absent for tick 0).
-  JointSample command(uint32_t tick, const std::optional<Vector3>& previous_link_angles);
+  motion::JointSample command(uint32_t tick, const std::optional<Vector3>& previous_link_angles);
 
-  [[nodiscard]] const Trajectory& trajectory() const noexcept { return trajectory_; }
+  [[nodiscard]] const motion::Trajectory& trajectory() const noexcept { return trajectory_; }
   [[nodiscard]] bool time_varying() const noexcept { return tvist_.any(); }
   // TVIST's T2 of the last command [s].
   [[nodiscard]] const Vector3& last_t2() const noexcept { return t2_; }
 
  private:
-  Trajectory trajectory_;
+  motion::Trajectory trajectory_;
   std::unique_ptr<ShapedReference> shaped_;
   std::unique_ptr<FrequencyMap> map_;
   Eigen::Array<bool, 3, 1> tvist_ = Eigen::Array<bool, 3, 1>::Constant(false);

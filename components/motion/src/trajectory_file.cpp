@@ -1,10 +1,10 @@
 #include <numbers>
 
 #include "quell/config.hpp"
-#include "quell/shaper/trajectory.hpp"
+#include "quell/motion/trajectory.hpp"
 #include "quell/units.hpp"
 
-namespace quell::shaper {
+namespace quell::motion {
 
 namespace {
 
@@ -42,4 +42,4 @@ TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits
   return spec;
 }
 
-}  // namespace quell::shaper
+}  // namespace quell::motion

@@ -1,4 +1,4 @@
-#include "quell/shaper/trajectory.hpp"
+#include "quell/motion/trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,8 @@
 #include "quell/config.hpp"
 #include "quell/units.hpp"
 
-namespace quell::shaper {
+namespace quell::motion {
 namespace {
-
 
 // Integrating the sampled acceleration and velocity reproduces the position: the profile is
 // consistent, continuous in position and velocity.
@@ -117,4 +116,4 @@ TEST(TrajectoryFile, BadFilesAreRefusedNamingTheProblem) {
 }
 
 }  // namespace
-}  // namespace quell::shaper
+}  // namespace quell::motion

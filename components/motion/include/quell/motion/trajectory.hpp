@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace quell::shaper {
+namespace quell::motion {
 
 using Vector3 = Eigen::Vector3d;
 
@@ -73,4 +73,4 @@ TrajectorySpec table3_trajectory(int number);
 // number or a list of 3). Errors name the file, line and key.
 TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits);
 
-}  // namespace quell::shaper
+}  // namespace quell::motion

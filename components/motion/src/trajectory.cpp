@@ -1,4 +1,4 @@
-#include "quell/shaper/trajectory.hpp"
+#include "quell/motion/trajectory.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include "quell/units.hpp"
 
-namespace quell::shaper {
+namespace quell::motion {
 
 namespace {
 std::string degrees(double rad) {
@@ -33,17 +33,19 @@ JointLimits JointLimits::defaults() {
 Trajectory::Trajectory(TrajectorySpec spec, const JointLimits& limits) : spec_(std::move(spec)) {
   const auto& p = spec_.points_rad;
   const auto& d = spec_.durations_s;
-  if (p.size() < 2) throw std::invalid_argument("a trajectory needs at least 2 points, got " + std::to_string(p.size()));
+  if (p.size() < 2)
+    throw std::invalid_argument("a trajectory needs at least 2 points, got " + std::to_string(p.size()));
   if (d.size() != p.size() - 1) {
-    throw std::invalid_argument("durations_s needs one entry per segment: " + std::to_string(p.size() - 1) +
-                                " for " + std::to_string(p.size()) + " points, got " + std::to_string(d.size()));
+    throw std::invalid_argument("durations_s needs one entry per segment: " + std::to_string(p.size() - 1) + " for " +
+                                std::to_string(p.size()) + " points, got " + std::to_string(d.size()));
   }
   if (!(spec_.ramp_fraction > 0 && spec_.ramp_fraction <= 0.5)) {
     throw std::invalid_argument("ramp_fraction must be in (0, 0.5], got " + std::to_string(spec_.ramp_fraction));
   }
   for (std::size_t j = 0; j < d.size(); ++j) {
     if (!(d[j] > 0) || !std::isfinite(d[j])) {
-      throw std::invalid_argument("durations_s[" + std::to_string(j) + "] must be positive, got " + std::to_string(d[j]));
+      throw std::invalid_argument("durations_s[" + std::to_string(j) + "] must be positive, got " +
+                                  std::to_string(d[j]));
     }
   }
   for (std::size_t k = 0; k < p.size(); ++k) {
@@ -59,8 +61,8 @@ Trajectory::Trajectory(TrajectorySpec spec, const JointLimits& limits) : spec_(s
     if (fold < limits.min_parallelogram_rad || fold > limits.max_parallelogram_rad) {
       throw std::invalid_argument("point " + std::to_string(k) + ": theta2 - theta3 = " + degrees(fold) +
                                   " deg is outside the parallelogram's range [" +
-                                  degrees(limits.min_parallelogram_rad) + ", " +
-                                  degrees(limits.max_parallelogram_rad) + "] deg");
+                                  degrees(limits.min_parallelogram_rad) + ", " + degrees(limits.max_parallelogram_rad) +
+                                  "] deg");
     }
   }
   // Velocities at the points: rest at the ends; at via points the rule in the header.
@@ -153,4 +155,4 @@ TrajectorySpec table3_trajectory(int number) {
   throw std::invalid_argument("the built-in trajectories are 1 and 2, got " + std::to_string(number));
 }
 
-}  // namespace quell::shaper
+}  // namespace quell::motion
