@@ -7,3 +7,14 @@ endif()
 if(NOT QUELL_SANITIZE)
   add_subdirectory(bench)  # figures of optimised code: nothing to learn from them under ASan
 endif()
+
+# The rooms' wall check (cmake/QuellRooms.cmake) fails a core that links middleware, and only such a core.
+add_test(NAME Rooms.ACoreThatLinksMiddlewareFailsTheConfiguration
+         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-dirty
+                 -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+set_tests_properties(Rooms.ACoreThatLinksMiddlewareFailsTheConfiguration PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "core is a core library and must not link middleware, but it links quell_dds")
+add_test(NAME Rooms.ACoreWithoutMiddlewareConfigures
+         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-clean
+                 -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUELL_ROOMS_CLEAN=ON)
+set_tests_properties(Rooms.ACoreWithoutMiddlewareConfigures PROPERTIES LABELS unit)

@@ -13,7 +13,8 @@ quell_assert_no_middleware(quell_learner)
 
 add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
                          src/progress.cpp)
-target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_shaper quell_servo quell_plant CLI11::CLI11
+target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_shaper quell_impulses
+                                          quell_motion quell_servo quell_plant quell_accel CLI11::CLI11
                                           nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_warnings)
 
 add_executable(quell_learner_test test/filter_test.cpp test/measures_test.cpp test/list_test.cpp

@@ -13,7 +13,7 @@ target_link_libraries(quell_shaper PUBLIC quell_impulses quell_servo quell_plant
 quell_assert_no_middleware(quell_shaper)
 
 add_library(quell_trial_shaper src/trial_shaper.cpp)
-target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_topics PRIVATE quell_warnings)
+target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_impulses quell_motion quell_plant quell_topics PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test
   test/impulses_test.cpp
@@ -23,4 +23,4 @@ target_link_libraries(quell_shaper_test PRIVATE quell_shaper quell_test_support 
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 add_executable(quell-shaper node/shaper_node.cpp)
-target_link_libraries(quell-shaper PRIVATE quell_trial_shaper quell_plant quell_dds quell_warnings)
+target_link_libraries(quell-shaper PRIVATE quell_trial_shaper quell_servo quell_plant quell_dds quell_warnings)

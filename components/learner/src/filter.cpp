@@ -133,9 +133,9 @@ std::vector<double> filtfilt(const IirFilter& f, const std::vector<double>& x) {
     for (double& v : z) v *= s;
     return z;
   };
-  // Both passes in the one buffer: a residual window of 8000 samples made four 64 KB buffers
-  // per call, which glibc gave back to the system and took again each time (page faults: the
-  // 8000-sample band-pass cost 23× the 2000-sample one, tests/bench).
+  // Both passes in the one buffer: separate buffers per pass, large enough for glibc to give
+  // back to the system and take again each call, cost page faults on long records
+  // (docs/performance.md "Where the learner's time goes").
   lfilter_in_place(f, ext, scaled(ext.front()));
   std::reverse(ext.begin(), ext.end());
   lfilter_in_place(f, ext, scaled(ext.front()));

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "quell/accel/config.hpp"
 #include "quell/cli.hpp"
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
@@ -308,6 +309,9 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   }
   config.campaign.servo = servo::load_servo_config(config.servo_config);
   config.campaign.robot_params = plant::load_plant_config(config.plant_config).robot;
+  // Read here only to refuse a bad file before anything starts or any folder is touched; the
+  // accelerometer (its process, or the single-process chain) reads it itself.
+  (void)accel::load_accel_config(config.accel_config);
   config.description = describe(config);
   Sha256 sha;
   sha.update(config.description);

@@ -20,13 +20,11 @@ void check_flag(int flag, const char* call) {
 }
 
 // CVODE's Newton matrix I − γJ is 12×12. SUNDIALS' dense matrix and solver handle it with
-// generic column loops that took ~40 % of a tick (perf: denseGETRS 12 %, denseGETRF 9 %,
-// SUNMatScaleAddI 7 %, SUNMatCopy 5 %). This matrix (an Eigen fixed-size 12×12) and solver
-// (Eigen's LU with partial pivoting, the algorithm of denseGETRF) plug into CVODE's
-// matrix-based interface, so CVODE decides exactly as before when to evaluate J, form
-// I − γJ and factor it (and scales by the γ ratio between setups); only the kernels differ.
-// (A matrix-embedded solver would bypass that logic: tried, and CVODE 6.4 then skips its setup
-// calls, keeping a stale convergence rate that let Newton stop early; accuracy failed.)
+// generic column loops, a large share of a tick (docs/performance.md). This matrix (an Eigen fixed-size 12×12) and
+// solver (Eigen's LU with partial pivoting, the algorithm of denseGETRF) plug into CVODE's matrix-based interface, so
+// CVODE decides exactly as before when to evaluate J, form I − γJ and factor it (and scales by the γ ratio between
+// setups); only the kernels differ. (A matrix-embedded solver would bypass that logic: CVODE 6.4 then skips its setup
+// calls and keeps a stale convergence rate, which lets Newton stop early.)
 using Matrix12 = Eigen::Matrix<double, 12, 12>;
 
 Matrix12& matrix_of(SUNMatrix m) { return *static_cast<Matrix12*>(m->content); }

@@ -21,7 +21,8 @@ ImpulseSequence design(ShaperKind kind, double frequency_hz, double zeta, double
   if (!(frequency_hz > 0) || !std::isfinite(frequency_hz)) {
     throw std::invalid_argument("shaper design frequency must be positive, got " + std::to_string(frequency_hz));
   }
-  if (!(zeta >= 0 && zeta < 1)) throw std::invalid_argument("damping ratio must be in [0, 1), got " + std::to_string(zeta));
+  if (!(zeta >= 0 && zeta < 1))
+    throw std::invalid_argument("damping ratio must be in [0, 1), got " + std::to_string(zeta));
   const double df = std::sqrt(1 - zeta * zeta);
   const double period = 1.0 / (frequency_hz * df);  // damped period T_d
   const double K = std::exp(-zeta * std::numbers::pi / df);
@@ -53,14 +54,16 @@ ImpulseSequence design(ShaperKind kind, double frequency_hz, double zeta, double
       const double a3 = (0.5 * (1 + v_tol) - 2 * a1) * K2;
       return normalised({a1, a2, a3, a2 * K2, a1 * K2 * K2}, {0.0, 0.5, 1.0, 1.5, 2.0}, period);
     }
-    case ShaperKind::kNone: break;
+    case ShaperKind::kNone:
+      break;
   }
   return {{1.0, 0.0}};
 }
 
 ImpulseSequence two_impulse(double a1, double t2_s) {
   if (!(a1 > 0 && a1 <= 1)) throw std::invalid_argument("A1 must be in (0, 1], got " + std::to_string(a1));
-  if (!(t2_s > 0) || !std::isfinite(t2_s)) throw std::invalid_argument("T2 must be positive, got " + std::to_string(t2_s));
+  if (!(t2_s > 0) || !std::isfinite(t2_s))
+    throw std::invalid_argument("T2 must be positive, got " + std::to_string(t2_s));
   return {{a1, 0.0}, {1 - a1, t2_s}};
 }
 
@@ -78,9 +81,11 @@ double residual_vibration(const ImpulseSequence& impulses, double omega, double 
 }
 
 namespace {
-constexpr ShaperKind kKinds[] = {ShaperKind::kNone, ShaperKind::kZv,  ShaperKind::kZvd,    ShaperKind::kMzv,
+constexpr ShaperKind kKinds[] = {ShaperKind::kNone, ShaperKind::kZv,      ShaperKind::kZvd,    ShaperKind::kMzv,
                                  ShaperKind::kEi,   ShaperKind::kEi2Hump, ShaperKind::kEi3Hump};
 }  // namespace
+
+std::span<const ShaperKind> shaper_kinds() noexcept { return kKinds; }
 
 ShaperKind parse_shaper_kind(const std::string& name) {
   std::string known;
@@ -93,13 +98,20 @@ ShaperKind parse_shaper_kind(const std::string& name) {
 
 const char* to_string(ShaperKind kind) noexcept {
   switch (kind) {
-    case ShaperKind::kNone: return "none";
-    case ShaperKind::kZv: return "zv";
-    case ShaperKind::kZvd: return "zvd";
-    case ShaperKind::kMzv: return "mzv";
-    case ShaperKind::kEi: return "ei";
-    case ShaperKind::kEi2Hump: return "2hump_ei";
-    case ShaperKind::kEi3Hump: return "3hump_ei";
+    case ShaperKind::kNone:
+      return "none";
+    case ShaperKind::kZv:
+      return "zv";
+    case ShaperKind::kZvd:
+      return "zvd";
+    case ShaperKind::kMzv:
+      return "mzv";
+    case ShaperKind::kEi:
+      return "ei";
+    case ShaperKind::kEi2Hump:
+      return "2hump_ei";
+    case ShaperKind::kEi3Hump:
+      return "3hump_ei";
   }
   return "?";
 }

@@ -7,6 +7,7 @@
 // designed for a 5 % vibration tolerance by default.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,7 @@ double residual_vibration(const ImpulseSequence& impulses, double omega_rad_s, d
 // Parses none, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei; throws std::invalid_argument otherwise.
 ShaperKind parse_shaper_kind(const std::string& name);
 const char* to_string(ShaperKind kind) noexcept;
+// Every kind, in the enum's order.
+std::span<const ShaperKind> shaper_kinds() noexcept;
 
 }  // namespace quell::shaper
