@@ -5,7 +5,7 @@ target_link_libraries(lockstep_peer PRIVATE quell_dds CLI11::CLI11 quell_warning
 add_executable(lockstep_test lockstep_test.cpp)
 target_link_libraries(lockstep_test PRIVATE quell_dds quell_test_support quell_warnings)
 add_dependencies(lockstep_test lockstep_peer)
-gtest_discover_tests(lockstep_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+gtest_discover_tests(lockstep_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
 
 # End to end: the launcher with the real components.
 find_package(nlohmann_json 3 REQUIRED)
@@ -17,7 +17,7 @@ target_compile_definitions(launch_test PRIVATE
   QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py"
   $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
 add_dependencies(launch_test quell-launch)
-gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
+gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 600)
 
 # LIST end to end: learning, learning.db, resume.
 find_package(SQLite3 REQUIRED)
@@ -27,7 +27,7 @@ target_compile_definitions(list_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(list_test quell-launch)
-gtest_discover_tests(list_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
+gtest_discover_tests(list_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 600)
 
 # The report: plots and report.md after a launch, deploy/report redraws them.
 add_executable(report_test report_test.cpp)
@@ -37,7 +37,7 @@ target_compile_definitions(report_test PRIVATE
   QUELL_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/report"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(report_test quell-launch)
-gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
 
 # Faults survived: kill -9 and resume, SIGSTOP, robots sharing a domain.
 add_executable(fault_test fault_test.cpp)
@@ -48,7 +48,7 @@ target_compile_definitions(fault_test PRIVATE
   $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
 add_dependencies(fault_test quell-launch)
 # Alone: 40 processes of 8 robots would starve the tests running beside them.
-gtest_discover_tests(fault_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE)
+gtest_discover_tests(fault_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 900 RUN_SERIAL TRUE)
 
 # Topic data from outside: bad samples and an impossible Trial written into a launch.
 add_executable(topic_injector topic_injector.cpp)
@@ -59,7 +59,7 @@ target_compile_definitions(topic_input_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(topic_input_test quell-launch topic_injector)
-gtest_discover_tests(topic_input_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+gtest_discover_tests(topic_input_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
 
 # DDS Security: --secure, credentials, intruders, the wire.
 find_program(TSHARK tshark REQUIRED)
@@ -70,7 +70,7 @@ target_compile_definitions(security_test PRIVATE
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   QUELL_TSHARK_BIN="${TSHARK}")
 add_dependencies(security_test quell-launch topic_injector)
-gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
 
 # MLIST end to end: its targets, deployments, TrialResult, resume.
 add_executable(mlist_test mlist_test.cpp)
@@ -79,4 +79,4 @@ target_compile_definitions(mlist_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(mlist_test quell-launch)
-gtest_discover_tests(mlist_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
+gtest_discover_tests(mlist_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 600)

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "process.hpp"
+#include "skip.hpp"
 
 namespace quell::test {
 namespace {
@@ -98,16 +99,18 @@ TEST_F(Launch, EveryShaperLowersTheResidualVibration) {
   const std::vector<std::pair<std::string, std::string>> cases{{"1", "0"}, {"1", "60"}, {"1", "120"},
                                                                {"2", "0"}, {"2", "60"}, {"2", "120"}};
 #endif
+  const std::vector<std::string> shapers{"ist", "tvist", "zv", "zvd", "mzv", "ei", "2hump_ei", "3hump_ei"};
   for (const auto& [trajectory, payload] : cases) {
     const auto r = launch({"--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--mode",
                            "none,ist,tvist,zv,zvd,mzv,ei,2hump_ei,3hump_ei"});
     ASSERT_EQ(r.exit_code, 0) << r.log;
     const auto m = measures(r.summary);
-    for (const auto& [mode, value] : m) {
-      if (mode != "none") {
-        EXPECT_LT(value, m.at("none")) << mode << " on trajectory " << trajectory << " at " << payload << " kg\n"
-                                       << r.log;
-      }
+    ASSERT_EQ(m.size(), shapers.size() + 1) << r.log;
+    // Every mode asked for ran, and lowered M.
+    for (const auto& mode : shapers) {
+      ASSERT_TRUE(m.count(mode)) << mode << " did not run on trajectory " << trajectory << " at " << payload << " kg";
+      EXPECT_LT(m.at(mode), m.at("none")) << mode << " on trajectory " << trajectory << " at " << payload << " kg\n"
+                                          << r.log;
     }
     EXPECT_EQ(r.summary["result"]["M_none"], m.at("none"));
     EXPECT_EQ(r.summary["result"]["M_ist"], m.at("ist"));
@@ -151,7 +154,7 @@ std::optional<long long> udp_datagrams_sent() {
 // Counted in the test's own network namespace, where nothing else sends.
 TEST_F(Launch, OffPathStreamsSendABatchOfTicksPerDatagram) {
   if (std::getenv("QUELL_TEST_PRIVATE_NETWORK") == nullptr)
-    GTEST_SKIP() << "needs the test's private network namespace (root)";
+    QUELL_SKIP("needs the test's private network namespace (root)");
   const auto before = udp_datagrams_sent();
   ASSERT_TRUE(before.has_value());
   const auto r = launch({"--trajectory", "1", "--mode", "none,zv,ei", "--deployment", "processes"});
@@ -222,7 +225,7 @@ TEST_F(Launch, CtrlCStopsEveryProcessAndExits130) {
 // --deployment netns: three network namespaces on a bridge, one component group in each;
 // the same digests as one process, and the namespaces gone afterwards, also after Ctrl-C.
 TEST_F(Launch, ThreeNetworkNamespacesGiveTheLoopbackDigests) {
-  if (::geteuid() != 0) GTEST_SKIP() << "--deployment netns needs root";
+  if (::geteuid() != 0) QUELL_SKIP("--deployment netns needs root");
   const std::string out = dir + "/out-netns";
   Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--trajectory", "2", "--mode", "none,ist,tvist",
                   "--deployment", "netns"},

@@ -14,6 +14,7 @@
 
 #include "pingpong_model.hpp"
 #include "process.hpp"
+#include "skip.hpp"
 
 namespace quell::test {
 namespace {
@@ -240,7 +241,7 @@ TEST_F(Lockstep, NothingLeavesLoopbackByDefault) {
                   "sysctl -qw net.ipv6.conf.quell-probe.disable_ipv6=1 && "
                   "sysctl -qw net.ipv6.conf.quell-sink.disable_ipv6=1 && "
                   "ip link set quell-sink up && ip link set quell-probe up") != 0) {
-    GTEST_SKIP() << "cannot add a veth pair here (needs root in a private network namespace)";
+    QUELL_SKIP("cannot add a veth pair here (needs root in a private network namespace)");
   }
   const uint64_t before = tx_packets("quell-probe");
   const auto log = run(2000);

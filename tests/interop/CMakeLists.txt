@@ -67,4 +67,4 @@ target_compile_definitions(interop_test PRIVATE
   QUELL_TSHARK_BIN="${TSHARK}"
   QUELL_DDSPERF_BIN="${DDSPERF}")
 add_dependencies(interop_test quell-launch quell_fastdds_listener quell_fastdds_accel)
-gtest_discover_tests(interop_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 300)
+gtest_discover_tests(interop_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "interop.hpp"
+#include "skip.hpp"
 
 namespace quell::test {
 namespace {
@@ -43,8 +44,9 @@ class FastDds : public InteropTest {
  protected:
   void SetUp() override {
     if (!in_private_network()) {
-      GTEST_SKIP() << "needs a private network namespace (root): Quell's processes run without a discovery tag "
-                      "here, so that Fast DDS is discovered, and only the namespace keeps other runs out";
+      QUELL_SKIP(
+          "needs a private network namespace (root): Quell's processes run without a discovery tag here, so that "
+          "Fast DDS is discovered, and only the namespace keeps other runs out");
     }
     env_["CYCLONEDDS_URI"] = untagged_loopback_config(dir);
   }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "interop.hpp"
+#include "skip.hpp"
 
 namespace quell::test {
 namespace {
@@ -25,7 +26,7 @@ std::vector<std::string> split(const std::string& text, char separator) {
 class Tshark : public InteropTest {};
 
 TEST_F(Tshark, ACaptureNamesEveryQuellTopicAndType) {
-  if (!in_private_network()) GTEST_SKIP() << "needs a private network namespace (root): its lo holds only this launch";
+  if (!in_private_network()) QUELL_SKIP("needs a private network namespace (root): its lo holds only this launch");
   const std::string capture = dir + "/launch.pcapng";
   Child tshark({QUELL_TSHARK_BIN, "-i", "lo", "-f", "udp", "-w", capture}, {}, dir + "/capture.log");
   ASSERT_TRUE(tshark.wait_for_log("Capturing on", 30s)) << tshark.log();

@@ -59,11 +59,12 @@ TEST(Accelerometer, SeededPerTrialBitForBit) {
   EXPECT_EQ(stream(7), stream(7));
   EXPECT_NE(stream(7), stream(8));
   EXPECT_NE(Accelerometer::trial_seed(7, 0), Accelerometer::trial_seed(7, 1)) << "each robot its own stream";
-  // The first deviates of seed 1 are fixed forever: a platform whose samples differ is a bug.
+  // The first deviates of seed 1, and robot 0's trial seed, are fixed forever (pinned as this
+  // build computed them): a platform or a change whose samples differ breaks every stored digest.
   GaussianSource g(1);
-  const double first = g.next();
-  GaussianSource h(1);
-  EXPECT_EQ(first, h.next());
+  for (double pinned : {1.312851528985562, 1.5159465040060625, 1.2506039211781217, 0.16617138105239221})
+    EXPECT_EQ(g.next(), pinned);
+  EXPECT_EQ(Accelerometer::trial_seed(1, 0), 5526572629421534995ULL);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Errors carry the call, the entity and Cyclone's own text.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <csignal>
 
 #include "process.hpp"
@@ -54,17 +56,26 @@ TEST(Shutdown, TheGuardWakesAWaitAndNamesTheSignal) {
   const auto iso = test::isolate_dds();
   Participant participant(iso.domain, "shutdown-test");
   WaitSet waitset(participant);
+  EXPECT_TRUE(waitset.wait_until(WaitSet::Clock::now() + std::chrono::milliseconds(20)).empty());  // plain timeout
+  // Requested from another thread while the wait is already blocked (as the signal thread
+  // does), well before the wait's own deadline.
+  constexpr auto kDelay = std::chrono::milliseconds(300);
   const auto start = WaitSet::Clock::now();
-  EXPECT_TRUE(waitset.wait_until(start + std::chrono::milliseconds(20)).empty());  // plain timeout
-  ShutdownGuard::request(SIGTERM);
+  std::thread signaller([kDelay] {
+    std::this_thread::sleep_for(kDelay);
+    ShutdownGuard::request(SIGTERM);
+  });
   try {
-    waitset.wait_until(WaitSet::Clock::now() + std::chrono::seconds(10));
-    FAIL() << "no exception";
+    waitset.wait_until(start + std::chrono::seconds(30));
+    ADD_FAILURE() << "no exception";
   } catch (const ShutdownRequested& e) {
     EXPECT_EQ(e.signal_number(), SIGTERM);
     EXPECT_STREQ(e.what(), "stopped by SIGTERM");
   }
-  EXPECT_LT(WaitSet::Clock::now() - start, std::chrono::seconds(5));
+  const auto waited = WaitSet::Clock::now() - start;
+  signaller.join();
+  EXPECT_GE(waited, kDelay) << "the wait ended before the request: it was not blocked";
+  EXPECT_LT(waited, std::chrono::seconds(10)) << "the request did not wake the wait";
   ShutdownGuard::clear();
   EXPECT_TRUE(waitset.wait_until(WaitSet::Clock::now() + std::chrono::milliseconds(5)).empty());
 }

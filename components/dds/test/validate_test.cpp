@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -85,14 +87,34 @@ TEST(Validate, AnImpossibleTrialIsRefusedNamingTheFieldAndTheRange) {
   EXPECT_EQ(reason_after([](auto& t) { t.mode[0] = '\0'; }), "mode is empty");
 }
 
+// Every IDL shaper type with its design's number of impulses (the paper's eq. 15 form: the
+// first at 0, times rising, amplitudes summing to 1) passes; one impulse more or fewer is
+// refused, naming the type's count. The counts are written out here, apart from the code's.
 TEST(Validate, ShapersOfEveryKindWithTheirOwnImpulsesPass) {
-  // 3-hump EI-like five impulses, and a one-impulse unshaped axis next to it.
-  EXPECT_EQ(reason_after([](auto& t) {
-              auto& a = t.shaper[0];
-              a.type = quell_SHAPER_EI_3HUMP;
-              a.impulse_count = 5;
-              const double amp[] = {0.1, 0.2, 0.4, 0.2, 0.1}, at[] = {0, 0.1, 0.2, 0.3, 0.4};
-              for (int k = 0; k < 5; ++k) a.amplitude[k] = amp[k], a.time_s[k] = at[k];
+  const std::pair<quell_ShaperType, int> kinds[] = {
+      {quell_SHAPER_ZV, 2},       {quell_SHAPER_ZVD, 3},   {quell_SHAPER_MZV, 3},
+      {quell_SHAPER_EI, 3},       {quell_SHAPER_IST, 2},   {quell_SHAPER_EI_2HUMP, 4},
+      {quell_SHAPER_EI_3HUMP, 5}, {quell_SHAPER_TVIST, 2}, {quell_SHAPER_LIST, 2}};
+  auto shaper = [](quell_AxisShaper& a, quell_ShaperType type, int count) {
+    a.type = type;
+    a.impulse_count = static_cast<uint8_t>(count);
+    for (int k = 0; k < count; ++k) a.amplitude[k] = 1.0 / count, a.time_s[k] = 0.05 * k;
+  };
+  for (const auto& kind : kinds) {
+    const quell_ShaperType type = kind.first;  // named copies: lambdas capture no structured bindings in clang 14
+    const int count = kind.second;
+    const std::string name = "type " + std::to_string(static_cast<int>(type));
+    EXPECT_EQ(reason_after([&](auto& t) { shaper(t.shaper[0], type, count); }), "") << name;
+    for (int wrong : {count - 1, count + 1}) {
+      EXPECT_EQ(reason_after([&](auto& t) { shaper(t.shaper[2], type, wrong); }),
+                "shaper[2].impulse_count = " + std::to_string(wrong) + ": a shaper of type " +
+                    std::to_string(static_cast<int>(type)) + " has " + std::to_string(count))
+          << name;
+    }
+  }
+  // The unshaped axis: one impulse of 1 at 0 beside a shaped one.
+  EXPECT_EQ(reason_after([&](auto& t) {
+              shaper(t.shaper[0], quell_SHAPER_EI_3HUMP, 5);
               t.shaper[1] = quell_AxisShaper{quell_SHAPER_NONE, 1, {1}, {0}, 0, 0};
             }),
             "");

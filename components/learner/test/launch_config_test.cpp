@@ -14,6 +14,7 @@
 #include "process.hpp"
 #include "quell/config.hpp"
 #include "quell/learner/campaign.hpp"
+#include "quell/lockstep/validate.hpp"
 #include "quell/shaper/impulses.hpp"
 
 namespace quell::learner {
@@ -95,11 +96,14 @@ TEST(LaunchConfig, OneTableNamesEveryModeAndShaperKind) {
     EXPECT_EQ(shaper_type_of(m.name), m.type);
     EXPECT_STREQ(shaper_type_name(m.type), m.name);
   }
-  for (auto kind : {shaper::ShaperKind::kZv, shaper::ShaperKind::kZvd, shaper::ShaperKind::kMzv,
-                    shaper::ShaperKind::kEi, shaper::ShaperKind::kEi2Hump, shaper::ShaperKind::kEi3Hump}) {
-    EXPECT_TRUE(is_fixed_mode(shaper::to_string(kind))) << shaper::to_string(kind);
+  ASSERT_EQ(shaper::shaper_kinds().size(), 7u) << "a new kind: add it here, to kModes and to the IDL";
+  for (auto kind : shaper::shaper_kinds()) {
+    const std::string name = shaper::to_string(kind);
+    EXPECT_EQ(shaper::parse_shaper_kind(name), kind) << name;
+    EXPECT_TRUE(is_mode(name)) << name;
+    EXPECT_EQ(shaper_type_of(name) == quell_SHAPER_NONE, kind == shaper::ShaperKind::kNone) << name;
+    EXPECT_EQ(is_fixed_mode(name), kind != shaper::ShaperKind::kNone) << name;
   }
-  EXPECT_TRUE(is_mode(shaper::to_string(shaper::ShaperKind::kNone)));
   for (const char* name : {"none", "list", "mlist", "all", "ZV", ""}) EXPECT_FALSE(is_fixed_mode(name)) << name;
   EXPECT_TRUE(is_fixed_mode("ist"));
   EXPECT_TRUE(is_fixed_mode("tvist"));
@@ -109,6 +113,35 @@ TEST(LaunchConfig, OneTableNamesEveryModeAndShaperKind) {
   LaunchFlags f;
   f.mode = "none,zvv";
   EXPECT_EQ(error_of(f), "--mode: unknown mode 'zvv' (all, or a comma list of " + mode_list() + ")");
+}
+
+// The topic validation's impulse count of each fixed shaper's IDL type is its design's: every
+// design, at frequencies and damping across the range, passes validation as a Trial carries
+// it, and refuses its own impulses one short.
+TEST(LaunchConfig, EveryShaperDesignPassesTheTopicValidation) {
+  for (auto kind : shaper::shaper_kinds()) {
+    if (kind == shaper::ShaperKind::kNone) continue;
+    for (double hz : {0.5, 5.0, 40.0}) {
+      for (double zeta : {0.0, 0.05, 0.3}) {
+        const auto impulses = shaper::design(kind, hz, zeta);
+        quell_Trial t = lockstep::hold_trial(0, 1, 100, 0.001, {0, 1, 0});
+        auto& a = t.shaper[1];
+        a.type = shaper_type_of(shaper::to_string(kind));
+        a.impulse_count = static_cast<uint8_t>(impulses.size());
+        for (std::size_t k = 0; k < impulses.size(); ++k) {
+          a.amplitude[k] = impulses[k].amplitude;
+          a.time_s[k] = impulses[k].time_s;
+        }
+        a.frequency_hz = hz;
+        a.damping_ratio = zeta;
+        const std::string name = std::string(shaper::to_string(kind)) + " at " + std::to_string(hz) + " Hz";
+        EXPECT_EQ(lockstep::invalid_reason(t).value_or(""), "") << name;
+        a.impulse_count = static_cast<uint8_t>(impulses.size() - 1);
+        a.amplitude[impulses.size() - 2] += impulses.back().amplitude;
+        EXPECT_NE(lockstep::invalid_reason(t).value_or(""), "") << name;
+      }
+    }
+  }
 }
 
 TEST(LaunchConfig, BadValuesAreNamed) {
@@ -126,6 +159,13 @@ TEST(LaunchConfig, BadValuesAreNamed) {
             "netns");
   const std::string unknown = write("unknown.toml", "[report]\nplot = true\n");
   EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
+  // The accelerometer's file too is refused before anything starts (and before the launch's
+  // folder is touched), though only the accelerometer reads it.
+  const std::string accel = write("accel-bad.toml", "[sensor]\nnoise = 1\n");
+  const std::string deploy = std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().string();
+  const std::string with_accel = write("with-accel.toml", "[files]\nplant = \"" + deploy + "/plant.toml\"\nservo = \"" +
+                                                              deploy + "/servo.toml\"\naccel = \"accel-bad.toml\"\n");
+  EXPECT_NE(error_of({}, with_accel).find(accel), std::string::npos) << error_of({}, with_accel);
 }
 
 // The numbers of the command line as typed: -1 is a value (refused), not "not given"; decimal

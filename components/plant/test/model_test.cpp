@@ -7,13 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 #include "poses.hpp"
 
 namespace quell::plant {
 namespace {
-
-
 
 const std::vector<Vector3>& configurations() {
   static const std::vector<Vector3> qs{deg(0, 90, 0), deg(0, 57, 36), deg(58.6, 26, 0), deg(-45, 132, 14),
@@ -27,6 +26,41 @@ TEST(RobotModel, SwingInertiaAtTrajectoryOnesFinalPose) {
   RobotParams empty = RobotParams::defaults();
   empty.payload_kg = 0;
   EXPECT_LT(RobotModel(empty).inertia(deg(0, 57, 36))(0, 0), 700.0) << "the payload is a third of it";
+}
+
+// The swing inertia summed another way than eq. 8's closed form: each Table 1 link a uniform
+// rod of point masses placed in 3D by the linkage's geometry (a and c along θ2, b backwards and
+// d forwards along θ3, c hung from b's end, d and the payload from the elbow at l_c along a),
+// each mass times its squared distance from the swing axis.
+TEST(RobotModel, SwingInertiaEqualsTheLinksSummedAsPointMasses) {
+  const RobotParams p = RobotParams::defaults();
+  const auto& k = p.links;
+  auto summed = [&](const Vector3& q) {
+    const Eigen::Vector2d u2(std::cos(q[1]), std::sin(q[1])), u3(std::cos(q[2]), std::sin(q[2]));  // (r, z)
+    const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
+    double J = 0;
+    // A rod from `from` along `dir`, its masses at the midpoints of n equal pieces.
+    auto rod = [&](double mass, const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double length) {
+      constexpr int n = 20000;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector2d rz = from + ((i + 0.5) / n) * length * dir;
+        const Eigen::Vector3d x(rz[0] * c1, rz[0] * s1, rz[1]);  // world frame, swing axis along z
+        J += (mass / n) * (x[0] * x[0] + x[1] * x[1]);
+      }
+    };
+    const Eigen::Vector2d origin(0, 0), b_end = -k.l_b_m * u3, elbow = k.l_c_m * u2;
+    rod(k.m_a_kg, origin, u2, k.l_a_m);
+    rod(k.m_b_kg, origin, -u3, k.l_b_m);
+    rod(k.m_c_kg, b_end, u2, k.l_c_m);
+    rod(k.m_d_kg, elbow, u3, k.l_d_m);
+    const Eigen::Vector2d tip = elbow + (k.l_d_m - k.l_b_m) * u3;
+    J += p.payload_kg * tip[0] * tip[0];
+    return J;
+  };
+  const RobotModel model(p);
+  for (const auto& q : configurations())
+    EXPECT_NEAR(summed(q), model.inertia(q)(0, 0), 1e-6 * summed(q)) << q.transpose();
+  EXPECT_NEAR(summed(deg(0, 57, 36)), 962.0, 2.0);
 }
 
 TEST(RobotModel, InertiaIsSymmetricPositiveDefiniteAndItsDerivativeMatches) {

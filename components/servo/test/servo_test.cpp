@@ -183,9 +183,12 @@ TEST(ServoClosedLoop, LinkOnTargetWhenTheCommandEnds) {
 
 // A small step on each axis at a time (the link reference steps by 0.2°): rise time 10-90 %
 // of the link, bandwidth ≈ 0.35 / t_r, and the steady-state error: the mean error over the
-// last second of 6 s (the structure's own vibration averages out).
+// last second of 6 s (the structure's own vibration averages out). The bounds are what
+// docs/model.md "Servo" states: bandwidth 6 Hz (swing), 16 and 19 Hz (arm), each within 15 %,
+// and a steady-state error under 0.001°.
 TEST(ServoClosedLoop, StepResponseBandwidthAndSteadyStateError) {
   const Vector3 start(0, 57 * kDeg, 36 * kDeg);
+  const double stated_hz[3] = {6.0, 16.0, 19.0};
   for (int axis = 0; axis < 3; ++axis) {
     Vector3 target = start;
     target[axis] += 0.2 * kDeg;
@@ -209,8 +212,9 @@ TEST(ServoClosedLoop, StepResponseBandwidthAndSteadyStateError) {
     }
     std::printf("axis %d step: rise %.1f ms, bandwidth %.1f Hz, steady-state error %.2e deg\n", axis + 1,
                 (t90 - t10) * 1e3, 0.35 / (t90 - t10), error / kDeg);
-    EXPECT_GT(t90, t10);
-    EXPECT_LT(std::abs(error), 0.01 * 0.2 * kDeg) << "under 1 % of the step";
+    ASSERT_GT(t90, t10) << "axis " << axis + 1 << " never rose through 10-90 %";
+    EXPECT_NEAR(0.35 / (t90 - t10), stated_hz[axis], 0.15 * stated_hz[axis]) << "axis " << axis + 1;
+    EXPECT_LT(std::abs(error), 0.001 * kDeg) << "axis " << axis + 1;
   }
 }
 
