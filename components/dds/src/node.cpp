@@ -9,15 +9,17 @@
 namespace quell {
 
 void add_node_options(CLI::App& app, NodeOptions& o) {
-  app.add_option("--domain", o.domain, "DDS domain id")->transform(decimal<uint32_t>())->check(CLI::Range(0, 230));
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->transform(decimal<uint32_t>())
+      ->check(CLI::Range(0U, kMaxDomainId));
   app.add_option("--robot", o.robot, "robot id (the topics' key)")->transform(decimal<uint32_t>());
   app.add_option("--coordinator", o.coordinator, "component that runs the trials");
   app.add_option("--stall-timeout-ms", o.stall_timeout_ms, "a peer silent this long has died or stalled [ms]")
       ->transform(decimal<int>())
-      ->check(CLI::Range(500, 600000));
+      ->check(CLI::Range(kMinStallTimeout_ms, kMaxStallTimeout_ms));
   app.add_option("--ready-timeout-ms", o.ready_timeout_ms, "wait for trials, peers and matches [ms]")
       ->transform(decimal<int>())
-      ->check(CLI::Range(1000, 3600000));
+      ->check(CLI::Range(kMinReadyTimeout_ms, kMaxReadyTimeout_ms));
 }
 
 lockstep::SessionParams session_params(const NodeOptions& o, const std::string& component, uint32_t inputs) {

@@ -8,6 +8,8 @@
 
 namespace quell::lockstep {
 
+static_assert(quell_MAX_POINTS == limits::kMaxPoints, "the IDL's MAX_POINTS and quell/limits.hpp differ");
+
 namespace {
 
 std::string number(double v) {
@@ -147,9 +149,10 @@ std::optional<std::string> invalid_reason(const quell_Acceleration& s) {
 
 std::optional<std::string> invalid_reason(const quell_Trial& s) {
   if (std::memchr(s.mode, '\0', sizeof s.mode) == nullptr || s.mode[0] == '\0') return std::string("mode is empty");
-  if (auto r = first_of(in_range(s.dt_s, limits::kMinDt_s, limits::kMaxDt_s, "dt_s", "s"),
-                        in_range(s.payload_kg, 0, limits::kMaxPayload_kg, "payload_kg", "kg"),
-                        in_range(s.ramp_fraction, 1e-6, 0.5, "ramp_fraction", "")))
+  if (auto r =
+          first_of(in_range(s.dt_s, limits::kMinDt_s, limits::kMaxDt_s, "dt_s", "s"),
+                   in_range(s.payload_kg, 0, limits::kMaxPayload_kg, "payload_kg", "kg"),
+                   in_range(s.ramp_fraction, limits::kMinRampFraction, limits::kMaxRampFraction, "ramp_fraction", "")))
     return r;
   const double duration = static_cast<double>(s.tick_count) * s.dt_s;
   if (s.tick_count == 0 || duration > limits::kMaxTrialDuration_s) {
@@ -167,7 +170,8 @@ std::optional<std::string> invalid_reason(const quell_Trial& s) {
       return r;
   }
   for (int k = 0; k + 1 < s.point_count; ++k) {
-    if (auto r = in_range(s.durations_s[k], 1e-3, limits::kMaxSegment_s, "durations_s[" + std::to_string(k) + "]", "s"))
+    if (auto r = in_range(s.durations_s[k], limits::kMinSegment_s, limits::kMaxSegment_s,
+                          "durations_s[" + std::to_string(k) + "]", "s"))
       return r;
   }
   for (int axis = 0; axis < 3; ++axis) {

@@ -78,8 +78,8 @@ TEST(Validate, AnImpossibleTrialIsRefusedNamingTheFieldAndTheRange) {
             "tick_count = 0 at dt_s 0.001 is outside (0, 100000] s of trial");
   EXPECT_EQ(reason_after([](auto& t) { t.point_count = 0; }), "point_count = 0 is outside [1, 8]");
   EXPECT_EQ(reason_after([](auto& t) { t.points_rad[1][2] = kNaN; }), "points_rad[1][2] = nan is not finite");
-  EXPECT_EQ(reason_after([](auto& t) { t.durations_s[0] = 0; }), "durations_s[0] = 0 is outside [0.001, 60] s");
-  EXPECT_EQ(reason_after([](auto& t) { t.ramp_fraction = 0.7; }), "ramp_fraction = 0.7 is outside [1e-06, 0.5]");
+  EXPECT_EQ(reason_after([](auto& t) { t.durations_s[0] = 0; }), "durations_s[0] = 0 is outside [0.01, 60] s");
+  EXPECT_EQ(reason_after([](auto& t) { t.ramp_fraction = 0.7; }), "ramp_fraction = 0.7 is outside [0.01, 0.5]");
   EXPECT_EQ(reason_after([](auto& t) { t.residual_start_s = 5; }),
             "residual_start_s = 5 is outside [0, 3] s (the trial's length)");
   EXPECT_EQ(reason_after([](auto& t) { t.residual_window_s = 2.5; }),

@@ -14,8 +14,9 @@
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
 #include "quell/learner/learning_db.hpp"
+#include "quell/limits.hpp"
 #include "quell/lockstep/session.hpp"
-#include "quell/lockstep/validate.hpp"
+#include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
 
@@ -24,7 +25,7 @@ namespace quell::learner {
 namespace {
 // The trial budget's range (run.trials and --trials).
 constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;
-constexpr double kMaxPayload_kg = lockstep::limits::kMaxPayload_kg;
+constexpr double kMaxPayload_kg = limits::kMaxPayload_kg;
 }  // namespace
 
 LaunchConfig load_launch_config(const std::string& path) {
@@ -38,15 +39,15 @@ LaunchConfig load_launch_config(const std::string& path) {
   r.text("run.mode", c.mode, 256);
   r.text("run.deployment", c.campaign.deployment, 16);
   r.integer("run.trials", c.list_trials, kMinTrials, kMaxTrials);
-  r.number("run.dt_s", c.campaign.dt_s, lockstep::limits::kMinDt_s, lockstep::limits::kMaxDt_s, "s");
+  r.number("run.dt_s", c.campaign.dt_s, limits::kMinDt_s, limits::kMaxDt_s, "s");
   r.number("run.residual_window_s", c.campaign.residual_window_s, 0.2, 10, "s");
   r.text("run.out", c.out_dir, 4096);
   r.text("run.external", c.external_list, 256);
   int64_t domain = c.domain, robot = c.campaign.robot;
-  r.integer("dds.domain", domain, 0, 230);
+  r.integer("dds.domain", domain, 0, kMaxDomainId);
   r.integer("dds.robot", robot, 0, 1000000);
   r.boolean("dds.secure", c.secure);
-  r.integer("dds.stall_timeout_ms", c.stall_timeout_ms, 500, 600000);
+  r.integer("dds.stall_timeout_ms", c.stall_timeout_ms, kMinStallTimeout_ms, kMaxStallTimeout_ms);
   std::string plant = "plant.toml", servo = "servo.toml", accel = "accel.toml";
   r.text("files.plant", plant, 4096);
   r.text("files.servo", servo, 4096);

@@ -1,6 +1,7 @@
 #include <numbers>
 
 #include "quell/config.hpp"
+#include "quell/limits.hpp"
 #include "quell/motion/trajectory.hpp"
 #include "quell/units.hpp"
 
@@ -21,9 +22,10 @@ TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits
   if (!r.has("points_deg")) throw ConfigError(path + ": points_deg is missing (a list of [θ1, θ2, θ3] in degrees)");
   if (!r.has("durations_s")) throw ConfigError(path + ": durations_s is missing (one duration per segment, seconds)");
   std::vector<std::vector<double>> points;
-  r.number_rows("points_deg", points, 2, 8, 3, -360, 360, "deg");
-  r.numbers("durations_s", spec.durations_s, 1, 7, 0.01, 60, "s");
-  r.number("ramp_fraction", spec.ramp_fraction, 0.01, 0.5, "");
+  r.number_rows("points_deg", points, 2, static_cast<std::size_t>(limits::kMaxPoints), 3, -360, 360, "deg");
+  r.numbers("durations_s", spec.durations_s, 1, static_cast<std::size_t>(limits::kMaxPoints - 1), limits::kMinSegment_s,
+            limits::kMaxSegment_s, "s");
+  r.number("ramp_fraction", spec.ramp_fraction, limits::kMinRampFraction, limits::kMaxRampFraction, "");
   std::vector<double> speed{limits.max_speed_rad_s[0] / kDeg};
   std::vector<double> accel{limits.max_acceleration_rad_s2[0] / kDeg};
   const bool has_speed = r.has("limits.max_speed_deg_s"), has_accel = r.has("limits.max_acceleration_deg_s2");

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "quell/limits.hpp"
+
 namespace quell::shaper {
 
 motion::TrajectorySpec trajectory_of(const quell_Trial& trial) {
@@ -35,7 +37,7 @@ ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
   ImpulseSequence seq;
   for (int k = 0; k < axis.impulse_count; ++k) {
     if (!std::isfinite(axis.amplitude[k]) || !std::isfinite(axis.time_s[k]) || axis.time_s[k] < 0 ||
-        axis.time_s[k] > 10) {
+        axis.time_s[k] > limits::kMaxImpulseTime_s) {
       throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse " + std::to_string(k) +
                                   " has an impossible amplitude or time");
     }

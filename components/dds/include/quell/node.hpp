@@ -19,6 +19,12 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitStopped = 130;
 
+// The ranges of the common options: every component's command line, and the launch file's
+// dds.domain and dds.stall_timeout_ms.
+inline constexpr uint32_t kMaxDomainId = 230;
+inline constexpr int kMinStallTimeout_ms = 500, kMaxStallTimeout_ms = 600000;
+inline constexpr int kMinReadyTimeout_ms = 1000, kMaxReadyTimeout_ms = 3600000;
+
 struct NodeOptions {
   uint32_t domain = 0;
   uint32_t robot = 0;

@@ -9,26 +9,24 @@
 #include <string>
 
 #include "quell/dds/topics.hpp"
+#include "quell/limits.hpp"
 
 namespace quell::lockstep {
 
 // Ranges of the checks (SI units). Generous on purpose: they refuse what is impossible, not
 // what is unusual.
 namespace limits {
+using namespace ::quell::limits;                    // the Trial's limits, shared with the launch and trajectory files
 inline constexpr double kMaxTime_s = 1e5;           // ~28 h: no trial is longer
 inline constexpr double kMaxLinkAngle_rad = 100.0;  // ~16 turns: no joint of a robot arm
 inline constexpr double kMaxLinkRate_rad_s = 1e3;
 inline constexpr double kMaxMotorAngle_rad = 1e5;   // link angle times a gear ratio (< 1000)
 inline constexpr double kMaxMotorRate_rad_s = 1e4;  // ~100 krpm
 inline constexpr double kMaxAngularAccel_rad_s2 = 1e7;
-inline constexpr double kMaxTorque_Nm = 1e4;               // motor side (Quell's servo limits at 150)
-inline constexpr double kMaxPosition_m = 100.0;            // tip position, world frame
-inline constexpr double kMaxAcceleration_m_s2 = 2000.0;    // ~200 g: beyond any accelerometer's range
-inline constexpr double kMinDt_s = 1e-4, kMaxDt_s = 0.01;  // as run.dt_s
+inline constexpr double kMaxTorque_Nm = 1e4;             // motor side (Quell's servo limits at 150)
+inline constexpr double kMaxPosition_m = 100.0;          // tip position, world frame
+inline constexpr double kMaxAcceleration_m_s2 = 2000.0;  // ~200 g: beyond any accelerometer's range
 inline constexpr double kMaxTrialDuration_s = kMaxTime_s;
-inline constexpr double kMaxPayload_kg = 200.0;  // as run.payload_kg
-inline constexpr double kMaxImpulseTime_s = 10.0;
-inline constexpr double kMaxSegment_s = 60.0;  // as a trajectory file's durations_s
 inline constexpr double kMaxFrequency_Hz = 1000.0;
 }  // namespace limits
 

@@ -1,0 +1,13 @@
+// The limits that several rooms check, one definition each (SI units): what a Trial, a launch
+// file, a trajectory file and the command line may hold. The topic validation
+// (quell/lockstep/validate.hpp) adds the ranges of the streams' samples.
+#pragma once
+
+namespace quell::limits {
+inline constexpr double kMaxPayload_kg = 200.0;                           // run.payload_kg, --payload, a Trial's
+inline constexpr double kMinDt_s = 1e-4, kMaxDt_s = 0.01;                 // run.dt_s, a Trial's
+inline constexpr int kMaxPoints = 8;                                      // a trajectory's points; the IDL's MAX_POINTS
+inline constexpr double kMinSegment_s = 0.01, kMaxSegment_s = 60.0;       // a segment's duration
+inline constexpr double kMinRampFraction = 0.01, kMaxRampFraction = 0.5;  // t_a / D of a segment
+inline constexpr double kMaxImpulseTime_s = 10.0;                         // a shaper's last impulse
+}  // namespace quell::limits
