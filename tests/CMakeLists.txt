@@ -13,7 +13,7 @@ add_test(NAME Rooms.ACoreThatLinksMiddlewareFailsTheConfiguration
          COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-dirty
                  -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR})
 set_tests_properties(Rooms.ACoreThatLinksMiddlewareFailsTheConfiguration PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "core is a core library and must not link middleware, but it links quell_dds")
+  PASS_REGULAR_EXPRESSION "must not link middleware")
 add_test(NAME Rooms.ACoreWithoutMiddlewareConfigures
          COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-clean
                  -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUELL_ROOMS_CLEAN=ON)

@@ -61,7 +61,7 @@ TEST(Shutdown, TheGuardWakesAWaitAndNamesTheSignal) {
   // does), well before the wait's own deadline.
   constexpr auto kDelay = std::chrono::milliseconds(300);
   const auto start = WaitSet::Clock::now();
-  std::thread signaller([kDelay] {
+  std::jthread signaller([kDelay] {  // joined on every path out of the test
     std::this_thread::sleep_for(kDelay);
     ShutdownGuard::request(SIGTERM);
   });
