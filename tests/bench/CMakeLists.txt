@@ -3,6 +3,10 @@ find_package(benchmark REQUIRED)
 add_executable(quell_plant_bench plant_bench.cpp)
 target_link_libraries(quell_plant_bench PRIVATE quell_plant benchmark::benchmark quell_warnings)
 
+# A study: the plant's modes over poses and payloads (docs/model.md).
+add_executable(quell_frequency_map frequency_map.cpp)
+target_link_libraries(quell_frequency_map PRIVATE quell_plant quell_warnings)
+
 # A study: the lowest M any per-axis two-impulse shaper reaches on a launch configuration.
 add_executable(quell_shaper_floor shaper_floor.cpp)
 target_compile_definitions(quell_shaper_floor PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")

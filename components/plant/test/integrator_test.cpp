@@ -7,12 +7,11 @@
 #include <cstdio>
 #include <numbers>
 
-#include "quell/plant/analysis.hpp"
 #include "poses.hpp"
+#include "quell/plant/analysis.hpp"
 
 namespace quell::plant {
 namespace {
-
 
 RobotParams undamped() {
   RobotParams p = RobotParams::defaults();
@@ -26,8 +25,11 @@ TEST(Integrator, ConservesEnergyWithoutDampingOrTorque) {
   const RobotModel model(undamped());
   State x = model.equilibrium(deg(0, 57, 36));
   x.segment<3>(9) << 0.4, -0.3, 0.5;  // link rates: a large free motion
-  const Tolerances tight{.relative = 1e-11, .motor_angle_rad = 1e-10, .link_angle_rad = 1e-12,
-                         .motor_rate_rad_s = 1e-8, .link_rate_rad_s = 1e-10};
+  const Tolerances tight{.relative = 1e-11,
+                         .motor_angle_rad = 1e-10,
+                         .link_angle_rad = 1e-12,
+                         .motor_rate_rad_s = 1e-8,
+                         .link_rate_rad_s = 1e-10};
   Integrator integrator(model, x, tight);
   const double e0 = model.energy(x);
   double worst = 0;
@@ -43,8 +45,11 @@ TEST(Integrator, DefaultTolerancesAgainstATightReference) {
   const RobotModel model(RobotParams::defaults());
   const State x0 = model.equilibrium(deg(0, 90, 0));
   const Vector3 hold = holding_torque(model, x0);
-  const Tolerances tight{.relative = 1e-12, .motor_angle_rad = 1e-11, .link_angle_rad = 1e-13,
-                         .motor_rate_rad_s = 1e-9, .link_rate_rad_s = 1e-11};
+  const Tolerances tight{.relative = 1e-12,
+                         .motor_angle_rad = 1e-11,
+                         .link_angle_rad = 1e-13,
+                         .motor_rate_rad_s = 1e-9,
+                         .link_rate_rad_s = 1e-11};
   Integrator reference(model, x0, tight);
   Integrator fast(model, x0);
   double worst_link_rad = 0, worst_accel = 0, peak_accel = 0;
@@ -53,13 +58,16 @@ TEST(Integrator, DefaultTolerancesAgainstATightReference) {
     const Vector3 tau = n < 200 ? Vector3(hold + Vector3(8.0, -6.0, 5.0)) : hold;
     reference.advance(tau, 1e-3);
     fast.advance(tau, 1e-3);
-    worst_link_rad = std::max(worst_link_rad, (fast.state().segment<3>(3) - reference.state().segment<3>(3)).cwiseAbs().maxCoeff());
-    worst_accel = std::max(worst_accel, (fast.derivative().segment<3>(9) - reference.derivative().segment<3>(9)).cwiseAbs().maxCoeff());
+    worst_link_rad =
+        std::max(worst_link_rad, (fast.state().segment<3>(3) - reference.state().segment<3>(3)).cwiseAbs().maxCoeff());
+    worst_accel = std::max(
+        worst_accel, (fast.derivative().segment<3>(9) - reference.derivative().segment<3>(9)).cwiseAbs().maxCoeff());
     peak_accel = std::max(peak_accel, reference.derivative().segment<3>(9).cwiseAbs().maxCoeff());
   }
-  std::printf("default vs tight tolerances over 2 s: link angle %.3g rad, link acceleration %.3g rad/s^2 "
-              "(%.3g of its peak %.3g)\n",
-              worst_link_rad, worst_accel, worst_accel / peak_accel, peak_accel);
+  std::printf(
+      "default vs tight tolerances over 2 s: link angle %.3g rad, link acceleration %.3g rad/s^2 "
+      "(%.3g of its peak %.3g)\n",
+      worst_link_rad, worst_accel, worst_accel / peak_accel, peak_accel);
   // The error bound of the default tolerances: 1e-7 rad on the link angles (1 % of a 1e-5 rad
   // vibration), and 0.1 % of the peak link acceleration (what the accelerometer sees).
   EXPECT_LT(worst_link_rad, 1e-7);
@@ -96,7 +104,8 @@ void check_modes(const RobotModel& model, const Vector3& theta, Motors motors, s
       for (std::size_t m = 0; m < modes.size(); ++m) {
         const auto& shape = modes[m].shape;
         int watch = 3;
-        for (int i = 3; i < 6; ++i) if (std::abs(shape[i]) > std::abs(shape[watch])) watch = i;
+        for (int i = 3; i < 6; ++i)
+          if (std::abs(shape[i]) > std::abs(shape[watch])) watch = i;
         const double f_sim = simulated_mode_frequency(model, theta, modes[m], watch);
         EXPECT_NEAR(f_sim, modes[m].frequency_hz, 0.02 * modes[m].frequency_hz)
             << "payload " << model.params().payload_kg << " mode " << m << " motors "
@@ -145,26 +154,13 @@ TEST(Integrator, ResidualFrequencyDropsAtSmallerAmplitude) {
   EXPECT_NEAR(tenth, swing_frequency_motor_held(model, theta, 0.0), 0.1 * tenth);
 }
 
-TEST(Integrator, PrintsTheFrequencyMap) {
-  std::printf("swing mode with the motor held [Hz] (small amplitude / 2 mrad), and linear modes of the free system\n");
-  std::printf("%8s %6s %6s %8s %8s   %s\n", "payload", "th2", "th3", "f_small", "f_2mrad",
-              "motor-held modes [Hz] (zeta) | free-motor modes");
-  for (const double payload : {0.0, 60.0, 120.0}) {
-    RobotParams p = RobotParams::defaults();
-    p.payload_kg = payload;
-    const RobotModel model(p);
-    for (const auto& [t2, t3] : std::vector<std::pair<double, double>>{{90, 0}, {57, 36}, {26, 0}, {132, 14}}) {
-      const Vector3 theta = deg(0, t2, t3);
-      std::printf("%8.0f %6.0f %6.0f %8.3f %8.3f  ", payload, t2, t3, swing_frequency_motor_held(model, theta, 0.0),
-                  swing_frequency_motor_held(model, theta, 2e-3));
-      for (const auto& mode : modes_at(model, theta, Motors::kHeld)) std::printf(" %.2f (%.3f)", mode.frequency_hz, mode.damping_ratio);
-      std::printf("  |");
-      for (const auto& mode : modes_at(model, theta)) std::printf(" %.2f (%.3f)", mode.frequency_hz, mode.damping_ratio);
-      std::printf("\n");
-    }
-  }
+// The hardening drive: deflected 2 mrad the swing rings faster than at small amplitude (the
+// map itself: tests/bench/frequency_map.cpp).
+TEST(Integrator, TheSwingRingsFasterDeflectedTwoMilliradiansThanAtSmallAmplitude) {
   const RobotModel model(RobotParams::defaults());
-  EXPECT_GT(swing_frequency_motor_held(model, deg(0, 57, 36), 2e-3), swing_frequency_motor_held(model, deg(0, 57, 36), 0));
+  for (const auto& q : {deg(0, 57, 36), deg(0, 90, 0), deg(0, 132, 14)})
+    EXPECT_GT(swing_frequency_motor_held(model, q, 2e-3), 1.05 * swing_frequency_motor_held(model, q, 0))
+        << q.transpose();
 }
 
 // The swing mode (motor held, small amplitude) varies with θ2, θ3 and payload exactly as
@@ -175,13 +171,15 @@ TEST(Integrator, SwingFrequencyFollowsEquationEight) {
     RobotParams p = RobotParams::defaults();
     p.payload_kg = payload;
     const RobotModel model(p);
-    for (const auto& [t2, t3] : std::vector<std::pair<double, double>>{{90, 0}, {57, 36}, {26, 0}, {132, 14}, {70, -20}}) {
+    for (const auto& [t2, t3] :
+         std::vector<std::pair<double, double>>{{90, 0}, {57, 36}, {26, 0}, {132, 14}, {70, -20}}) {
       const Vector3 theta = deg(0, t2, t3);
       const auto modes = modes_at(model, theta, Motors::kHeld);
       const auto swing = std::max_element(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
         return std::abs(a.shape[3]) / a.shape.norm() < std::abs(b.shape[3]) / b.shape.norm();
       });
-      const double omega_undamped = 2 * std::numbers::pi * swing->frequency_hz / std::sqrt(1 - std::pow(swing->damping_ratio, 2));
+      const double omega_undamped =
+          2 * std::numbers::pi * swing->frequency_hz / std::sqrt(1 - std::pow(swing->damping_ratio, 2));
       EXPECT_NEAR(omega_undamped * omega_undamped * model.inertia(theta)(0, 0), k_low, 0.01 * k_low)
           << "payload " << payload << " at " << t2 << "/" << t3;
     }

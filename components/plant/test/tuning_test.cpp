@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <numbers>
+#include <utility>
 
 #include "quell/plant/analysis.hpp"
 #include "quell/plant/integrator.hpp"
@@ -13,7 +14,6 @@
 
 namespace quell::plant {
 namespace {
-
 
 // Trapezoidal velocity move of `distance` in `duration`, accelerating for `ramp` at each end.
 double trapezoid_acceleration(double t, double distance, double duration, double ramp) {
@@ -60,15 +60,19 @@ Residual swing_move_residual(const RobotParams& base, double distance_rad) {
   return {f, amplitude};
 }
 
+// What docs/model.md "Plant model" states: a 60° move rings at 3.5 Hz with ~13 mrad of
+// deflection; 30° at 2.5 Hz and 90° at 4.5 Hz (the hardening drive rings faster the harder it
+// is deflected).
 TEST(Tuning, SwingModeAfterAOneSecondMoveIsThreeAndAHalfHertz) {
   const RobotParams p = RobotParams::defaults();
-  for (double degrees : {30.0, 60.0, 90.0}) {
+  const std::pair<double, double> stated[] = {{30.0, 2.5}, {60.0, 3.5}, {90.0, 4.5}};  // degrees, Hz
+  for (const auto& [degrees, hz] : stated) {
     const Residual r = swing_move_residual(p, degrees * kDeg);
     std::printf("swing move of %.0f deg in 1 s: residual %.3f Hz, peak deflection %.3g rad\n", degrees, r.frequency_hz,
                 r.amplitude_rad);
+    EXPECT_NEAR(r.frequency_hz, hz, 0.1) << degrees << " deg";
   }
-  const Residual r = swing_move_residual(p, 60 * kDeg);
-  EXPECT_NEAR(r.frequency_hz, 3.5, 0.3);
+  EXPECT_NEAR(swing_move_residual(p, 60 * kDeg).amplitude_rad, 0.013, 0.002) << "~13 mrad";
 }
 
 }  // namespace
