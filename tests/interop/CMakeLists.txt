@@ -57,7 +57,7 @@ add_executable(quell_fastdds_accel fastdds_accel.cpp)
 target_link_libraries(quell_fastdds_accel PRIVATE quell_fastdds_peer CLI11::CLI11 quell_warnings)
 
 add_executable(interop_test interop.cpp fastdds_test.cpp tshark_test.cpp ddsperf_test.cpp)
-target_link_libraries(interop_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+target_link_libraries(interop_test PRIVATE quell_dds quell_test_support nlohmann_json::nlohmann_json quell_warnings)
 target_compile_definitions(interop_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
