@@ -51,14 +51,8 @@ struct Search {
     if (fir.empty()) fir.push_back({1.0, 0.0});
     std::array<quell_AxisShaper, 3> shapers{};
     for (int i = 0; i < 3; ++i) {
-      auto& a = shapers[i];
-      a.type = moving[i] ? quell_SHAPER_MLIST : quell_SHAPER_NONE;
-      const auto& seq = moving[i] ? fir : shaper::ImpulseSequence{{1.0, 0.0}};
-      a.impulse_count = static_cast<uint8_t>(seq.size());
-      for (std::size_t k = 0; k < seq.size(); ++k) {
-        a.amplitude[k] = seq[k].amplitude;
-        a.time_s[k] = seq[k].time_s;
-      }
+      shapers[i] = moving[i] ? learner::from_impulses(quell_SHAPER_MLIST, fir)
+                             : learner::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}});
     }
     // One index, so one noise realisation: M depends on the shaper alone.
     const quell_Trial trial = campaign->make_trial(1000, "mlist", shapers);
@@ -118,18 +112,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "quell_fir_floor: needs a trajectory that moves the arm (theta2)\n");
       return kExitBadInput;
     }
-    // MLIST's grid, as its learner builds it (Campaign::run_mlist).
-    learner::MlistSettings settings = config.campaign.mlist;
-    double lowest_hz = std::numeric_limits<double>::infinity(), zeta = 0;
-    for (const auto& m : campaign.identified()) {
-      if (m && m->natural_hz < lowest_hz) {
-        lowest_hz = m->natural_hz;
-        zeta = m->damping_ratio;
-      }
-    }
-    if (std::isfinite(lowest_hz))
-      settings.max_duration_s = shaper::design(shaper::ShaperKind::kEi3Hump, lowest_hz, zeta).back().time_s;
-    const learner::MlistLearner grid(baseline, config.campaign.dt_s, campaign.window(), settings);
+    // MLIST's grid, as its learner builds it.
+    const learner::MlistLearner grid(baseline, config.campaign.dt_s, campaign.window(), campaign.mlist_settings());
     search.spacing_s = grid.tap_spacing_s();
     for (int i = 0; i < 3; ++i) search.moving[i] = mlist.back().shaper[i].type == "mlist";
     const auto& final_shaper = mlist.back().shaper[1];

@@ -110,7 +110,6 @@ quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
   return t;
 }
 
-namespace {
 quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSequence& seq, double f, double zeta) {
   if (seq.empty() || seq.size() > quell_MAX_IMPULSES)
     throw std::logic_error("a shaper of " + std::to_string(seq.size()) + " impulses does not fit a Trial");
@@ -126,16 +125,22 @@ quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSeque
   return a;
 }
 
+namespace {
+
 // The kind's IDL type, through the one name table (a fixed shaper's mode is its kind's name).
 quell_ShaperType idl_type(shaper::ShaperKind kind) { return shaper_type_of(shaper::to_string(kind)); }
 
-constexpr ModeInfo kModes[] = {
-    {"none", quell_SHAPER_NONE, false, true},      {"ist", quell_SHAPER_IST, false, true},
-    {"tvist", quell_SHAPER_TVIST, false, true},    {"list", quell_SHAPER_LIST, true, true},
-    {"mlist", quell_SHAPER_MLIST, true, true},     {"zv", quell_SHAPER_ZV, false, false},
-    {"zvd", quell_SHAPER_ZVD, false, false},       {"mzv", quell_SHAPER_MZV, false, false},
-    {"ei", quell_SHAPER_EI, false, false},         {"2hump_ei", quell_SHAPER_EI_2HUMP, false, false},
-    {"3hump_ei", quell_SHAPER_EI_3HUMP, false, false}};
+constexpr ModeInfo kModes[] = {{"none", quell_SHAPER_NONE, false, true},
+                               {"ist", quell_SHAPER_IST, false, true},
+                               {"tvist", quell_SHAPER_TVIST, false, true},
+                               {"list", quell_SHAPER_LIST, true, true},
+                               {"mlist", quell_SHAPER_MLIST, true, true},
+                               {"zv", quell_SHAPER_ZV, false, false},
+                               {"zvd", quell_SHAPER_ZVD, false, false},
+                               {"mzv", quell_SHAPER_MZV, false, false},
+                               {"ei", quell_SHAPER_EI, false, false},
+                               {"2hump_ei", quell_SHAPER_EI_2HUMP, false, false},
+                               {"3hump_ei", quell_SHAPER_EI_3HUMP, false, false}};
 
 const ModeInfo* find_mode(const std::string& name) {
   for (const auto& m : kModes) {
@@ -501,8 +506,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   }
 }
 
-void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
-                         const RunObserver& on_run, const std::vector<RunRecord>& history) {
+MlistSettings Campaign::mlist_settings() const {
   // The FIR shaper adds no more delay than 3-hump EI at the lowest identified mode, the longest
   // of the standard robust shapers a user would try (with no mode identified, the settings'
   // own duration: the learner needs no identified mode, only the residual).
@@ -516,7 +520,12 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
     settings.max_duration_s =
         shaper::design(shaper::ShaperKind::kEi3Hump, lowest->natural_hz, lowest->damping_ratio).back().time_s;
   }
-  MlistLearner learner(baseline_nu_, config_.dt_s, window_, settings);
+  return settings;
+}
+
+void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
+                         const RunObserver& on_run, const std::vector<RunRecord>& history) {
+  MlistLearner learner(baseline_nu_, config_.dt_s, window_, mlist_settings());
   for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
     // The last trial runs the best measured shaper (M_mlist is measured there); a budget of one
     // trial is the fit's.

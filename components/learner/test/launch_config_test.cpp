@@ -126,14 +126,7 @@ TEST(LaunchConfig, EveryShaperDesignPassesTheTopicValidation) {
         const auto impulses = shaper::design(kind, hz, zeta);
         quell_Trial t = lockstep::hold_trial(0, 1, 100, 0.001, {0, 1, 0});
         auto& a = t.shaper[1];
-        a.type = shaper_type_of(shaper::to_string(kind));
-        a.impulse_count = static_cast<uint8_t>(impulses.size());
-        for (std::size_t k = 0; k < impulses.size(); ++k) {
-          a.amplitude[k] = impulses[k].amplitude;
-          a.time_s[k] = impulses[k].time_s;
-        }
-        a.frequency_hz = hz;
-        a.damping_ratio = zeta;
+        a = from_impulses(shaper_type_of(shaper::to_string(kind)), impulses, hz, zeta);
         const std::string name = std::string(shaper::to_string(kind)) + " at " + std::to_string(hz) + " Hz";
         EXPECT_EQ(lockstep::invalid_reason(t).value_or(""), "") << name;
         a.impulse_count = static_cast<uint8_t>(impulses.size() - 1);

@@ -109,6 +109,9 @@ class Campaign {
   // The arm's upper mode in θ3's baseline residual, where it rings clearly (campaign.cpp).
   [[nodiscard]] const std::optional<SpectralPeak>& elbow_upper_mode() const noexcept { return elbow_upper_mode_; }
   [[nodiscard]] const ResidualWindow& window() const noexcept { return window_; }
+  // MLIST's settings for this launch: the configured ones, at most the IDL's MAX_IMPULSES taps,
+  // and D the last impulse time of 3-hump EI at the lowest identified mode (needs run 0).
+  [[nodiscard]] MlistSettings mlist_settings() const;
   [[nodiscard]] uint32_t tick_count() const noexcept { return tick_count_; }
   // The Trial of run `index` in mode `mode` with these shapers.
   [[nodiscard]] quell_Trial make_trial(uint32_t index, const std::string& mode,
@@ -156,6 +159,11 @@ std::string mode_list();
 std::vector<std::string> all_modes();
 // A fixed shaper: neither the baseline nor a learning mode (the best fixed shaper of a launch).
 bool is_fixed_mode(const std::string& name);
+
+// An axis's shaper of `type` as a Trial carries it (impulses, and the mode it was designed for);
+// a sequence that is empty or beyond the IDL's MAX_IMPULSES is a bug (std::logic_error).
+quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSequence& seq, double frequency_hz = 0,
+                               double damping_ratio = 0);
 
 // The name of an IDL shaper type in summary.json ("zv", "list", ...; "?" for none known), and
 // back (quell_SHAPER_NONE for a name that is none).
