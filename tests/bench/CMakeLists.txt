@@ -30,3 +30,8 @@ find_package(NLopt REQUIRED)
 add_executable(quell_fir_floor fir_floor.cpp)
 target_compile_definitions(quell_fir_floor PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 target_link_libraries(quell_fir_floor PRIVATE quell_direct quell_launch CLI11::CLI11 NLopt::nlopt quell_warnings)
+
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(quell_trial_server trial_server.cpp)
+target_compile_definitions(quell_trial_server PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+target_link_libraries(quell_trial_server PRIVATE quell_direct quell_launch CLI11::CLI11 nlohmann_json::nlohmann_json quell_warnings)

@@ -1,0 +1,75 @@
+// Runs trials on the plant for a study script: one JSON request per stdin line, one JSON answer
+// per stdout line. A study tool, not a test (CI does not run it).
+//   request:  {"A": [[...], [...], [...]], "T": [[...], [...], [...]], "csv": "path"}  one FIR per axis
+//             (an axis with no impulses is not shaped); "csv" optional: the raw samples t,ax,ay,az
+//   answer:   {"M": ..., "M_axis": [...]}
+// Every trial has the same noise realisation (one index), so M depends on the shapers alone.
+//   quell_trial_server --trajectory 2 --payload 100 < requests > answers
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "direct.hpp"
+#include "quell/cli.hpp"
+#include "quell/learner/campaign.hpp"
+#include "quell/learner/launch_config.hpp"
+#include "quell/node.hpp"
+
+int main(int argc, char** argv) {
+  using namespace quell;
+  CLI::App app{"quell_trial_server: trials on the plant, one JSON line each"};
+  learner::LaunchFlags flags;
+  learner::add_launch_flags(app, flags);
+  return run_program("quell_trial_server", app, argc, argv, [&] {
+    auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    config.campaign.modes = {"zv"};
+    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
+    learner::Campaign campaign(config.campaign);
+    auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
+    double M_none = 0;
+    campaign.run(execute, [&](const learner::RunRecord& r, bool) {
+      if (r.mode == "none") M_none = r.M;
+    });
+    std::printf("{\"M_none\": %.17g, \"t_i\": %.17g, \"window\": %.17g}\n", M_none, campaign.window().start_s,
+                campaign.window().length_s);
+    std::fflush(stdout);
+    std::string line;
+    while (std::getline(std::cin, line)) {
+      const auto req = nlohmann::json::parse(line);
+      if (!req.contains("A") || !req.contains("T") || req["A"].size() != 3 || req["T"].size() != 3)
+        throw std::invalid_argument("a request needs \"A\" and \"T\", three lists each: " + line);
+      std::array<quell_AxisShaper, 3> shapers{};
+      for (std::size_t i = 0; i < 3; ++i) {
+        const auto& A = req["A"][i];
+        const auto& T = req["T"][i];
+        if (A.size() != T.size())
+          throw std::invalid_argument("axis " + std::to_string(i + 1) + " has " + std::to_string(A.size()) +
+                                      " amplitudes and " + std::to_string(T.size()) + " times");
+        shaper::ImpulseSequence fir;
+        for (std::size_t k = 0; k < A.size(); ++k) fir.push_back({A[k].get<double>(), T[k].get<double>()});
+        shapers[i] = fir.empty() ? learner::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
+                                 : learner::from_impulses(quell_SHAPER_MLIST, fir);
+      }
+      const quell_Trial trial = campaign.make_trial(1000, "mlist", shapers);
+      const auto samples = execute(trial);
+      const auto rec = campaign.measure_run(1000, "mlist", trial, samples);
+      if (req.contains("csv")) {
+        std::ofstream out(req["csv"].get<std::string>());
+        out.precision(17);
+        out << "t,ax,ay,az\n";
+        for (std::size_t n = 0; n < samples.size(); ++n)
+          out << static_cast<double>(n) * config.campaign.dt_s << ',' << samples[n][0] << ',' << samples[n][1] << ','
+              << samples[n][2] << '\n';
+      }
+      std::printf("{\"M\": %.17g, \"M_axis\": [%.17g, %.17g, %.17g]}\n", rec.M, rec.M_axis[0], rec.M_axis[1],
+                  rec.M_axis[2]);
+      std::fflush(stdout);
+    }
+    return kExitOk;
+  });
+}
