@@ -1,7 +1,7 @@
 # The chain in one process (--deployment single), shared by the launcher and the studies.
 add_library(quell_direct STATIC launcher/direct.cpp)
 target_include_directories(quell_direct PUBLIC launcher)
-target_link_libraries(quell_direct PUBLIC quell_trial_shaper quell_servo quell_accel quell_plant quell_dds PRIVATE quell_warnings)
+target_link_libraries(quell_direct PUBLIC quell_trial_shaper quell_servo quell_accel quell_plant quell_topics PRIVATE quell_warnings)
 
 # The launcher: runs a launch in one process or as five supervised processes.
 add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp

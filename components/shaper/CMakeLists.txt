@@ -18,7 +18,7 @@ target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_impulses quel
 add_executable(quell_shaper_test
   test/impulses_test.cpp
   test/shaped_reference_test.cpp
-  test/map_debug_test.cpp)
+  test/frequency_map_test.cpp)
 target_link_libraries(quell_shaper_test PRIVATE quell_shaper quell_test_support quell_warnings)
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 

@@ -21,8 +21,7 @@ ChainConfig load_chain(const std::string& plant_config, const servo::ServoParams
 std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config, DirectTiming* timing) {
   using Clock = std::chrono::steady_clock;
   const auto trial_start = Clock::now();
-  auto robot = config.plant.robot;
-  robot.payload_kg = trial.payload_kg;
+  const auto robot = config.plant.robot.with_payload(trial.payload_kg);
   const Eigen::Vector3d start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
   plant::PlantSimulation plant(robot, start, trial.dt_s, config.plant.tolerances);
   shaper::TrialShaper shaper(trial, config.plant.robot, config.servo);

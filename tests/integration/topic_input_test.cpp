@@ -25,10 +25,14 @@ class TopicInput : public ::testing::Test {
     int exit_code;
     nlohmann::json summary;
     std::string log;
+    // From the injector's line `until_line` (seen within 10 ms of its writing) to the
+    // launcher's exit; zero without it.
+    std::chrono::steady_clock::duration line_to_exit{};
   };
 
   // A five-process launch; with `what`, topic_injector writes into it past tick 300.
-  Result launch(const std::vector<std::string>& args, const std::string& what = "") {
+  Result launch(const std::vector<std::string>& args, const std::string& what = "",
+                const std::string& until_line = "") {
     const std::string out = dir + "/out-" + std::to_string(++runs_);
     const std::string config = out + ".toml";
     write_launch_config(config, iso.domain, QUELL_DEPLOY_DIR, 0.8);
@@ -41,8 +45,12 @@ class TopicInput : public ::testing::Test {
                        std::map<std::string, std::string>{}, out + "-injector.log");
     }
     Child launcher(argv, {}, out + ".log");
+    std::optional<std::chrono::steady_clock::time_point> line_seen;
+    if (injector && !until_line.empty() && injector->wait_for_log(until_line, 240s))
+      line_seen = std::chrono::steady_clock::now();
     const auto code = launcher.wait_for(300s);
     Result r{code.value_or(-1), nullptr, launcher.log()};
+    if (line_seen) r.line_to_exit = std::chrono::steady_clock::now() - *line_seen;
     if (injector) {
       EXPECT_EQ(injector->wait_for(60s), 0) << injector->log();
       r.log += injector->log();
@@ -89,16 +97,20 @@ TEST_F(TopicInput, AnImpossibleTrialStopsTheRunNamingItsWriterAndTheField) {
 // plant writes PlantState in its listener, in Cyclone's receive thread, which must not wait:
 // the write goes to the plant's thread, which waits the 2 s any writer would, and the run ends
 // naming the readers (a write that waited in the receive thread could not have taken the
-// acknowledgements that end the wait).
+// acknowledgements that end the wait). The launch cannot end before the 2 s have passed since
+// the reader stopped (a lower bound no slow machine can break), and must end well before the
+// injector's reader goes away by itself 10 s later (else it ended for another reason).
 TEST_F(TopicInput, AToolsReaderThatStopsTakingEndsTheRunNamingItAfterTheBlockingTime) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto r = launch({"--trajectory", "2", "--mode", "none,ist,tvist"}, "stuck-reader");
+  const auto r = launch({"--trajectory", "2", "--mode", "none,ist,tvist"}, "stuck-reader",
+                        "topic_injector: holding a PlantState reader");
   ASSERT_NE(r.log.find("topic_injector: holding a PlantState reader"), std::string::npos) << r.log;
   EXPECT_EQ(r.exit_code, 1) << r.log;
   EXPECT_NE(r.log.find("PlantState: writing tick"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("blocked for 2 s: a reader stopped taking samples"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("stuck-tool"), std::string::npos) << r.log;
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 120s);
+  const double waited_s = std::chrono::duration<double>(r.line_to_exit).count();
+  EXPECT_GE(waited_s, 1.98) << "the launch ended before the writer's 2 s blocking time";
+  EXPECT_LT(waited_s, 10.0) << "the launch ended only when the stuck reader went away, not after its 2 s";
 }
 
 }  // namespace

@@ -72,9 +72,7 @@ Campaign::Campaign(CampaignConfig config)
   }
   const double record = trajectory_.duration() + config_.residual_window_s + config_.record_after_window_s;
   tick_count_ = static_cast<uint32_t>(std::ceil(record / config_.dt_s - 1e-9)) + 1;
-  auto with_payload = config_.robot_params;
-  with_payload.payload_kg = config_.payload_kg;
-  const plant::RobotModel model(with_payload);
+  const plant::RobotModel model(config_.robot_params.with_payload(config_.payload_kg));
   const Vector3 final_pose = config_.trajectory.points_rad.back();
   jacobian_final_ = model.kinematics(final_pose, Vector3::Zero()).J;
   theta1_final_ = final_pose[0];
@@ -217,9 +215,8 @@ std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode
   std::optional<Vector3> mean_f;
   if (mode == "ist") {
     // Conventional IST: ZV at the mean of the frequencies each axis sees over the move.
-    auto robot = config_.robot_params;
-    robot.payload_kg = config_.payload_kg;
-    const shaper::FrequencyMap map(robot, config_.servo, config_.dt_s, config_.trajectory.points_rad, anchor);
+    const shaper::FrequencyMap map(config_.robot_params.with_payload(config_.payload_kg), config_.servo, config_.dt_s,
+                                   config_.trajectory.points_rad, anchor);
     Vector3 sum = Vector3::Zero();
     int n = 0;
     for (double t = 0; t <= trajectory_.duration() + 1e-12; t += config_.dt_s, ++n)

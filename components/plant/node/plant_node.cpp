@@ -166,8 +166,7 @@ int main(int argc, char** argv) {
                                                                 quell::dds::qos::Partition::kRobotBatched);
     quell::lockstep::TicksOnArrival on_arrival({torque_in.reader().handle()});
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
-      auto params = config.robot;
-      params.payload_kg = trial.payload_kg;
+      const auto params = config.robot.with_payload(trial.payload_kg);
       const Vector3 start(trial.points_rad[0][0], trial.points_rad[0][1], trial.points_rad[0][2]);
       quell::plant::PlantSimulation simulation(params, start, trial.dt_s, config.tolerances);
       quell::enter_trial(session, trial, state_out, torque_in);

@@ -63,6 +63,17 @@ TEST(RobotModel, SwingInertiaEqualsTheLinksSummedAsPointMasses) {
   EXPECT_NEAR(summed(deg(0, 57, 36)), 962.0, 2.0);
 }
 
+TEST(RobotParams, WithPayloadChangesThePayloadAndNothingElse) {
+  const RobotParams base = RobotParams::defaults();
+  const RobotParams light = base.with_payload(7.5);
+  EXPECT_EQ(light.payload_kg, 7.5);
+  EXPECT_EQ(base.payload_kg, RobotParams::defaults().payload_kg);
+  const Vector3 pose(0.3, 1.2, 0.4);
+  const RobotModel heavy_model(base), light_model(light), again(light.with_payload(base.payload_kg));
+  EXPECT_EQ(again.inertia(pose), heavy_model.inertia(pose)) << "every other parameter kept";
+  EXPECT_LT(light_model.inertia(pose)(0, 0), heavy_model.inertia(pose)(0, 0));
+}
+
 TEST(RobotModel, InertiaIsSymmetricPositiveDefiniteAndItsDerivativeMatches) {
   const RobotModel model(RobotParams::defaults());
   for (const auto& q : configurations()) {

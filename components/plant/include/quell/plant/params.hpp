@@ -44,6 +44,14 @@ struct RobotParams {
   // with the motor held rings at 3.5 Hz after a 1 s move; motor-link modes near 25 Hz;
   // damping ratios of a few percent.
   static RobotParams defaults();
+
+  // These parameters carrying a trial's payload in place of the configured one (every
+  // component that models the robot for a trial takes the trial's).
+  [[nodiscard]] RobotParams with_payload(double kg) const {
+    RobotParams p = *this;
+    p.payload_kg = kg;
+    return p;
+  }
 };
 
 }  // namespace quell::plant

@@ -2,8 +2,6 @@
 // along a trajectory (a jump in T2(t) while an axis moves fast would be a jump of the command).
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include "quell/motion/trajectory.hpp"
 #include "quell/shaper/frequency_map.hpp"
 
@@ -22,11 +20,11 @@ TEST(FrequencyMap, AnchoredAtTheFinalPoseAndSmoothAlongTrajectoryTwo) {
   for (double t = 0.05; t <= traj.duration() + 1e-9; t += 0.05) {
     const Vector3 q = traj.at(t).position_rad;
     const Vector3 f = map.frequency_hz(q);
-    std::printf("t %.2f  theta %6.1f %6.1f %5.1f deg  f %.2f %.2f %.2f Hz\n", t, q[0] * 57.29578, q[1] * 57.29578,
-                q[2] * 57.29578, f[0], f[1], f[2]);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_GT(f[i], 0.5);
-      EXPECT_LT(std::abs(f[i] / previous[i] - 1), 0.1) << "axis " << i + 1 << " at t = " << t;
+      EXPECT_GT(f[i], 0.5) << "axis " << i + 1 << " at t = " << t << " s";
+      EXPECT_LT(std::abs(f[i] / previous[i] - 1), 0.1)
+          << "axis " << i + 1 << " at t = " << t << " s, θ = " << q.transpose() << " rad, f = " << f.transpose()
+          << " Hz";
     }
     previous = f;
   }
