@@ -1,7 +1,7 @@
 # The shaper. quell_impulses: the input shapers' impulses and a trajectory shaped by them
 # (pure); quell_shaper: TVIST's frequency map from the closed-loop model (pure);
-# quell_trial_shaper: what the shaper process computes per Trial (it reads the IDL's Trial); and
-# the node.
+# quell_trial_shaper (in node/, beside the node it serves): what the shaper process computes per
+# Trial, which it reads as the IDL's type; and the node.
 add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp)
 target_include_directories(quell_impulses PUBLIC include)
 target_link_libraries(quell_impulses PUBLIC quell_motion PRIVATE quell_warnings)
@@ -12,7 +12,8 @@ target_include_directories(quell_shaper PUBLIC include)
 target_link_libraries(quell_shaper PUBLIC quell_impulses quell_servo quell_plant PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_shaper)
 
-add_library(quell_trial_shaper src/trial_shaper.cpp)
+add_library(quell_trial_shaper node/trial_shaper.cpp)
+target_include_directories(quell_trial_shaper PUBLIC node)
 target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_impulses quell_motion quell_plant quell_topics PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test

@@ -5,7 +5,7 @@
 #include "quell/accel/config.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/plant/simulation.hpp"
-#include "quell/shaper/trial_shaper.hpp"
+#include "trial_shaper.hpp"
 
 namespace quell::launch {
 

@@ -13,20 +13,20 @@
 #include "processes.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/config.hpp"
-#include "quell/learner/launch_config.hpp"
-#include "quell/learner/launch_run.hpp"
+#include "quell/launch/launch_config.hpp"
+#include "quell/launch/launch_run.hpp"
 #include "quell/node.hpp"
 #include "report.hpp"
 
 namespace {
 
 // The launch itself: its exit code.
-int run(const quell::learner::LaunchConfig& config, const quell::learner::LaunchFlags& flags, const char* argv0) {
+int run(const quell::launch::LaunchConfig& config, const quell::launch::LaunchFlags& flags, const char* argv0) {
   try {
     if (config.campaign.deployment != "single") return quell::launch::run_processes(config, flags, argv0);
     const auto chain = quell::launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    quell::learner::Campaign campaign(config.campaign);
-    quell::learner::run_launch(config, campaign,
+    quell::launch::Campaign campaign(config.campaign);
+    quell::launch::run_launch(config, campaign,
                                [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
     return quell::kExitOk;
   } catch (const quell::ConfigError& e) {
@@ -42,18 +42,18 @@ int run(const quell::learner::LaunchConfig& config, const quell::learner::Launch
 
 int main(int argc, char** argv) {
   CLI::App app{"quell-launch: the baseline, fixed shapers, IST, TVIST, LIST and MLIST on the simulated robot"};
-  quell::learner::LaunchFlags flags;
-  quell::learner::add_launch_flags(app, flags);
+  quell::launch::LaunchFlags flags;
+  quell::launch::add_launch_flags(app, flags);
   if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;
-  quell::learner::LaunchConfig config;
+  quell::launch::LaunchConfig config;
   std::optional<quell::launch::FolderLock> folder_lock;
   try {
     // Before anything in the folder is read or removed: --resume names it, else the
     // configuration does.
     if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume)) folder_lock.emplace(flags.resume);
-    config = quell::learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    config = quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     if (!folder_lock) folder_lock.emplace(config.out_dir);
-    quell::learner::check_output_folder(config);
+    quell::launch::check_output_folder(config);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
     std::cerr << "quell-launch: " << e.what() << "\n";
     return quell::kExitBadInput;

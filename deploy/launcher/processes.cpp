@@ -21,7 +21,7 @@
 
 #include "netns.hpp"
 #include "quell/dds/waitset.hpp"
-#include "quell/learner/learning_db.hpp"
+#include "quell/launch/learning_db.hpp"
 #include "quell/node.hpp"
 
 extern char** environ;
@@ -147,18 +147,18 @@ std::string make_credentials(const std::string& dir, uint32_t domain, const std:
 // reaches for --resume, which refuses a finished launch.
 void say_if_outputs_complete(const std::string& out_dir) {
   try {
-    const auto stored = learner::LearningDb::inspect(out_dir);
+    const auto stored = launch::LearningDb::inspect(out_dir);
     if (stored && stored->finished)
       std::cerr << "quell-launch: the launch had finished before (all " << stored->runs.size()
                 << " runs stored): the outputs in " << out_dir << " are complete; there is nothing to resume\n";
-  } catch (const learner::LearningDbError&) {
+  } catch (const launch::LearningDbError&) {
     // Not readable: the learner's own error, already printed, says why.
   }
 }
 
 }  // namespace
 
-int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlags& flags, const char*) {
+int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char*) {
   dds::ShutdownGuard::install();
   const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
   std::filesystem::create_directories(logs);

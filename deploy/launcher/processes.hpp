@@ -3,10 +3,10 @@
 // others are stopped, the failing one is named with the end of its log, and the launch exits 1.
 #pragma once
 
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/launch_config.hpp"
 
 namespace quell::launch {
 
-int run_processes(const learner::LaunchConfig& config, const learner::LaunchFlags& flags, const char* argv0);
+int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char* argv0);
 
 }  // namespace quell::launch

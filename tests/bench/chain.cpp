@@ -12,27 +12,27 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
-#include "quell/learner/campaign.hpp"
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/campaign.hpp"
+#include "quell/launch/launch_config.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 
 int main(int argc, char** argv) {
   using namespace quell;
   CLI::App app{"quell_chain_bench: a launch's trials in one process, the plant's integration timed apart"};
-  learner::LaunchFlags flags;
-  learner::add_launch_flags(app, flags);
+  launch::LaunchFlags flags;
+  launch::add_launch_flags(app, flags);
   return run_program("quell_chain_bench", app, argc, argv, [&] {
-    const auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    const auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    learner::Campaign campaign(config.campaign);
+    launch::Campaign campaign(config.campaign);
     std::vector<launch::DirectTiming> runs;
     campaign.run(
         [&](const quell_Trial& t) {
           runs.emplace_back();
           return launch::run_direct(t, chain, &runs.back());
         },
-        [](const learner::RunRecord&, bool) {});
+        [](const launch::RunRecord&, bool) {});
     if (runs.size() < 2) {
       std::fprintf(stderr, "quell_chain_bench: a launch of at least 2 runs is needed (run 0 is not timed)\n");
       return kExitBadInput;

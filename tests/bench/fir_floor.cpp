@@ -22,8 +22,8 @@
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/cli.hpp"
-#include "quell/learner/campaign.hpp"
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/campaign.hpp"
+#include "quell/launch/launch_config.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/shaper/impulses.hpp"
@@ -33,7 +33,7 @@ namespace {
 using namespace quell;
 
 struct Search {
-  learner::Campaign* campaign;
+  launch::Campaign* campaign;
   std::function<std::vector<Eigen::Vector3d>(const quell_Trial&)> execute;
   std::array<bool, 3> moving{};
   double spacing_s = 0;
@@ -51,8 +51,8 @@ struct Search {
     if (fir.empty()) fir.push_back({1.0, 0.0});
     std::array<quell_AxisShaper, 3> shapers{};
     for (int i = 0; i < 3; ++i) {
-      shapers[i] = moving[i] ? learner::from_impulses(quell_SHAPER_MLIST, fir)
-                             : learner::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}});
+      shapers[i] = moving[i] ? launch::from_impulses(quell_SHAPER_MLIST, fir)
+                             : launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}});
     }
     // One index, so one noise realisation: M depends on the shaper alone.
     const quell_Trial trial = campaign->make_trial(1000, "mlist", shapers);
@@ -79,8 +79,8 @@ double objective(unsigned n, const double* x, double*, void* data) {
 
 int main(int argc, char** argv) {
   CLI::App app{"quell_fir_floor: the lowest M of any MLIST-family FIR shaper, found by a search on the plant"};
-  learner::LaunchFlags flags;
-  learner::add_launch_flags(app, flags);
+  launch::LaunchFlags flags;
+  launch::add_launch_flags(app, flags);
   int evaluations = 3000;
   bool warp = false;
   app.add_option("--evaluations", evaluations, "trials the search may spend")
@@ -90,17 +90,17 @@ int main(int argc, char** argv) {
                "first evaluate MLIST's fit (its first trial's FIR) with its impulse times scaled by 0.85-1 and "
                "smoothed by a moving average of 1-7 impulses: what a frequency and a width learned on top of it give");
   return run_program("quell_fir_floor", app, argc, argv, [&] {
-    auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"3hump_ei", "mlist"};
     const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    learner::Campaign campaign(config.campaign);
+    launch::Campaign campaign(config.campaign);
     Search search;
     search.campaign = &campaign;
     search.execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
     learner::Signals baseline;
     double M_ei3 = 0;
-    std::vector<learner::RunRecord> mlist;
-    campaign.run(search.execute, [&](const learner::RunRecord& r, bool) {
+    std::vector<launch::RunRecord> mlist;
+    campaign.run(search.execute, [&](const launch::RunRecord& r, bool) {
       if (r.mode == "none") {
         search.M_none = r.M;
         baseline = learner::residual_vibration(r.samples, config.campaign.dt_s);
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     }
     // The references again with the search's own noise realisation, so that every ratio below
     // compares shapers, not noise.
-    auto on_grid = [&](const learner::AxisShaperRecord& a) {
+    auto on_grid = [&](const launch::AxisShaperRecord& a) {
       std::vector<double> y(grid.tap_count(), 0.0);
       for (std::size_t k = 0; k < a.A.size(); ++k)
         y.at(static_cast<std::size_t>(std::lround(a.T[k] / search.spacing_s))) += a.A[k];

@@ -23,8 +23,8 @@
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/cli.hpp"
-#include "quell/learner/campaign.hpp"
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/campaign.hpp"
+#include "quell/launch/launch_config.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 
@@ -52,8 +52,8 @@ struct Point {
 
 int main(int argc, char** argv) {
   CLI::App app{"quell_shaper_floor: the lowest M of any per-axis two-impulse shaper, found by search"};
-  learner::LaunchFlags flags;
-  learner::add_launch_flags(app, flags);
+  launch::LaunchFlags flags;
+  launch::add_launch_flags(app, flags);
   int grid = 6;
   bool separate_arm = false;
   int restarts = 0;
@@ -70,13 +70,13 @@ int main(int argc, char** argv) {
       ->transform(decimal_number())
       ->check(CLI::Range(1.0, 10000.0));
   return run_program("quell_shaper_floor", app, argc, argv, [&] {
-    auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
     const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    learner::Campaign campaign(config.campaign);
+    launch::Campaign campaign(config.campaign);
     auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
     double M_none = 0;
-    campaign.run(execute, [&](const learner::RunRecord& r, bool) {
+    campaign.run(execute, [&](const launch::RunRecord& r, bool) {
       if (r.mode == "none") M_none = r.M;
       std::printf("%-6s M = %.4f  (M_axis %.3f %.3f %.3f)\n", r.mode.c_str(), r.M, r.M_axis[0], r.M_axis[1],
                   r.M_axis[2]);

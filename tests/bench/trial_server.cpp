@@ -16,23 +16,23 @@
 
 #include "direct.hpp"
 #include "quell/cli.hpp"
-#include "quell/learner/campaign.hpp"
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/campaign.hpp"
+#include "quell/launch/launch_config.hpp"
 #include "quell/node.hpp"
 
 int main(int argc, char** argv) {
   using namespace quell;
   CLI::App app{"quell_trial_server: trials on the plant, one JSON line each"};
-  learner::LaunchFlags flags;
-  learner::add_launch_flags(app, flags);
+  launch::LaunchFlags flags;
+  launch::add_launch_flags(app, flags);
   return run_program("quell_trial_server", app, argc, argv, [&] {
-    auto config = learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"zv"};
     const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    learner::Campaign campaign(config.campaign);
+    launch::Campaign campaign(config.campaign);
     auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
     double M_none = 0;
-    campaign.run(execute, [&](const learner::RunRecord& r, bool) {
+    campaign.run(execute, [&](const launch::RunRecord& r, bool) {
       if (r.mode == "none") M_none = r.M;
     });
     std::printf("{\"M_none\": %.17g, \"t_i\": %.17g, \"window\": %.17g}\n", M_none, campaign.window().start_s,
@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
                                       " amplitudes and " + std::to_string(T.size()) + " times");
         shaper::ImpulseSequence fir;
         for (std::size_t k = 0; k < A.size(); ++k) fir.push_back({A[k].get<double>(), T[k].get<double>()});
-        shapers[i] = fir.empty() ? learner::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
-                                 : learner::from_impulses(quell_SHAPER_MLIST, fir);
+        shapers[i] = fir.empty() ? launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
+                                 : launch::from_impulses(quell_SHAPER_MLIST, fir);
       }
       const quell_Trial trial = campaign.make_trial(1000, "mlist", shapers);
       const auto samples = execute(trial);

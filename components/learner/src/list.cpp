@@ -199,4 +199,19 @@ void AxisLearner::observe(const AxisObservation& result) {
   }
 }
 
+std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
+                                   const Eigen::Vector3d& baseline_M_axis) {
+  std::array<bool, 3> drowned{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      // Across problems only: the swing against the arm's joints (θ2, θ3 share their mode).
+      if ((i == 0) == (j == 0) || !identified[i] || !identified[j]) continue;
+      const bool near =
+          std::abs(identified[j]->frequency_hz / identified[i]->frequency_hz - 1) <= kPhaseFrequencyTolerance;
+      if (near && baseline_M_axis[j] > baseline_M_axis[i]) drowned[i] = true;
+    }
+  }
+  return drowned;
+}
+
 }  // namespace quell::learner

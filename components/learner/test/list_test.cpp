@@ -8,7 +8,6 @@
 #include <numbers>
 #include <random>
 
-#include "quell/learner/campaign.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/shaper/impulses.hpp"
 

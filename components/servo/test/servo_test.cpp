@@ -10,7 +10,6 @@
 
 #include "quell/servo/analysis.hpp"
 #include "quell/servo/closed_loop.hpp"
-#include "quell/shaper/shaped_reference.hpp"
 #include "quell/units.hpp"
 
 namespace quell::servo {

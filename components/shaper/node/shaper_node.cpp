@@ -11,7 +11,7 @@
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
-#include "quell/shaper/trial_shaper.hpp"
+#include "trial_shaper.hpp"
 
 namespace {
 

@@ -32,9 +32,13 @@
 //   and recorded as clipped.
 #pragma once
 
+#include <Eigen/Dense>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "quell/learner/identify.hpp"
 
 namespace quell::learner {
 
@@ -122,5 +126,17 @@ class AxisLearner {
   double slope_t2_ = 0, slope_a1_ = 0;  // |dM/dp| seen in the last phase of each parameter
   int observations_ = 0;
 };
+
+// How near an axis's identified frequency a vibration must be for φ at that frequency to mean
+// something: a run's residual peak (else φ is not used) or another problem's mode (below).
+inline constexpr double kPhaseFrequencyTolerance = 0.15;
+
+// Which axes' φ a louder neighbour drowns: another problem's axis (the swing against θ2, θ3)
+// identified within kPhaseFrequencyTolerance of the axis's frequency, with a larger M_axis in
+// the baseline. The axis's joint-space vibration then carries the neighbour's mode at its own
+// frequency, and φ reads the mixture (trajectory 2's swing beside the arm's lower mode:
+// docs/learning.md "LIST"): its LIST phases go by trial and error.
+std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
+                                   const Eigen::Vector3d& baseline_M_axis);
 
 }  // namespace quell::learner

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-namespace quell::learner {
+namespace quell::launch {
 
 class ProgressBar {
  public:
@@ -32,4 +32,4 @@ class ProgressBar {
   int last_percent_ = -1;
 };
 
-}  // namespace quell::learner
+}  // namespace quell::launch

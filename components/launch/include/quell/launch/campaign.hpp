@@ -19,7 +19,25 @@
 #include "quell/plant/params.hpp"
 #include "quell/servo/servo.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
+
+// The learner's core, which the campaign runs trial by trial.
+using learner::AxisLearner;
+using learner::AxisVibration;
+using learner::IdentifiedMode;
+using learner::LearnedParameter;
+using learner::ListSettings;
+using learner::Matrix3;
+using learner::Measures;
+using learner::MlistLearner;
+using learner::MlistSettings;
+using learner::MlistStep;
+using learner::ResidualWindow;
+using learner::ShaperParameters;
+using learner::Signals;
+using learner::SpectralPeak;
+using learner::UpdateRule;
+using learner::Vector3;
 
 struct CampaignConfig {
   motion::TrajectorySpec trajectory;
@@ -82,14 +100,6 @@ using TrialExecutor = std::function<std::vector<Vector3>(const quell_Trial&)>;
 // Sees each run as it completes; `replayed` runs come from a resumed launch's learning.db and
 // were not executed again.
 using RunObserver = std::function<void(const RunRecord&, bool replayed)>;
-
-// Which axes' φ a louder neighbour drowns: another problem's axis (the swing against θ2, θ3)
-// identified within 15 % of the axis's frequency, with a larger M_axis in the baseline. The
-// axis's joint-space vibration then carries the neighbour's mode at its own frequency, and φ
-// reads the mixture (trajectory 2's swing beside the arm's lower mode: docs/learning.md "LIST"):
-// its LIST phases go by trial and error.
-std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
-                                   const Vector3& baseline_M_axis);
 
 class Campaign {
  public:
@@ -179,4 +189,4 @@ bool is_mode(const std::string& name);
 // SHA-256 of the samples as IEEE doubles, little-endian, ax ay az per tick.
 std::string accel_digest(const std::vector<Vector3>& samples);
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -5,13 +5,13 @@
 
 #include <functional>
 
-#include "quell/learner/campaign.hpp"
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/campaign.hpp"
+#include "quell/launch/launch_config.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
 
 // `published` sees every run once it is stored (the node publishes TrialResult from it).
 std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign, const TrialExecutor& execute,
                                   const std::function<void(const RunRecord&)>& published = {});
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -1,4 +1,4 @@
-#include "quell/learner/campaign.hpp"
+#include "quell/launch/campaign.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +11,14 @@
 #include "quell/shaper/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
+
+using learner::kPhaseFrequencyTolerance;
+using learner::phases_drowned;
 
 namespace {
-constexpr double kPhaseFrequencyTolerance = 0.15;
 constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
 // θ3 tries its own shaper at the arm's upper mode (run_list) when θ3's baseline spectrum peaks
 // again between 1.15 and 2 times its identified frequency, at least 20 % as high. Beyond twice,
@@ -35,21 +39,6 @@ void release_samples(RunRecord& run) {
   if (run.index > 0) std::vector<Vector3>().swap(run.samples);
 }
 }  // namespace
-
-std::array<bool, 3> phases_drowned(const std::array<std::optional<IdentifiedMode>, 3>& identified,
-                                   const Vector3& baseline_M_axis) {
-  std::array<bool, 3> drowned{};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      // Across problems only: the swing against the arm's joints (θ2, θ3 share their mode).
-      if ((i == 0) == (j == 0) || !identified[i] || !identified[j]) continue;
-      const bool near =
-          std::abs(identified[j]->frequency_hz / identified[i]->frequency_hz - 1) <= kPhaseFrequencyTolerance;
-      if (near && baseline_M_axis[j] > baseline_M_axis[i]) drowned[i] = true;
-    }
-  }
-  return drowned;
-}
 
 std::string accel_digest(const std::vector<Vector3>& samples) {
   Sha256 sha;
@@ -554,4 +543,4 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
   }
 }
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -1,6 +1,6 @@
 // The launch configuration: deploy/default.toml's keys, the flags that override them, and the
 // errors that name what is wrong before anything starts.
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/launch_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,11 +13,13 @@
 #include "command_line.hpp"
 #include "process.hpp"
 #include "quell/config.hpp"
-#include "quell/learner/campaign.hpp"
+#include "quell/launch/campaign.hpp"
 #include "quell/lockstep/validate.hpp"
 #include "quell/shaper/impulses.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
@@ -227,4 +229,4 @@ TEST(LaunchConfig, AUsersOwnStartingPointIsCheckedAndKept) {
 }
 
 }  // namespace
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -1,4 +1,4 @@
-#include "quell/learner/launch_config.hpp"
+#include "quell/launch/launch_config.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,14 +13,16 @@
 #include "quell/cli.hpp"
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
-#include "quell/learner/learning_db.hpp"
+#include "quell/launch/learning_db.hpp"
 #include "quell/limits.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 
 namespace {
 // The trial budget's range (run.trials and --trials).
@@ -136,9 +138,9 @@ void finalise(LaunchConfig& c) {
   c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
 }
 
-}  // namespace quell::learner
+}  // namespace quell::launch
 
-namespace quell::learner {
+namespace quell::launch {
 
 void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--config", f.config_file, "launch configuration (TOML); default deploy/default.toml");
@@ -345,4 +347,4 @@ void check_output_folder(const LaunchConfig& config) {
   std::filesystem::remove_all(std::filesystem::path(config.out_dir) / "runs");
 }
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -9,10 +9,10 @@
 
 #include "quell/dds/error.hpp"
 #include "quell/dds/qos.hpp"
-#include "quell/learner/launch_config.hpp"
-#include "quell/learner/launch_run.hpp"
+#include "quell/launch/launch_config.hpp"
+#include "quell/launch/launch_run.hpp"
 #include "quell/learner/list.hpp"
-#include "quell/learner/progress.hpp"
+#include "quell/launch/progress.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
@@ -28,7 +28,7 @@ static_assert(static_cast<int>(UpdateRule::kBest) == quell_RULE_BEST &&
               "UpdateRule follows idl/Common.idl's order");
 
 // What external tools see of a run (idl/TrialResult.idl).
-quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& r) {
+quell_TrialResult trial_result(uint32_t robot, const quell::launch::RunRecord& r) {
   quell_TrialResult out{};
   out.robot = robot;
   out.trial = r.trial;
@@ -38,7 +38,7 @@ quell_TrialResult trial_result(uint32_t robot, const quell::learner::RunRecord& 
   for (int i = 0; i < 3; ++i) {
     auto& a = out.axis[i];
     const auto& sh = r.shaper[i];
-    a.type = quell::learner::shaper_type_of(sh.type);
+    a.type = quell::launch::shaper_type_of(sh.type);
     a.A1 = sh.A.empty() ? 1.0 : sh.A[0];
     a.T2_s = sh.T.size() >= 2 ? sh.T[1] : 0.0;
     a.M_axis = r.M_axis[i];
@@ -64,10 +64,10 @@ int main(int argc, char** argv) {
   CLI::App app{"quell-learner: runs the trials of a launch and measures their residual vibration, on DDS"};
   quell::NodeOptions options;
   quell::add_node_options(app, options);
-  quell::learner::LaunchFlags flags;
-  quell::learner::add_launch_flags(app, flags);
+  quell::launch::LaunchFlags flags;
+  quell::launch::add_launch_flags(app, flags);
   return quell::run_node("learner", app, argc, argv, [&] {
-    quell::learner::LaunchConfig config = quell::learner::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    quell::launch::LaunchConfig config = quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.robot = options.robot;
     quell::dds::Participant participant(options.domain, "learner");
     quell::lockstep::Session session(participant, quell::session_params(options, "learner", quell_INPUT_ACCELERATION));
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> components{"plant", "servo", "shaper", "accel"};
     uint32_t trial_number = 0;
     try {
-      quell::learner::Campaign campaign(config.campaign);
+      quell::launch::Campaign campaign(config.campaign);
       const auto execute = [&](const quell_Trial& trial) {
         trial_number = trial.number;
         accel_in.start_trial(trial.number, trial.tick_count);
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
         session.report(quell_STATUS_RUNNING, trial.number, quell::lockstep::join(components));
         std::vector<Eigen::Vector3d> samples;
         samples.reserve(trial.tick_count);
-        auto& bar = quell::learner::ProgressBar::terminal();
+        auto& bar = quell::launch::ProgressBar::terminal();
         char label[48];
         std::snprintf(label, sizeof label, "run %3u %-9s", trial.run_index, trial.mode);
         for (uint32_t n = 0; n < trial.tick_count; ++n) {
@@ -114,8 +114,8 @@ int main(int argc, char** argv) {
         }
         return samples;
       };
-      quell::learner::check_output_folder(config);
-      quell::learner::run_launch(config, campaign, execute, [&](const quell::learner::RunRecord& r) {
+      quell::launch::check_output_folder(config);
+      quell::launch::run_launch(config, campaign, execute, [&](const quell::launch::RunRecord& r) {
         results.write(trial_result(config.campaign.robot, r));
       });
       session.report(quell_STATUS_FINISHED, trial_number);

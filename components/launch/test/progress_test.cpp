@@ -1,11 +1,13 @@
-#include "quell/learner/progress.hpp"
+#include "quell/launch/progress.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 namespace {
 
 TEST(ProgressBar, RendersTheShareOfTicksDone) {
@@ -36,4 +38,4 @@ TEST(ProgressBar, DrawsOnlyWhenEnabledAndErasesItself) {
 }
 
 }  // namespace
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "quell/learner/campaign.hpp"
+#include "quell/launch/campaign.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
 
 struct CampaignResult {
   std::optional<double> M_none, M_ist, M_tvist, M_list, M_mlist;
@@ -40,4 +40,4 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign);
 // Writes DIR/runs/NNN-MODE.csv: header t,ax,ay,az, one row per raw sample [m/s²].
 void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s);
 
-}  // namespace quell::learner
+}  // namespace quell::launch

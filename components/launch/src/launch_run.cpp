@@ -1,11 +1,13 @@
-#include "quell/learner/launch_run.hpp"
+#include "quell/launch/launch_run.hpp"
 
 #include <cstdio>
 
-#include "quell/learner/learning_db.hpp"
-#include "quell/learner/output.hpp"
+#include "quell/launch/learning_db.hpp"
+#include "quell/launch/output.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 
 std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign, const TrialExecutor& execute,
                                   const std::function<void(const RunRecord&)>& published) {
@@ -39,4 +41,4 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
   return runs;
 }
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -1,4 +1,4 @@
-#include "quell/learner/progress.hpp"
+#include "quell/launch/progress.hpp"
 
 #include <unistd.h>
 
@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <cstring>
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 
 namespace {
 constexpr int kWidth = 28;
@@ -48,4 +50,4 @@ void ProgressBar::clear() {
   shown_ = false;
 }
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -1,4 +1,4 @@
-#include "quell/shaper/trial_shaper.hpp"
+#include "trial_shaper.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "quell/learner/output.hpp"
+#include "quell/launch/output.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 
 namespace {
 // Writes `path` through a temporary file and a rename, so that a reader never sees half of it.
@@ -297,4 +299,4 @@ void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
   write_atomically(runs / name, text);
 }
 
-}  // namespace quell::learner
+}  // namespace quell::launch

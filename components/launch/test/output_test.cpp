@@ -1,4 +1,4 @@
-#include "quell/learner/output.hpp"
+#include "quell/launch/output.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
@@ -125,4 +127,4 @@ TEST(RunJson, AnMlistRunRoundTripsAndTheResultSummarisesIt) {
 }
 
 }  // namespace
-}  // namespace quell::learner
+}  // namespace quell::launch

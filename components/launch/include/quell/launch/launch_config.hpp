@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "quell/learner/campaign.hpp"
+#include "quell/launch/campaign.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
 
 struct LaunchConfig {
   CampaignConfig campaign;
@@ -73,4 +73,4 @@ LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default
 // Throws ConfigError naming the problem (nothing is changed then).
 void check_output_folder(const LaunchConfig& config);
 
-}  // namespace quell::learner
+}  // namespace quell::launch

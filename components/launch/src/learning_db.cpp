@@ -1,13 +1,15 @@
-#include "quell/learner/learning_db.hpp"
+#include "quell/launch/learning_db.hpp"
 
 #include <bit>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 
-#include "quell/learner/output.hpp"
+#include "quell/launch/output.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
+
+using namespace learner;  // the core this application runs
 
 namespace {
 
@@ -257,4 +259,4 @@ void LearningDb::append(const RunRecord& r) {
 
 void LearningDb::finish() { exec("UPDATE launch SET value = 'finished' WHERE key = 'state'"); }
 
-}  // namespace quell::learner
+}  // namespace quell::launch

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "quell/learner/campaign.hpp"
+#include "quell/launch/campaign.hpp"
 
-namespace quell::learner {
+namespace quell::launch {
 
 class LearningDbError : public std::runtime_error {
  public:
@@ -75,4 +75,4 @@ class LearningDb {
   std::vector<RunRecord> stored_runs_;
 };
 
-}  // namespace quell::learner
+}  // namespace quell::launch

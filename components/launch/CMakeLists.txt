@@ -1,0 +1,20 @@
+# The application on top of every room: quell_launch runs a launch's campaign (the Trials,
+# learning.db, summary.json, the launch configuration, progress) on the learner's core, and the
+# learner process's node serves it over DDS.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(SQLite3 REQUIRED)
+add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
+                         src/progress.cpp)
+target_include_directories(quell_launch PUBLIC include)
+target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_shaper quell_impulses
+                                          quell_motion quell_servo quell_plant quell_accel CLI11::CLI11
+                                          nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_warnings)
+
+add_executable(quell_launch_test test/launch_config_test.cpp test/progress_test.cpp test/output_test.cpp)
+target_link_libraries(quell_launch_test PRIVATE quell_launch quell_test_support quell_warnings)
+target_compile_definitions(quell_launch_test PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+gtest_discover_tests(quell_launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+add_executable(quell-learner node/learner_node.cpp)
+target_compile_definitions(quell-learner PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
+target_link_libraries(quell-learner PRIVATE quell_launch quell_dds quell_warnings)
