@@ -6,7 +6,7 @@ quell_assert_no_middleware(quell_servo)
 
 add_executable(quell_servo_test test/servo_test.cpp test/config_test.cpp)
 target_compile_definitions(quell_servo_test PRIVATE QUELL_SERVO_TOML="${PROJECT_SOURCE_DIR}/deploy/servo.toml")
-target_link_libraries(quell_servo_test PRIVATE quell_servo quell_impulses quell_test_support quell_warnings)
+target_link_libraries(quell_servo_test PRIVATE quell_servo quell_test_support quell_warnings)
 gtest_discover_tests(quell_servo_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 add_executable(quell-servo node/servo_node.cpp)
