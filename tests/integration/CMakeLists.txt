@@ -46,7 +46,7 @@ target_compile_definitions(fault_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
-add_dependencies(fault_test quell-launch)
+add_dependencies(fault_test quell-launch topic_injector)
 # Alone: 40 processes of 8 robots would starve the tests running beside them.
 gtest_discover_tests(fault_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 900 RUN_SERIAL TRUE)
 

@@ -1,7 +1,7 @@
-// Faults survived end to end (issue #7): kill -9 of any component at a random tick of a random
-// trial, then --resume; SIGSTOP longer and shorter than the stall timeout, and short pauses of
+// Faults survived end to end (issue #7): kill -9 of every component in turn at a seeded tick of
+// a seeded trial, then --resume; SIGSTOP longer and shorter than the stall timeout, and short pauses of
 // every component in turn; robots sharing a domain. The random choices come from
-// QUELL_FAULT_SEED, or the clock; the seed is printed so that a failing case can be rerun.
+// QUELL_FAULT_SEED (1 unless set), printed so that a failing case can be rerun.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -35,7 +35,7 @@ constexpr auto kEveryoneEndsWithin = 3s;  // the issue's bound
 uint64_t fault_seed() {
   static const uint64_t seed = [] {
     if (const char* s = std::getenv("QUELL_FAULT_SEED")) return static_cast<uint64_t>(std::strtoull(s, nullptr, 10));
-    return static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+    return uint64_t{1};  // fixed, so that every run kills at the same ticks unless asked otherwise
   }();
   return seed;
 }
@@ -126,79 +126,66 @@ class Faults : public ::testing::Test {
   }
 };
 
-const std::vector<std::string> kLearning{"--mode", "none,list", "--trials", "4", "--payload", "60"};
-
-// kill -9 of components at a random tick of a random trial: every other process ends
-// within the bound, the launcher names the dead one and exits 1 leaving nothing behind,
-// learning.db holds every completed trial, and --resume ends where an uninterrupted launch does.
-TEST_F(Faults, AKilledComponentAtARandomTickResumesToTheUninterruptedEnd) {
+// kill -9 of every component in turn, each at a tick of a trial drawn from the seed: every
+// other process ends within the bound, the launcher names the dead one and exits 1 leaving
+// nothing behind, learning.db holds every trial before the killed one and not the launch's
+// end, and --resume continues from there to where an uninterrupted launch ends. A watcher on
+// the launch's domain sends the SIGKILL the moment the trial's Acceleration passes the tick.
+TEST_F(Faults, EachComponentKilledAtASeededTickResumesToTheUninterruptedEnd) {
   std::mt19937_64 random(fault_seed());
   std::cout << "QUELL_FAULT_SEED=" << fault_seed() << "\n";
-  std::vector<std::string> with_single = kLearning;
+  const std::vector<std::string> learning{"--mode", "none,list", "--trials", "6", "--payload", "60"};
+  std::vector<std::string> with_single = learning;
   with_single.insert(with_single.end(), {"--deployment", "single"});
   const auto reference = run_to_end(dir + "/reference", with_single);
   ASSERT_FALSE(reference.is_null());
   const auto runs = reference["runs"].size();
-  // Two components drawn from the five per run (each costs a launch and a resume); over runs
-  // with their seeds, every one is killed.
-  std::vector<std::string> components{"plant", "servo", "shaper", "accel", "learner"};
-  std::shuffle(components.begin(), components.end(), random);
-  components.resize(2);
-  for (const auto& component : components) {
+  ASSERT_EQ(runs, 7u);
+  for (const std::string component : {"plant", "servo", "shaper", "accel", "learner"}) {
     SCOPED_TRACE(component);
-    // Trial k (1 .. runs-1), killed 0-300 ms after the run before it was reported: a trial of
-    // this launch takes ~0.3 s, so most kills land inside trial k (some in k+1 or later).
-    const auto k = std::uniform_int_distribution<std::size_t>(1, runs - 1)(random);
-    const auto delay = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 300)(random));
-    std::cout << component << ": kill -9 in run " << k << ", " << delay.count() << " ms after run " << k - 1 << "\n";
+    // Trial 2 .. runs-2: the watcher is matched long before, and a launch killed there always
+    // has trials left to resume. A trial has ~2000 ticks; the kill lands within its first 600.
+    const auto k = std::uniform_int_distribution<std::size_t>(2, runs - 2)(random);
+    const auto tick = std::uniform_int_distribution<int>(100, 600)(random);
+    std::cout << component << ": kill -9 at tick " << tick << " of run " << k << "\n";
     const std::string out = dir + "/killed-" + component;
-    std::vector<std::string> args = kLearning;
+    std::vector<std::string> args = learning;
     args.insert(args.end(), {"--deployment", "processes"});
     Child launch(launcher(out, args), {}, out + ".log");
-    char previous[32];
-    std::snprintf(previous, sizeof previous, "run %3zu ", k - 1);
-    ASSERT_TRUE(launch.wait_for_log(previous, 120s)) << launch.log();
-    std::this_thread::sleep_for(delay);
+    const auto started_by = Clock::now() + 60s;
+    while (children_of(launch.pid()).size() < 5 && launch.running() && Clock::now() < started_by)
+      std::this_thread::sleep_for(10ms);
     const auto children = children_of(launch.pid());
-    if (children.empty() && launch.wait_for(20s) == 0) {
-      // The whole launch ended within the delay (a trial takes ~0.3 s now): nothing to kill,
-      // and it must have ended where the reference did.
-      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
-      continue;
-    }
     ASSERT_EQ(children.size(), 5u) << launch.log();
-    const pid_t victim = child_named(launch.pid(), std::string("quell-") + component);
+    const pid_t victim = child_named(launch.pid(), "quell-" + component);
     ASSERT_GT(victim, 0);
-    ::kill(victim, SIGKILL);
+    Child watcher(
+        {built_program("topic_injector"), "--domain", std::to_string(iso.domain), "--what", "watch", "--trial",
+         std::to_string(k), "--after-tick", std::to_string(tick), "--kill", std::to_string(victim)},
+        {}, out + "-watcher.log");
+    ASSERT_EQ(watcher.wait_for(120s), 0) << watcher.log() << launch.log();
     const auto killed_at = Clock::now();
+    ASSERT_NE(watcher.log().find("topic_injector: trial " + std::to_string(k) + " at tick"), std::string::npos)
+        << "the kill landed in another trial than drawn\n"
+        << watcher.log();
     const auto code = launch.wait_for(20s);
     const auto took = Clock::now() - killed_at;
     ASSERT_TRUE(code.has_value()) << "the launcher did not end";
-    // The learner may have finished the whole launch in the meantime (a kill after its last
-    // run): then there is nothing to resume.
-    if (*code == 0) {
-      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
-      continue;
-    }
     EXPECT_EQ(*code, 1) << launch.log();
     EXPECT_LE(took, kEveryoneEndsWithin) << std::chrono::duration_cast<std::chrono::milliseconds>(took).count()
                                          << " ms\n"
                                          << launch.log();
-    EXPECT_NE(launch.log().find(std::string("quell-launch: ") + component + " was killed by SIGKILL"),
-              std::string::npos)
+    EXPECT_NE(launch.log().find("quell-launch: " + component + " was killed by SIGKILL"), std::string::npos)
         << launch.log();
     for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
-    EXPECT_GE(stored_runs(out), static_cast<int>(k)) << "runs 0 .. k-1 were complete";
-    if (launch.log().find("there is nothing to resume") != std::string::npos) {
-      // Killed in the teardown, after the learner had stored the launch's end: a failure, but
-      // the outputs are whole and --resume refuses a finished launch.
-      EXPECT_EQ(stored_runs(out), static_cast<int>(runs));
-      EXPECT_EQ(digests(nlohmann::json::parse(std::ifstream(out + "/summary.json"))), digests(reference));
-      continue;
-    }
+    const int stored = stored_runs(out);
+    EXPECT_EQ(stored, static_cast<int>(k)) << "runs 0 .. k-1 complete, run k not";
 
     Child resume({QUELL_LAUNCH_BIN, "--resume", out, "--deployment", "processes"}, {}, out + "-resume.log");
     ASSERT_EQ(resume.wait_for(300s), 0) << resume.log();
+    EXPECT_NE(resume.log().find("resuming " + out + ": " + std::to_string(stored) + " runs stored"), std::string::npos)
+        << resume.log();
+    EXPECT_EQ(stored_runs(out), static_cast<int>(runs));
     const auto resumed = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     EXPECT_EQ(digests(resumed), digests(reference));
     EXPECT_EQ(resumed["result"], reference["result"]);

@@ -1,13 +1,17 @@
 // Writes bad samples into a running launch, as a broken or hostile participant on its domain
 // would (issue #7, "topic data from outside"):
-//   topic_injector --domain D [--robot R] --what acceleration|trial|stuck-reader [--after-tick N]
+//   topic_injector --domain D [--robot R] --what acceleration|trial|stuck-reader|watch [--trial T]
+//                  [--after-tick N] [--kill PID]
 // acceleration: once the launch's Acceleration passes tick N, Acceleration samples that are
 //   NaN, huge, out of time, stale, of another trial, beyond the trial and of another robot;
 // trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]);
 // stuck-reader: once past tick N, a keep-all PlantState reader with an 8-sample history that
-//   never takes (a tool that stopped), in the default partition, as "stuck-tool", for 10 s.
+//   never takes (a tool that stopped), in the default partition, as "stuck-tool", for 10 s;
+// watch: once trial T is past tick N, sends SIGKILL to --kill's PID (the test's chosen victim,
+//   at once, with no test-side polling in between) and says which trial and tick it saw.
 // Prints what it wrote and exits 0; 1 when it saw no Acceleration that far (--wait-s, 60 s)
 // or DDS refused it an entity (DDS Security: no credentials, no permission).
+#include <signal.h>
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -30,11 +34,14 @@ struct Options {
   uint32_t robot = 0;
   std::string what;
   uint32_t after_tick = 200;
+  uint32_t trial = 0;  // the first trial to look at
+  pid_t kill_pid = 0;
   int wait_s = 60;
 };
 
 // The (trial, tick) of the launch's newest Acceleration sample for the robot once past
-// --after-tick, within --wait-s; nullopt (said on stderr) when the launch got not that far.
+// --after-tick of trial --trial or a later one, within --wait-s; nullopt (said on stderr) when the launch got not that
+// far.
 std::optional<std::pair<uint32_t, uint32_t>> await_start(quell::dds::Participant& participant,
                                                          const quell::dds::Topic<quell_Acceleration>& topic,
                                                          const Options& o) {
@@ -50,7 +57,8 @@ std::optional<std::pair<uint32_t, uint32_t>> await_start(quell::dds::Participant
   while (!seen && std::chrono::steady_clock::now() < deadline) {
     waitset.wait_until(std::chrono::steady_clock::now() + 50ms);
     reader.take_each([&](const quell_Acceleration& a, const dds_sample_info_t& info) {
-      if (info.valid_data && a.robot == o.robot && a.tick >= o.after_tick) seen = {a.trial, a.tick};
+      if (info.valid_data && a.robot == o.robot && a.trial >= o.trial && a.tick >= o.after_tick)
+        seen = {a.trial, a.tick};
     });
   }
   waitset.detach(condition.handle());
@@ -132,6 +140,20 @@ int inject_trial(const Options& o, quell::dds::Participant& participant) {
   return 0;
 }
 
+int watch(const Options& o, quell::dds::Participant& participant) {
+  const quell::dds::Topic<quell_Acceleration> topic(participant);
+  const auto at = await_start(participant, topic, o);
+  if (!at) return 1;
+  if (o.kill_pid > 0 && ::kill(o.kill_pid, SIGKILL) != 0) {
+    std::cerr << "topic_injector: could not kill " << o.kill_pid << std::endl;
+    return 1;
+  }
+  std::cout << "topic_injector: trial " << at->first << " at tick " << at->second;
+  if (o.kill_pid > 0) std::cout << ": killed " << o.kill_pid;
+  std::cout << std::endl;
+  return 0;
+}
+
 constexpr auto kStuckFor = 10s;  // the plant's writer is held back 2 s, then the launch ends
 
 int hold_a_stuck_reader(const Options& o, quell::dds::Participant& participant) {
@@ -157,13 +179,18 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--domain", o.domain)->required();
   app.add_option("--robot", o.robot);
-  app.add_option("--what", o.what)->required()->check(CLI::IsMember({"acceleration", "trial", "stuck-reader"}));
+  app.add_option("--what", o.what)
+      ->required()
+      ->check(CLI::IsMember({"acceleration", "trial", "stuck-reader", "watch"}));
   app.add_option("--after-tick", o.after_tick);
+  app.add_option("--trial", o.trial, "the first trial whose ticks count");
+  app.add_option("--kill", o.kill_pid, "watch: the process to SIGKILL once there")->check(CLI::PositiveNumber);
   app.add_option("--wait-s", o.wait_s, "how long to wait for the launch's Acceleration [s]");
   CLI11_PARSE(app, argc, argv);
   try {
     quell::dds::Participant participant(o.domain, "injector");
     if (o.what == "stuck-reader") return hold_a_stuck_reader(o, participant);
+    if (o.what == "watch") return watch(o, participant);
     return o.what == "trial" ? inject_trial(o, participant) : inject_acceleration(o, participant);
   } catch (const std::exception& e) {
     std::cerr << "topic_injector: " << e.what() << std::endl;
