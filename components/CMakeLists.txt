@@ -1,5 +1,6 @@
 add_subdirectory(base)
 add_subdirectory(dds)
+add_subdirectory(robot)
 add_subdirectory(plant)
 add_subdirectory(motion)
 add_subdirectory(shaper)

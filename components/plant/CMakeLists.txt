@@ -1,19 +1,14 @@
-# The plant: the flexible-joint robot model (the paper's eq. 1 to eq. 14) and its CVODE integration.
+# The plant: the simulator that integrates the robot's model (components/robot) with CVODE, the
+# plant's configuration file, and its node.
 add_library(quell_plant
-  src/stiffness.cpp
-  src/params.cpp
-  src/model.cpp
-  src/analysis.cpp
   src/integrator.cpp
   src/simulation.cpp
   src/config.cpp)
 target_include_directories(quell_plant PUBLIC include)
-target_link_libraries(quell_plant PUBLIC Eigen3::Eigen quell_base PRIVATE SUNDIALS::cvode_shared quell_warnings)
+target_link_libraries(quell_plant PUBLIC quell_robot Eigen3::Eigen quell_base PRIVATE SUNDIALS::cvode_shared quell_warnings)
 quell_assert_no_middleware(quell_plant)
 
 add_executable(quell_plant_test
-  test/stiffness_test.cpp
-  test/model_test.cpp
   test/integrator_test.cpp
   test/tuning_test.cpp
   test/config_test.cpp)

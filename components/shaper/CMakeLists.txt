@@ -9,12 +9,12 @@ quell_assert_no_middleware(quell_impulses)
 
 add_library(quell_shaper src/frequency_map.cpp)
 target_include_directories(quell_shaper PUBLIC include)
-target_link_libraries(quell_shaper PUBLIC quell_impulses quell_servo quell_plant PRIVATE quell_warnings)
+target_link_libraries(quell_shaper PUBLIC quell_impulses quell_servo quell_robot PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_shaper)
 
 add_library(quell_trial_shaper node/trial_shaper.cpp)
 target_include_directories(quell_trial_shaper PUBLIC node)
-target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_impulses quell_motion quell_plant quell_topics PRIVATE quell_warnings)
+target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_impulses quell_motion quell_robot quell_topics PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test
   test/impulses_test.cpp

@@ -67,7 +67,7 @@ BENCHMARK(BM_ListUpdate);
 // The frequency map of trajectory 2 at 120 kg (conventional IST's mean and TVIST's T2(t)):
 // the closed loop linearised on its 2° grid, made once per IST or TVIST trial, between trials.
 void BM_FrequencyMapTrajectory2(benchmark::State& state) {
-  auto robot = quell::plant::RobotParams::defaults();
+  auto robot = quell::robot::RobotParams::defaults();
   robot.payload_kg = 120;
   const auto servo = quell::servo::ServoParams::defaults();
   const auto points = quell::motion::table3_trajectory(2).points_rad;

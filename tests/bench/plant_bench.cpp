@@ -5,20 +5,20 @@
 #include <cmath>
 #include <numbers>
 
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/analysis.hpp"
 #include "quell/plant/simulation.hpp"
 
 namespace {
 
-using quell::plant::Vector3;
+using quell::robot::Vector3;
 
 Vector3 deg(double a, double b, double c) { return Vector3(a, b, c) * (std::numbers::pi / 180.0); }
 
 void BM_PlantRightHandSide(benchmark::State& state) {
-  const quell::plant::RobotModel model(quell::plant::RobotParams::defaults());
-  quell::plant::State x = model.equilibrium(deg(0, 57, 36));
+  const quell::robot::RobotModel model(quell::robot::RobotParams::defaults());
+  quell::robot::State x = model.equilibrium(deg(0, 57, 36));
   x.segment<3>(9) << 0.1, -0.2, 0.3;
-  quell::plant::State dx;
+  quell::robot::State dx;
   for (auto _ : state) {
     model.derivative(x, Vector3(1, 2, 3), dx);
     benchmark::DoNotOptimize(dx);
@@ -27,15 +27,15 @@ void BM_PlantRightHandSide(benchmark::State& state) {
 BENCHMARK(BM_PlantRightHandSide);
 
 void BM_PlantStateJacobianFiniteDifference(benchmark::State& state) {
-  const quell::plant::RobotModel model(quell::plant::RobotParams::defaults());
-  const quell::plant::State x = model.equilibrium(deg(0, 57, 36));
-  for (auto _ : state) benchmark::DoNotOptimize(quell::plant::state_jacobian(model, x, Vector3(1, 2, 3)));
+  const quell::robot::RobotModel model(quell::robot::RobotParams::defaults());
+  const quell::robot::State x = model.equilibrium(deg(0, 57, 36));
+  for (auto _ : state) benchmark::DoNotOptimize(quell::robot::state_jacobian(model, x, Vector3(1, 2, 3)));
 }
 BENCHMARK(BM_PlantStateJacobianFiniteDifference);
 
 void BM_PlantAnalyticJacobian(benchmark::State& state) {
-  const quell::plant::RobotModel model(quell::plant::RobotParams::defaults());
-  quell::plant::State x = model.equilibrium(deg(0, 57, 36));
+  const quell::robot::RobotModel model(quell::robot::RobotParams::defaults());
+  quell::robot::State x = model.equilibrium(deg(0, 57, 36));
   x.segment<3>(9) << 0.1, -0.2, 0.3;
   Eigen::Matrix<double, 12, 12> J;
   for (auto _ : state) {
@@ -55,7 +55,7 @@ void BM_PlantTick(benchmark::State& state) {
   tol.link_angle_rad *= scale;
   tol.motor_rate_rad_s *= scale;
   tol.link_rate_rad_s *= scale;
-  quell::plant::PlantSimulation sim(quell::plant::RobotParams::defaults(), deg(0, 57, 36), 1e-3, tol);
+  quell::plant::PlantSimulation sim(quell::robot::RobotParams::defaults(), deg(0, 57, 36), 1e-3, tol);
   const Vector3 hold = sim.holding_torque();
   long ticks = 0;
   for (auto _ : state) {

@@ -6,7 +6,7 @@
 # layer) it made the whole sanitized suite about a quarter slower (comparison tracing).
 set(quell_fuzzed_sources
   components/base/src/config.cpp components/dds/src/validate.cpp components/dds/src/tick_sequence.cpp
-  components/plant/src/config.cpp components/plant/src/params.cpp components/accel/src/config.cpp
+  components/plant/src/config.cpp components/robot/src/params.cpp components/accel/src/config.cpp
   components/motion/src/trajectory.cpp components/motion/src/trajectory_file.cpp)
 foreach(source ${quell_fuzzed_sources})
   get_filename_component(directory ${PROJECT_SOURCE_DIR}/${source} DIRECTORY)

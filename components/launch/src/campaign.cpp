@@ -7,7 +7,7 @@
 
 #include "quell/digest.hpp"
 #include "quell/lockstep/session.hpp"
-#include "quell/plant/model.hpp"
+#include "quell/robot/model.hpp"
 #include "quell/shaper/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 
@@ -61,7 +61,7 @@ Campaign::Campaign(CampaignConfig config)
   }
   const double record = trajectory_.duration() + config_.residual_window_s + config_.record_after_window_s;
   tick_count_ = static_cast<uint32_t>(std::ceil(record / config_.dt_s - 1e-9)) + 1;
-  const plant::RobotModel model(config_.robot_params.with_payload(config_.payload_kg));
+  const robot::RobotModel model(config_.robot_params.with_payload(config_.payload_kg));
   const Vector3 final_pose = config_.trajectory.points_rad.back();
   jacobian_final_ = model.kinematics(final_pose, Vector3::Zero()).J;
   theta1_final_ = final_pose[0];

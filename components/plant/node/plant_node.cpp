@@ -25,7 +25,7 @@
 
 namespace {
 
-using quell::plant::Vector3;
+using quell::robot::Vector3;
 
 template <std::size_t N>
 void copy(const Vector3& v, double (&out)[N]) {

@@ -8,10 +8,17 @@
 #include <numbers>
 
 #include "poses.hpp"
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/analysis.hpp"
 
 namespace quell::plant {
 namespace {
+
+// The model's linearisation, which these tests hold the simulation against.
+using robot::Mode;
+using robot::modes_at;
+using robot::Motors;
+using robot::swing_frequency_motor_held;
+using robot::zero_crossing_frequency;
 
 RobotParams undamped() {
   RobotParams p = RobotParams::defaults();

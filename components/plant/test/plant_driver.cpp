@@ -62,8 +62,8 @@ int servo(const Options& o) {
   try {
     while (auto trial = session.await_trial()) {
       // The holding torque, as the plant computes it, from the same library.
-      const auto params = quell::plant::RobotParams::defaults().with_payload(trial->payload_kg);
-      const quell::plant::Vector3 start(trial->points_rad[0][0], trial->points_rad[0][1], trial->points_rad[0][2]);
+      const auto params = quell::robot::RobotParams::defaults().with_payload(trial->payload_kg);
+      const quell::robot::Vector3 start(trial->points_rad[0][0], trial->points_rad[0][1], trial->points_rad[0][2]);
       const quell::plant::PlantSimulation reference(params, start, trial->dt_s);
       state_in.await_matched();
       state_in.start_trial(trial->number, trial->tick_count);

@@ -1,7 +1,7 @@
 // Poses of the plant tests, written in degrees.
 #pragma once
 
-#include "quell/plant/model.hpp"
+#include "quell/plant/robot.hpp"
 #include "quell/units.hpp"
 
 namespace quell::plant {

@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
                                              quell::lockstep::WriteFrom::kListener);
     quell::lockstep::TicksOnArrival on_arrival({command_in.reader().handle(), state_in.reader().handle()});
     return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
-      const quell::plant::RobotModel model(plant.robot.with_payload(trial.payload_kg));
+      const quell::robot::RobotModel model(plant.robot.with_payload(trial.payload_kg));
       quell::servo::Servo servo(gains, model, trial.dt_s);
       quell::enter_trial(session, trial, torque_out, command_in, state_in);
       // The inputs wake no waitset: their samples are taken in the listener.

@@ -6,9 +6,9 @@
 
 namespace quell::servo {
 
-std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const plant::RobotModel& model,
+std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const robot::RobotModel& model,
                                               const Vector3& theta, double dt_s, double gain_scale) {
-  const auto lin = plant::discretize_at(model, theta, dt_s);
+  const auto lin = robot::discretize_at(model, theta, dt_s);
   // Deviations: Δτ = −K_v K_p Δθ_m − K_v Δθ̇_m + ΔI;  ΔI⁺ = ΔI + K_i dt (−K_p Δθ_m − Δθ̇_m).
   Eigen::Matrix<double, 3, 12> K = Eigen::Matrix<double, 3, 12>::Zero();
   Eigen::Matrix<double, 3, 12> C = Eigen::Matrix<double, 3, 12>::Zero();

@@ -5,7 +5,7 @@
 
 namespace quell::servo {
 
-Servo::Servo(ServoParams params, const plant::RobotModel& model, double dt_s)
+Servo::Servo(ServoParams params, const robot::RobotModel& model, double dt_s)
     : params_(std::move(params)), model_(model), dt_(dt_s) {
   if (!(dt_s > 0)) throw std::invalid_argument("servo: dt must be positive");
   for (const auto& g : params_.axes) {
@@ -28,7 +28,7 @@ Vector3 Servo::motor_reference(const Vector3& u) const {
 ServoOutput Servo::update(const motion::JointSample& reference, const Vector3& theta_m, const Vector3& theta_m_dot) {
   const Vector3& u = reference.position_rad;
   const Vector3 gravity = model_.gravity(u);
-  const plant::Matrix3 inertia = model_.inertia(u);
+  const robot::Matrix3 inertia = model_.inertia(u);
   const Vector3 motor_ref = motor_reference(u);
   ServoOutput out;
   for (int i = 0; i < 3; ++i) {

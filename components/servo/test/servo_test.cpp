@@ -9,20 +9,20 @@
 #include <numbers>
 
 #include "quell/servo/analysis.hpp"
-#include "quell/servo/closed_loop.hpp"
+#include "closed_loop.hpp"
 #include "quell/units.hpp"
 
 namespace quell::servo {
 namespace {
 
-plant::RobotParams with_payload(double kg) {
-  auto p = plant::RobotParams::defaults();
+robot::RobotParams with_payload(double kg) {
+  auto p = robot::RobotParams::defaults();
   p.payload_kg = kg;
   return p;
 }
 
 TEST(Servo, TorqueLimitAndAntiWindup) {
-  const plant::RobotModel model(with_payload(0));
+  const robot::RobotModel model(with_payload(0));
   Servo servo(ServoParams::defaults(), model, 1e-3);
   motion::JointSample far;
   far.position_rad = Vector3(0.5, 57 * kDeg, 36 * kDeg);  // 0.5 rad away on the swing axis
@@ -40,12 +40,12 @@ TEST(Servo, TorqueLimitAndAntiWindup) {
 }
 
 TEST(Servo, HoldsTheEquilibriumWithGravityFeedforwardAlone) {
-  const plant::RobotModel model(with_payload(120));
+  const robot::RobotModel model(with_payload(120));
   Servo servo(ServoParams::defaults(), model, 1e-3);
   const Vector3 theta(0.1, 57 * kDeg, 36 * kDeg);
   motion::JointSample ref;
   ref.position_rad = theta;
-  const plant::State rest = model.equilibrium(theta);
+  const robot::State rest = model.equilibrium(theta);
   const ServoOutput out = servo.update(ref, rest.segment<3>(0), Vector3::Zero());
   for (int i = 0; i < 3; ++i) {
     const auto& d = model.params().drives[i];
@@ -63,7 +63,7 @@ TEST(ServoClosedLoop, StableWithMarginEverywhere) {
   int checked = 0;
   double worst_zeta = 1, worst_radius = 0;
   for (double payload : {0.0, 60.0, 120.0}) {
-    const plant::RobotModel model(with_payload(payload));
+    const robot::RobotModel model(with_payload(payload));
     for (double t2 = 0; t2 <= 150; t2 += 15) {
       for (double t3 = -60; t3 <= 75; t3 += 15) {
         const double fold = (t2 - t3) * kDeg;
@@ -92,10 +92,10 @@ TEST(ServoClosedLoop, StableWithMarginEverywhere) {
 double motor_held_ring(double deflection_rad) {
   auto p = with_payload(120);
   p.drives[0].motor_inertia_kgm2 = 1e9;  // a motor that does not move
-  const plant::RobotModel model(p);
+  const robot::RobotModel model(p);
   const Vector3 theta(0, 57 * kDeg, 36 * kDeg);
-  const plant::State rest = model.equilibrium(theta);
-  plant::State x = rest;
+  const robot::State rest = model.equilibrium(theta);
+  robot::State x = rest;
   x[3] -= deflection_rad;
   plant::Integrator integrator(model, x);
   Vector3 hold;
@@ -108,7 +108,7 @@ double motor_held_ring(double deflection_rad) {
     integrator.advance(hold, 1e-3);
     swing.push_back(integrator.state()[3] - theta[0]);
   }
-  return plant::zero_crossing_frequency(swing, 1e-3);
+  return robot::zero_crossing_frequency(swing, 1e-3);
 }
 
 // The swing axis's residual vibration after a 60° move in 1 s under the servo rings within
@@ -127,7 +127,7 @@ TEST(ServoClosedLoop, SwingResidualStaysTheMotorHeldMode) {
     deflection.push_back(s.motor_angle_rad[0] / 120.0 - s.link_angle_rad[0]);
     peak = std::max(peak, std::abs(deflection.back()));
   }
-  const double closed = plant::zero_crossing_frequency(deflection, 1e-3);
+  const double closed = robot::zero_crossing_frequency(deflection, 1e-3);
   const double held = motor_held_ring(peak);
   std::printf("swing residual under the servo: %.3f Hz from %.2f mrad; motor held from the same deflection: %.3f Hz\n",
               closed, peak * 1e3, held);
@@ -139,10 +139,10 @@ TEST(ServoClosedLoop, SwingResidualStaysTheMotorHeldMode) {
 // motor-held swing mode.
 TEST(ServoClosedLoop, LinearSwingModeWithinTenPercentOfMotorHeld) {
   for (double payload : {0.0, 60.0, 120.0}) {
-    const plant::RobotModel model(with_payload(payload));
+    const robot::RobotModel model(with_payload(payload));
     for (auto [t2, t3] : std::vector<std::pair<double, double>>{{90, 0}, {57, 36}, {26, 0}, {132, 14}, {70, -20}}) {
       const Vector3 theta(0, t2 * kDeg, t3 * kDeg);
-      const double held = plant::swing_frequency_motor_held(model, theta, 0.0);
+      const double held = robot::swing_frequency_motor_held(model, theta, 0.0);
       double closed = 0;
       for (const auto& p : closed_loop_poles(ServoParams::defaults(), model, theta, 1e-3)) {
         if (p.swing_share > 0.9 && p.frequency_hz > 0.5) {

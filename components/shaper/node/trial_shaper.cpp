@@ -47,7 +47,7 @@ ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
 }
 }  // namespace
 
-TrialShaper::TrialShaper(const quell_Trial& trial, const plant::RobotParams& robot, const servo::ServoParams& servo)
+TrialShaper::TrialShaper(const quell_Trial& trial, const robot::RobotParams& robot, const servo::ServoParams& servo)
     : trajectory_(trajectory_of(trial)), dt_(trial.dt_s) {
   std::array<ImpulseSequence, 3> axes;
   Vector3 anchor = Vector3::Zero();

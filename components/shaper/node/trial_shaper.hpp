@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "Trial.h"
-#include "quell/plant/params.hpp"
+#include "quell/robot/params.hpp"
 #include "quell/shaper/frequency_map.hpp"
 #include "quell/shaper/shaped_reference.hpp"
 
@@ -20,7 +20,7 @@ motion::TrajectorySpec trajectory_of(const quell_Trial& trial);
 class TrialShaper {
  public:
   // `robot` and `servo` are what the frequency map is computed from (TVIST).
-  TrialShaper(const quell_Trial& trial, const plant::RobotParams& robot, const servo::ServoParams& servo);
+  TrialShaper(const quell_Trial& trial, const robot::RobotParams& robot, const servo::ServoParams& servo);
 
   // The command of `tick`; `previous_link_angles` are PlantState(tick−1)'s (absent for tick 0).
   motion::JointSample command(uint32_t tick, const std::optional<Vector3>& previous_link_angles);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/analysis.hpp"
 #include "quell/servo/analysis.hpp"
 
 namespace quell::shaper {
@@ -14,7 +14,7 @@ constexpr double kStep = 2.0 * std::numbers::pi / 180.0;
 constexpr double kMapAmplitude = 3e-3;  // [rad] of spring deflection
 
 // The closed loop's lightly damped modes at (θ2, θ3): the swing mode, and the two arm modes.
-Eigen::Vector3d closed_loop_modes(const plant::RobotModel& model, const servo::ServoParams& servo, double dt,
+Eigen::Vector3d closed_loop_modes(const robot::RobotModel& model, const servo::ServoParams& servo, double dt,
                                   double theta2, double theta3) {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
   int arm = 0;
@@ -30,7 +30,7 @@ Eigen::Vector3d closed_loop_modes(const plant::RobotModel& model, const servo::S
 }
 }  // namespace
 
-FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt,
+FrequencyMap::FrequencyMap(const robot::RobotParams& robot, const servo::ServoParams& servo, double dt,
                            const Eigen::Vector3d& final_pose, const Eigen::Vector3d& anchor_hz, double t2_min,
                            double t2_max, double t3_min, double t3_max)
     : anchor_hz_(anchor_hz), t2_min_(t2_min - kStep), t3_min_(t3_min - kStep), step_(kStep) {
@@ -38,12 +38,12 @@ FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoPa
   // of kMapAmplitude (harmonic balance), not at zero deflection: a harmonic drive that gravity
   // unloads (θ2 at 90°) is soft only for vibrations far smaller than a move leaves, and the
   // small-signal stiffness would put a sharp dip into the map there.
-  plant::RobotParams linear = robot;
+  robot::RobotParams linear = robot;
   for (auto& d : linear.drives) {
-    const double k = plant::effective_stiffness(d.stiffness, kMapAmplitude);
+    const double k = robot::effective_stiffness(d.stiffness, kMapAmplitude);
     d.stiffness.k_low_Nm_rad = d.stiffness.k_high_Nm_rad = k;
   }
-  const plant::RobotModel model(linear);
+  const robot::RobotModel model(linear);
   n2_ = static_cast<int>(std::ceil((t2_max + kStep - t2_min_) / step_)) + 1;
   n3_ = static_cast<int>(std::ceil((t3_max + kStep - t3_min_) / step_)) + 1;
   grid_.resize(static_cast<std::size_t>(n2_ * n3_));
@@ -73,11 +73,11 @@ FrequencyMap::JointRange FrequencyMap::range_of(const std::vector<Eigen::Vector3
   return r;
 }
 
-FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+FrequencyMap::FrequencyMap(const robot::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
                            const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& anchor_hz)
     : FrequencyMap(robot, servo, dt_s, points.back(), anchor_hz, range_of(points)) {}
 
-FrequencyMap::FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+FrequencyMap::FrequencyMap(const robot::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
                            const Eigen::Vector3d& final_pose, const Eigen::Vector3d& anchor_hz, const JointRange& r)
     : FrequencyMap(robot, servo, dt_s, final_pose, anchor_hz, r.t2_lo, r.t2_hi, r.t3_lo, r.t3_hi) {}
 

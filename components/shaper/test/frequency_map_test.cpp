@@ -9,7 +9,7 @@ namespace quell::shaper {
 namespace {
 
 TEST(FrequencyMap, AnchoredAtTheFinalPoseAndSmoothAlongTrajectoryTwo) {
-  auto robot = plant::RobotParams::defaults();
+  auto robot = robot::RobotParams::defaults();
   robot.payload_kg = 120;
   const motion::Trajectory traj(motion::table3_trajectory(2));
   const auto& pts = traj.spec().points_rad;

@@ -16,7 +16,7 @@
 #include "quell/learner/measures.hpp"
 #include "quell/learner/mlist.hpp"
 #include "quell/motion/trajectory.hpp"
-#include "quell/plant/params.hpp"
+#include "quell/robot/params.hpp"
 #include "quell/servo/servo.hpp"
 
 namespace quell::launch {
@@ -49,7 +49,7 @@ struct CampaignConfig {
   double residual_window_s = 1.5;      // t_f − t_i
   double record_after_window_s = 0.5;  // recorded past t_f
   std::vector<std::string> modes;      // after the baseline: ist, tvist, zv, ...
-  plant::RobotParams robot_params = plant::RobotParams::defaults();
+  robot::RobotParams robot_params = robot::RobotParams::defaults();
   servo::ServoParams servo = servo::ServoParams::defaults();  // for the frequency map
   std::string deployment = "processes";
   uint32_t list_trials = 10;             // LIST's trial budget, its final trial included

@@ -6,7 +6,7 @@
 
 #include "quell/config.hpp"
 #include "quell/plant/integrator.hpp"
-#include "quell/plant/params.hpp"
+#include "quell/plant/robot.hpp"
 
 namespace quell::plant {
 

@@ -7,7 +7,7 @@
 #include <array>
 #include <memory>
 
-#include "quell/plant/model.hpp"
+#include "quell/plant/robot.hpp"
 
 namespace quell::plant {
 

@@ -5,7 +5,7 @@
 #include <complex>
 #include <vector>
 
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/analysis.hpp"
 #include "quell/servo/servo.hpp"
 
 namespace quell::servo {
@@ -19,7 +19,7 @@ struct ClosedLoopPole {
 
 // Poles of the 15-state closed loop (12 plant states, 3 velocity integrators), sorted by
 // frequency. `gain_scale` multiplies every loop gain (K_p, K_v, K_i), for gain margins.
-std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const plant::RobotModel& model,
+std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const robot::RobotModel& model,
                                               const Vector3& theta, double dt_s, double gain_scale = 1.0);
 
 // Largest |z|: below 1 is stable.

@@ -14,7 +14,7 @@
 #include <array>
 
 #include "quell/motion/trajectory.hpp"
-#include "quell/plant/model.hpp"
+#include "quell/robot/model.hpp"
 
 namespace quell::servo {
 
@@ -43,7 +43,7 @@ class Servo {
  public:
   // `model` gives what a real controller knows of its robot: gear ratios, motor inertias,
   // the link inertia's diagonal, gravity and the drive's stiffness curve.
-  Servo(ServoParams params, const plant::RobotModel& model, double dt_s);
+  Servo(ServoParams params, const robot::RobotModel& model, double dt_s);
 
   // One tick: reference (shaped link-side position, velocity, acceleration) and measured
   // motor angles and rates → motor torques.
@@ -58,7 +58,7 @@ class Servo {
 
  private:
   ServoParams params_;
-  const plant::RobotModel& model_;
+  const robot::RobotModel& model_;
   double dt_;
   Vector3 integral_ = Vector3::Zero();
 };

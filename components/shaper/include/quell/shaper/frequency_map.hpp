@@ -12,7 +12,7 @@
 #include <array>
 #include <vector>
 
-#include "quell/plant/model.hpp"
+#include "quell/robot/model.hpp"
 #include "quell/servo/servo.hpp"
 
 namespace quell::shaper {
@@ -20,12 +20,12 @@ namespace quell::shaper {
 class FrequencyMap {
  public:
   // `anchor_hz[i]` ≤ 0: axis i has no identified mode; its frequency is reported as 0.
-  FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+  FrequencyMap(const robot::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
                const Eigen::Vector3d& final_pose_rad, const Eigen::Vector3d& anchor_hz, double theta2_min,
                double theta2_max, double theta3_min, double theta3_max);
 
   // The same over the range of θ2, θ3 that `trajectory`'s points span, anchored at its last point.
-  FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+  FrequencyMap(const robot::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
                const std::vector<Eigen::Vector3d>& trajectory_points, const Eigen::Vector3d& anchor_hz);
 
   [[nodiscard]] Eigen::Vector3d frequency_hz(const Eigen::Vector3d& theta) const;
@@ -35,7 +35,7 @@ class FrequencyMap {
     double t2_lo = 10, t2_hi = -10, t3_lo = 10, t3_hi = -10;
   };
   static JointRange range_of(const std::vector<Eigen::Vector3d>& points);
-  FrequencyMap(const plant::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
+  FrequencyMap(const robot::RobotParams& robot, const servo::ServoParams& servo, double dt_s,
                const Eigen::Vector3d& final_pose_rad, const Eigen::Vector3d& anchor_hz, const JointRange& range);
 
   [[nodiscard]] Eigen::Vector3d lookup(double theta2, double theta3) const;  // swing, arm low, arm high

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "quell/plant/model.hpp"
+#include "quell/robot/model.hpp"
 
-namespace quell::plant {
+namespace quell::robot {
 
 using Matrix12 = Eigen::Matrix<double, 12, 12>;
 
@@ -52,4 +52,4 @@ double zero_crossing_frequency(const std::vector<double>& signal, double dt_s);
 // divided by a (harmonic balance); k(0) at a = 0.
 double effective_stiffness(const Stiffness& spring, double amplitude_rad);
 
-}  // namespace quell::plant
+}  // namespace quell::robot

@@ -1,4 +1,4 @@
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/analysis.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace quell::plant {
+namespace quell::robot {
 
 Matrix12 state_jacobian(const RobotModel& model, const State& x, const Vector3& tau) {
   Matrix12 A;
@@ -106,4 +106,4 @@ double swing_frequency_motor_held(const RobotModel& model, const Vector3& theta,
   return std::sqrt(k / model.inertia(theta)(0, 0)) / (2 * std::numbers::pi);
 }
 
-}  // namespace quell::plant
+}  // namespace quell::robot

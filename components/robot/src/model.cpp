@@ -1,9 +1,9 @@
-#include "quell/plant/model.hpp"
+#include "quell/robot/model.hpp"
 
 #include <array>
 #include <cmath>
 
-namespace quell::plant {
+namespace quell::robot {
 
 RobotModel::RobotModel(RobotParams params) : params_(std::move(params)) {}
 
@@ -275,4 +275,4 @@ State RobotModel::equilibrium(const Vector3& theta) const {
   return x;
 }
 
-}  // namespace quell::plant
+}  // namespace quell::robot

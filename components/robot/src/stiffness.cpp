@@ -1,9 +1,9 @@
-#include "quell/plant/stiffness.hpp"
+#include "quell/robot/stiffness.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace quell::plant {
+namespace quell::robot {
 
 double Stiffness::torque(double d) const {
   return k_high_Nm_rad * d - (k_high_Nm_rad - k_low_Nm_rad) * transition_rad * std::atan(d / transition_rad);
@@ -31,4 +31,4 @@ double Stiffness::deflection_for(double torque_Nm) const {
   throw std::runtime_error("Stiffness::deflection_for: no convergence for torque " + std::to_string(torque_Nm));
 }
 
-}  // namespace quell::plant
+}  // namespace quell::robot

@@ -13,7 +13,7 @@
 // part: its frequency drops as the amplitude decays (paper section 4.1).
 #pragma once
 
-namespace quell::plant {
+namespace quell::robot {
 
 struct Stiffness {
   double k_low_Nm_rad = 0;    // stiffness at zero deflection
@@ -27,4 +27,4 @@ struct Stiffness {
   [[nodiscard]] double deflection_for(double torque_Nm) const;
 };
 
-}  // namespace quell::plant
+}  // namespace quell::robot

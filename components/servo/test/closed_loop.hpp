@@ -18,7 +18,7 @@ struct ClosedLoopRun {
 };
 
 // Runs `ticks` ticks of `reference(t)` from rest at `reference(0)`'s position.
-ClosedLoopRun run_closed_loop(const plant::RobotParams& robot, const ServoParams& servo,
+ClosedLoopRun run_closed_loop(const robot::RobotParams& robot, const ServoParams& servo,
                               const std::function<motion::JointSample(double)>& reference, uint32_t ticks,
                               double dt_s = 1e-3);
 

@@ -20,9 +20,9 @@
 
 #include <Eigen/Dense>
 
-#include "quell/plant/params.hpp"
+#include "quell/robot/params.hpp"
 
-namespace quell::plant {
+namespace quell::robot {
 
 using Vector3 = Eigen::Vector3d;
 using Matrix3 = Eigen::Matrix3d;
@@ -78,4 +78,4 @@ class RobotModel {
   RobotParams params_;
 };
 
-}  // namespace quell::plant
+}  // namespace quell::robot

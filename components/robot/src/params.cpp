@@ -1,6 +1,6 @@
-#include "quell/plant/params.hpp"
+#include "quell/robot/params.hpp"
 
-namespace quell::plant {
+namespace quell::robot {
 
 RobotParams RobotParams::defaults() {
   RobotParams p;
@@ -29,4 +29,4 @@ RobotParams RobotParams::defaults() {
   return p;
 }
 
-}  // namespace quell::plant
+}  // namespace quell::robot

@@ -5,9 +5,9 @@
 
 #include <array>
 
-#include "quell/plant/stiffness.hpp"
+#include "quell/robot/stiffness.hpp"
 
-namespace quell::plant {
+namespace quell::robot {
 
 // Link geometry and mass (Table 1), uniform links (the paper's assumption under eq. 7).
 struct LinkParams {
@@ -54,4 +54,4 @@ struct RobotParams {
   }
 };
 
-}  // namespace quell::plant
+}  // namespace quell::robot

@@ -1,9 +1,7 @@
 // The equations of motion against the paper's numbers and against themselves: inertia values,
 // derivatives and kinematics by finite differences, and the power balance that ties the
 // Coriolis and gravity terms to the Lagrangian.
-#include "quell/plant/model.hpp"
-
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +9,7 @@
 #include <numbers>
 #include "poses.hpp"
 
-namespace quell::plant {
+namespace quell::robot {
 namespace {
 
 const std::vector<Vector3>& configurations() {
@@ -119,7 +117,17 @@ TEST(RobotModel, AnalyticJacobianMatchesFiniteDifferences) {
     const Vector3 tau(1.0, -2.0, 3.0);
     Eigen::Matrix<double, 12, 12> analytic;
     model.jacobian(x, tau, analytic);
-    const auto numeric = state_jacobian(model, x, tau);
+    // Central differences of derivative(), column by column.
+    Eigen::Matrix<double, 12, 12> numeric;
+    for (int j = 0; j < 12; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
+      State xp = x, xm = x, fp, fm;
+      xp[j] += h;
+      xm[j] -= h;
+      model.derivative(xp, tau, fp);
+      model.derivative(xm, tau, fm);
+      numeric.col(j) = (fp - fm) / (2 * h);
+    }
     for (int r = 0; r < 12; ++r) {
       for (int c = 0; c < 12; ++c) {
         EXPECT_NEAR(analytic(r, c), numeric(r, c), 1e-5 * (1.0 + std::abs(numeric(r, c)))) << r << "," << c;
@@ -210,4 +218,4 @@ TEST(RobotModel, TheEquilibriumIsAtRest) {
 }
 
 }  // namespace
-}  // namespace quell::plant
+}  // namespace quell::robot

@@ -1,8 +1,8 @@
-#include "quell/servo/closed_loop.hpp"
+#include "closed_loop.hpp"
 
 namespace quell::servo {
 
-ClosedLoopRun run_closed_loop(const plant::RobotParams& robot, const ServoParams& servo_params,
+ClosedLoopRun run_closed_loop(const robot::RobotParams& robot, const ServoParams& servo_params,
                               const std::function<motion::JointSample(double)>& reference, uint32_t ticks,
                               double dt_s) {
   plant::PlantSimulation plant(robot, reference(0.0).position_rad, dt_s);

@@ -1,10 +1,10 @@
-#include "quell/plant/stiffness.hpp"
+#include "quell/robot/stiffness.hpp"
 
 #include <gtest/gtest.h>
 
-#include "quell/plant/analysis.hpp"
+#include "quell/robot/analysis.hpp"
 
-namespace quell::plant {
+namespace quell::robot {
 namespace {
 
 const Stiffness kSpring{.k_low_Nm_rad = 2e5, .k_high_Nm_rad = 6e5, .transition_rad = 1e-3};
@@ -46,4 +46,4 @@ TEST(Stiffness, EffectiveStiffnessGrowsWithAmplitude) {
 }
 
 }  // namespace
-}  // namespace quell::plant
+}  // namespace quell::robot
