@@ -5,9 +5,9 @@
 # as a real controller knows its robot.
 add_library(quell_robot src/stiffness.cpp src/params.cpp src/model.cpp src/analysis.cpp)
 target_include_directories(quell_robot PUBLIC include)
-target_link_libraries(quell_robot PUBLIC Eigen3::Eigen quell_base PRIVATE quell_warnings)
+target_link_libraries(quell_robot PUBLIC Eigen3::Eigen PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_robot)
 
 add_executable(quell_robot_test test/stiffness_test.cpp test/model_test.cpp)
-target_link_libraries(quell_robot_test PRIVATE quell_robot quell_test_support quell_warnings)
+target_link_libraries(quell_robot_test PRIVATE quell_robot quell_base quell_test_support quell_warnings)
 gtest_discover_tests(quell_robot_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

@@ -27,7 +27,7 @@ int run(const quell::launch::LaunchConfig& config, const quell::launch::LaunchFl
     const auto chain = quell::launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     quell::launch::Campaign campaign(config.campaign);
     quell::launch::run_launch(config, campaign,
-                               [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
+                              [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
     return quell::kExitOk;
   } catch (const quell::ConfigError& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";

@@ -5,7 +5,7 @@ target_link_libraries(quell_plant_bench PRIVATE quell_plant benchmark::benchmark
 
 # A study: the plant's modes over poses and payloads (docs/model.md).
 add_executable(quell_frequency_map frequency_map.cpp)
-target_link_libraries(quell_frequency_map PRIVATE quell_robot quell_warnings)
+target_link_libraries(quell_frequency_map PRIVATE quell_robot quell_base quell_warnings)
 
 # A study: the lowest M any per-axis two-impulse shaper reaches on a launch configuration.
 add_executable(quell_shaper_floor shaper_floor.cpp)

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "quell/robot/analysis.hpp"
 #include "quell/plant/simulation.hpp"
+#include "quell/robot/analysis.hpp"
 
 namespace {
 

@@ -4,21 +4,65 @@
 //             (an axis with no impulses is not shaped); "csv" optional: the raw samples t,ax,ay,az
 //   answer:   {"M": ..., "M_axis": [...]}
 // Every trial has the same noise realisation (one index), so M depends on the shapers alone.
+// The trials run in this process, on the single-process chain, whatever --deployment says.
 //   quell_trial_server --trajectory 2 --payload 100 < requests > answers
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "direct.hpp"
-#include "quell/cli.hpp"
 #include "quell/launch/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
 #include "quell/node.hpp"
+
+namespace {
+
+struct Request {
+  std::array<quell_AxisShaper, 3> shapers{};
+  std::optional<std::string> csv;
+};
+
+// One request line: three FIRs (an empty one leaves its axis unshaped), non-negative
+// amplitudes; anything else is refused naming the request.
+Request parse_request(const std::string& line, int number) {
+  const std::string where = "request " + std::to_string(number) + ": ";
+  try {
+    const auto req = nlohmann::json::parse(line);
+    if (!req.is_object() || !req.contains("A") || !req.contains("T") || !req["A"].is_array() || !req["T"].is_array() ||
+        req["A"].size() != 3 || req["T"].size() != 3)
+      throw std::invalid_argument("needs \"A\" and \"T\", three lists each");
+    Request r;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& A = req["A"][i];
+      const auto& T = req["T"][i];
+      if (!A.is_array() || !T.is_array() || A.size() != T.size())
+        throw std::invalid_argument("axis " + std::to_string(i + 1) + " needs as many amplitudes as times");
+      quell::shaper::ImpulseSequence fir;
+      for (std::size_t k = 0; k < A.size(); ++k) {
+        const double a = A[k].get<double>();
+        if (!(a >= 0)) throw std::invalid_argument("axis " + std::to_string(i + 1) + " has a negative amplitude");
+        fir.push_back({a, T[k].get<double>()});
+      }
+      r.shapers[i] = fir.empty() ? quell::launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
+                                 : quell::launch::from_impulses(quell_SHAPER_MLIST, fir);
+    }
+    if (req.contains("csv")) r.csv = req["csv"].get<std::string>();
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(where + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + e.what());
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace quell;
@@ -27,6 +71,7 @@ int main(int argc, char** argv) {
   launch::add_launch_flags(app, flags);
   return run_program("quell_trial_server", app, argc, argv, [&] {
     auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    // The campaign runs its baseline first (it sets the window and M_none); one cheap mode after.
     config.campaign.modes = {"zv"};
     const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     launch::Campaign campaign(config.campaign);
@@ -39,32 +84,20 @@ int main(int argc, char** argv) {
                 campaign.window().length_s);
     std::fflush(stdout);
     std::string line;
-    while (std::getline(std::cin, line)) {
-      const auto req = nlohmann::json::parse(line);
-      if (!req.contains("A") || !req.contains("T") || req["A"].size() != 3 || req["T"].size() != 3)
-        throw std::invalid_argument("a request needs \"A\" and \"T\", three lists each: " + line);
-      std::array<quell_AxisShaper, 3> shapers{};
-      for (std::size_t i = 0; i < 3; ++i) {
-        const auto& A = req["A"][i];
-        const auto& T = req["T"][i];
-        if (A.size() != T.size())
-          throw std::invalid_argument("axis " + std::to_string(i + 1) + " has " + std::to_string(A.size()) +
-                                      " amplitudes and " + std::to_string(T.size()) + " times");
-        shaper::ImpulseSequence fir;
-        for (std::size_t k = 0; k < A.size(); ++k) fir.push_back({A[k].get<double>(), T[k].get<double>()});
-        shapers[i] = fir.empty() ? launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
-                                 : launch::from_impulses(quell_SHAPER_MLIST, fir);
-      }
-      const quell_Trial trial = campaign.make_trial(1000, "mlist", shapers);
+    for (int number = 1; std::getline(std::cin, line); ++number) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      const Request req = parse_request(line, number);
+      const quell_Trial trial = campaign.make_trial(1000, "mlist", req.shapers);
       const auto samples = execute(trial);
       const auto rec = campaign.measure_run(1000, "mlist", trial, samples);
-      if (req.contains("csv")) {
-        std::ofstream out(req["csv"].get<std::string>());
+      if (req.csv) {
+        std::ofstream out(*req.csv);
         out.precision(17);
         out << "t,ax,ay,az\n";
         for (std::size_t n = 0; n < samples.size(); ++n)
           out << static_cast<double>(n) * config.campaign.dt_s << ',' << samples[n][0] << ',' << samples[n][1] << ','
               << samples[n][2] << '\n';
+        if (!out.flush()) throw std::runtime_error("request " + std::to_string(number) + ": cannot write " + *req.csv);
       }
       std::printf("{\"M\": %.17g, \"M_axis\": [%.17g, %.17g, %.17g]}\n", rec.M, rec.M_axis[0], rec.M_axis[1],
                   rec.M_axis[2]);

@@ -6,8 +6,8 @@
 #include <signal.h>
 #include <sqlite3.h>
 
-#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -145,6 +145,8 @@ TEST_F(Faults, EachComponentKilledAtASeededTickResumesToTheUninterruptedEnd) {
     SCOPED_TRACE(component);
     // Trial 2 .. runs-2: the watcher is matched long before, and a launch killed there always
     // has trials left to resume. A trial has ~2000 ticks; the kill lands within its first 600.
+    // Should the watcher match late, it kills at that tick of the next trial: still one with a
+    // trial after it, and the checks below follow the trial it names.
     const auto k = std::uniform_int_distribution<std::size_t>(2, runs - 2)(random);
     const auto tick = std::uniform_int_distribution<int>(100, 600)(random);
     std::cout << component << ": kill -9 at tick " << tick << " of run " << k << "\n";
@@ -152,22 +154,38 @@ TEST_F(Faults, EachComponentKilledAtASeededTickResumesToTheUninterruptedEnd) {
     std::vector<std::string> args = learning;
     args.insert(args.end(), {"--deployment", "processes"});
     Child launch(launcher(out, args), {}, out + ".log");
+    // All five started under their own names (a spawned child shows the launcher's until its exec).
+    std::vector<pid_t> children;
+    const auto all_named = [&] {
+      children = children_of(launch.pid());
+      if (children.size() != 5) return false;
+      for (const char* c : {"plant", "servo", "shaper", "accel", "learner"})
+        if (child_named(launch.pid(), std::string("quell-") + c) <= 0) return false;
+      return true;
+    };
     const auto started_by = Clock::now() + 60s;
-    while (children_of(launch.pid()).size() < 5 && launch.running() && Clock::now() < started_by)
-      std::this_thread::sleep_for(10ms);
-    const auto children = children_of(launch.pid());
+    while (!all_named() && launch.running() && Clock::now() < started_by) std::this_thread::sleep_for(10ms);
     ASSERT_EQ(children.size(), 5u) << launch.log();
     const pid_t victim = child_named(launch.pid(), "quell-" + component);
-    ASSERT_GT(victim, 0);
+    ASSERT_GT(victim, 0) << launch.log();
     Child watcher(
         {built_program("topic_injector"), "--domain", std::to_string(iso.domain), "--what", "watch", "--trial",
          std::to_string(k), "--after-tick", std::to_string(tick), "--kill", std::to_string(victim)},
         {}, out + "-watcher.log");
     ASSERT_EQ(watcher.wait_for(120s), 0) << watcher.log() << launch.log();
-    const auto killed_at = Clock::now();
-    ASSERT_NE(watcher.log().find("topic_injector: trial " + std::to_string(k) + " at tick"), std::string::npos)
-        << "the kill landed in another trial than drawn\n"
+    // The trial and tick it killed at, and its steady clock then (CLOCK_MONOTONIC: one clock
+    // for every process of the machine, so the bound below starts at the kill itself).
+    unsigned killed_trial = 0, killed_tick = 0;
+    long long killed_ns = 0;
+    const auto line = watcher.log().find("topic_injector: trial ");
+    ASSERT_NE(line, std::string::npos) << watcher.log();
+    ASSERT_EQ(std::sscanf(watcher.log().c_str() + line, "topic_injector: trial %u at tick %u: killed %*d at %lld ns",
+                          &killed_trial, &killed_tick, &killed_ns),
+              3)
         << watcher.log();
+    EXPECT_GE(killed_trial, k);
+    ASSERT_LT(killed_trial, runs) << "no trial left to resume";
+    const Clock::time_point killed_at{std::chrono::nanoseconds(killed_ns)};
     const auto code = launch.wait_for(20s);
     const auto took = Clock::now() - killed_at;
     ASSERT_TRUE(code.has_value()) << "the launcher did not end";
@@ -179,7 +197,7 @@ TEST_F(Faults, EachComponentKilledAtASeededTickResumesToTheUninterruptedEnd) {
         << launch.log();
     for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
     const int stored = stored_runs(out);
-    EXPECT_EQ(stored, static_cast<int>(k)) << "runs 0 .. k-1 complete, run k not";
+    EXPECT_EQ(stored, static_cast<int>(killed_trial)) << "the runs before the killed one complete, it not";
 
     Child resume({QUELL_LAUNCH_BIN, "--resume", out, "--deployment", "processes"}, {}, out + "-resume.log");
     ASSERT_EQ(resume.wait_for(300s), 0) << resume.log();

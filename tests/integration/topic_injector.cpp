@@ -7,8 +7,9 @@
 // trial: once past tick N, the next Trial with A1 = 1.7 (outside [0.5, 1]);
 // stuck-reader: once past tick N, a keep-all PlantState reader with an 8-sample history that
 //   never takes (a tool that stopped), in the default partition, as "stuck-tool", for 10 s;
-// watch: once trial T is past tick N, sends SIGKILL to --kill's PID (the test's chosen victim,
-//   at once, with no test-side polling in between) and says which trial and tick it saw.
+// watch: once trial T (or a later one) is past tick N, sends SIGKILL to --kill's PID (the
+//   test's chosen victim, at once, with no test-side polling in between) and says which trial
+//   and tick it saw and its steady clock at the kill.
 // Prints what it wrote and exits 0; 1 when it saw no Acceleration that far (--wait-s, 60 s)
 // or DDS refused it an entity (DDS Security: no credentials, no permission).
 #include <signal.h>
@@ -148,8 +149,11 @@ int watch(const Options& o, quell::dds::Participant& participant) {
     std::cerr << "topic_injector: could not kill " << o.kill_pid << std::endl;
     return 1;
   }
+  // The steady clock is CLOCK_MONOTONIC, one for the machine: the test times from the kill.
+  const auto at_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   std::cout << "topic_injector: trial " << at->first << " at tick " << at->second;
-  if (o.kill_pid > 0) std::cout << ": killed " << o.kill_pid;
+  if (o.kill_pid > 0) std::cout << ": killed " << o.kill_pid << " at " << at_ns << " ns";
   std::cout << std::endl;
   return 0;
 }

@@ -97,9 +97,10 @@ TEST_F(TopicInput, AnImpossibleTrialStopsTheRunNamingItsWriterAndTheField) {
 // plant writes PlantState in its listener, in Cyclone's receive thread, which must not wait:
 // the write goes to the plant's thread, which waits the 2 s any writer would, and the run ends
 // naming the readers (a write that waited in the receive thread could not have taken the
-// acknowledgements that end the wait). The launch cannot end before the 2 s have passed since
-// the reader stopped (a lower bound no slow machine can break), and must end well before the
-// injector's reader goes away by itself 10 s later (else it ended for another reason).
+// acknowledgements that end the wait). The wait is timed from the injector's line (seen within
+// 10 ms of its writing, after the reader was made) to the launch's end, which also holds the
+// writer's history filling and the teardown: at least the 2 s, and well under the 10 s after
+// which the injector's reader goes away by itself (else the run ended for another reason).
 TEST_F(TopicInput, AToolsReaderThatStopsTakingEndsTheRunNamingItAfterTheBlockingTime) {
   const auto r = launch({"--trajectory", "2", "--mode", "none,ist,tvist"}, "stuck-reader",
                         "topic_injector: holding a PlantState reader");

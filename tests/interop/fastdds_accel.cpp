@@ -10,7 +10,7 @@
 //   ──▶ per tick n: PlantState(n) in, Acceleration(n) out ──▶ Status DONE k
 //   learner's FINISHED ──▶ Status FINISHED, exit 0
 //
-// The sample is the accelerometer's model (components/accel/accelerometer.hpp) without its
+// The sample is the accelerometer's model (components/accel/include/quell/accel/accelerometer.hpp) without its
 // noise, bias and quantisation: the specific force at the tip in the sensor frame S, which
 // turns with the swing axis:
 //   f_W = a_WTip_W − g_W,  g_W = (0, 0, −9.80665 m/s²),  f_S = R_z(θ1)ᵀ f_W.

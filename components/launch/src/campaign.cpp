@@ -15,9 +15,6 @@ namespace quell::launch {
 
 using namespace learner;  // the core this application runs
 
-using learner::kPhaseFrequencyTolerance;
-using learner::phases_drowned;
-
 namespace {
 constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
 // θ3 tries its own shaper at the arm's upper mode (run_list) when θ3's baseline spectrum peaks

@@ -22,8 +22,6 @@
 
 namespace quell::launch {
 
-using namespace learner;  // the core this application runs
-
 namespace {
 // The trial budget's range (run.trials and --trials).
 constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;

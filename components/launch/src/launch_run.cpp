@@ -7,8 +7,6 @@
 
 namespace quell::launch {
 
-using namespace learner;  // the core this application runs
-
 std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign, const TrialExecutor& execute,
                                   const std::function<void(const RunRecord&)>& published) {
   LearningDb db = config.resume

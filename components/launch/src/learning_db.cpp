@@ -9,8 +9,6 @@
 
 namespace quell::launch {
 
-using namespace learner;  // the core this application runs
-
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"

@@ -8,8 +8,6 @@
 
 namespace quell::launch {
 
-using namespace learner;  // the core this application runs
-
 namespace {
 constexpr int kWidth = 28;
 }

@@ -18,8 +18,6 @@
 #include "quell/shaper/impulses.hpp"
 
 namespace quell::launch {
-
-using namespace learner;  // the core this application runs
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {

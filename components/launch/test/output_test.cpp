@@ -12,8 +12,6 @@
 #include <vector>
 
 namespace quell::launch {
-
-using namespace learner;  // the core this application runs
 namespace {
 
 std::vector<std::string> split(const std::string& line) {

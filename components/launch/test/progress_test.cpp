@@ -6,8 +6,6 @@
 #include <string>
 
 namespace quell::launch {
-
-using namespace learner;  // the core this application runs
 namespace {
 
 TEST(ProgressBar, RendersTheShareOfTicksDone) {

@@ -3,6 +3,8 @@
 // Coriolis and gravity terms to the Lagrangian.
 #include "quell/robot/model.hpp"
 
+#include "quell/robot/analysis.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,10 +67,11 @@ TEST(RobotParams, WithPayloadChangesThePayloadAndNothingElse) {
   const RobotParams base = RobotParams::defaults();
   const RobotParams light = base.with_payload(7.5);
   EXPECT_EQ(light.payload_kg, 7.5);
-  EXPECT_EQ(base.payload_kg, RobotParams::defaults().payload_kg);
+  EXPECT_NE(light, base);
+  EXPECT_EQ(light.with_payload(base.payload_kg), base) << "every other parameter kept";
   const Vector3 pose(0.3, 1.2, 0.4);
   const RobotModel heavy_model(base), light_model(light), again(light.with_payload(base.payload_kg));
-  EXPECT_EQ(again.inertia(pose), heavy_model.inertia(pose)) << "every other parameter kept";
+  EXPECT_EQ(again.inertia(pose), heavy_model.inertia(pose));
   EXPECT_LT(light_model.inertia(pose)(0, 0), heavy_model.inertia(pose)(0, 0));
 }
 
@@ -117,17 +120,7 @@ TEST(RobotModel, AnalyticJacobianMatchesFiniteDifferences) {
     const Vector3 tau(1.0, -2.0, 3.0);
     Eigen::Matrix<double, 12, 12> analytic;
     model.jacobian(x, tau, analytic);
-    // Central differences of derivative(), column by column.
-    Eigen::Matrix<double, 12, 12> numeric;
-    for (int j = 0; j < 12; ++j) {
-      const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
-      State xp = x, xm = x, fp, fm;
-      xp[j] += h;
-      xm[j] -= h;
-      model.derivative(xp, tau, fp);
-      model.derivative(xm, tau, fm);
-      numeric.col(j) = (fp - fm) / (2 * h);
-    }
+    const auto numeric = state_jacobian(model, x, tau);  // central differences of derivative()
     for (int r = 0; r < 12; ++r) {
       for (int c = 0; c < 12; ++c) {
         EXPECT_NEAR(analytic(r, c), numeric(r, c), 1e-5 * (1.0 + std::abs(numeric(r, c)))) << r << "," << c;

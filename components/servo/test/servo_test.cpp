@@ -8,18 +8,14 @@
 #include <cstdio>
 #include <numbers>
 
-#include "quell/servo/analysis.hpp"
 #include "closed_loop.hpp"
+#include "quell/servo/analysis.hpp"
 #include "quell/units.hpp"
 
 namespace quell::servo {
 namespace {
 
-robot::RobotParams with_payload(double kg) {
-  auto p = robot::RobotParams::defaults();
-  p.payload_kg = kg;
-  return p;
-}
+robot::RobotParams with_payload(double kg) { return robot::RobotParams::defaults().with_payload(kg); }
 
 TEST(Servo, TorqueLimitAndAntiWindup) {
   const robot::RobotModel model(with_payload(0));

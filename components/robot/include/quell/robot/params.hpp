@@ -11,7 +11,7 @@ namespace quell::robot {
 
 // Link geometry and mass (Table 1), uniform links (the paper's assumption under eq. 7).
 struct LinkParams {
-  double l_a_m = 1.25, l_b_m = 0.5, l_c_m = 1.25, l_d_m = 1.8;        // Table 1
+  double l_a_m = 1.25, l_b_m = 0.5, l_c_m = 1.25, l_d_m = 1.8;           // Table 1
   double m_a_kg = 160.0, m_b_kg = 260.0, m_c_kg = 30.0, m_d_kg = 260.0;  // Table 1
   // Centres of gravity: half of each link's length, measured from the joint the paper's
   // eq. 8 measures it from (for link d: the elbow). This is the uniform-link reading that gives
@@ -22,22 +22,26 @@ struct LinkParams {
   double J_b_kgm2 = 260.0 * 0.5 * 0.5 / 12.0;
   double J_c_kgm2 = 30.0 * 1.25 * 1.25 / 12.0;
   double J_d_kgm2 = 260.0 * 1.8 * 1.8 / 12.0;
+
+  bool operator==(const LinkParams&) const = default;
 };
 
 // One axis's drive: motor, gear, harmonic-drive spring and damping (paper Fig. 2).
 struct DriveParams {
-  double motor_inertia_kgm2 = 0;    // J_m, at the motor shaft
-  double gear_ratio = 1;            // r: θ_link = θ_m / r when the spring is relaxed
-  double motor_viscous_Nms = 0;     // b_m, at the motor shaft [N·m·s/rad]
-  double link_viscous_Nms = 0;      // b_i, at the link [N·m·s/rad]
-  double spring_damping_Nms = 0;    // b_k, across the spring, link side [N·m·s/rad]
-  Stiffness stiffness;              // K_T(δ), link side
+  double motor_inertia_kgm2 = 0;  // J_m, at the motor shaft
+  double gear_ratio = 1;          // r: θ_link = θ_m / r when the spring is relaxed
+  double motor_viscous_Nms = 0;   // b_m, at the motor shaft [N·m·s/rad]
+  double link_viscous_Nms = 0;    // b_i, at the link [N·m·s/rad]
+  double spring_damping_Nms = 0;  // b_k, across the spring, link side [N·m·s/rad]
+  Stiffness stiffness;            // K_T(δ), link side
+
+  bool operator==(const DriveParams&) const = default;
 };
 
 struct RobotParams {
   LinkParams links;
   std::array<DriveParams, 3> drives;
-  double payload_kg = 120.0;        // m_P, at the tip
+  double payload_kg = 120.0;  // m_P, at the tip
   double gravity_m_s2 = 9.80665;
 
   // The defaults (see params.cpp): at trajectory 1's final pose with 120 kg, the swing mode
@@ -52,6 +56,8 @@ struct RobotParams {
     p.payload_kg = kg;
     return p;
   }
+
+  bool operator==(const RobotParams&) const = default;
 };
 
 }  // namespace quell::robot

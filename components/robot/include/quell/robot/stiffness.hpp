@@ -25,6 +25,8 @@ struct Stiffness {
   [[nodiscard]] double energy(double deflection_rad) const;
   // The deflection that carries `torque_Nm` (τ is strictly increasing: Newton's method).
   [[nodiscard]] double deflection_for(double torque_Nm) const;
+
+  bool operator==(const Stiffness&) const = default;
 };
 
 }  // namespace quell::robot
