@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "quell/digest.hpp"
+#include "quell/learner/list_trials.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/robot/model.hpp"
 #include "quell/shaper/frequency_map.hpp"
@@ -16,15 +17,13 @@ namespace quell::launch {
 using namespace learner;  // the core this application runs
 
 namespace {
-constexpr double kSharedModeTolerance = 0.1;  // θ2, θ3 identified this close: one mode
-// θ3 tries its own shaper at the arm's upper mode (run_list) when θ3's baseline spectrum peaks
+// θ3 tries its own shaper at the arm's upper mode (ListTrials) when θ3's baseline spectrum peaks
 // again between 1.15 and 2 times its identified frequency, at least 20 % as high. Beyond twice,
 // θ3's share of the lower mode is what counts: shaped at the upper one, it lets the lower mode
 // ring more than without shaping (docs/learning.md "LIST", "The arm's upper mode").
 constexpr double kUpperModeSeparation = 0.15;
 constexpr double kUpperModeMaxRatio = 2.0;
 constexpr double kUpperModeMinRelative = 0.2;
-constexpr double kArmSplitMaxGrowth = 1.5;  // see run_list
 
 // Run `index` of a resumed launch is stored: it is replayed, not executed (the baseline, run 0,
 // is always executed: φ needs its signals).
@@ -315,7 +314,7 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
       // No clear vibration on this axis: it stays unshaped.
     }
   }
-  // The arm's upper mode, above θ3's identified one (run_list).
+  // The arm's upper mode, above θ3's identified one (ListTrials).
   elbow_upper_mode_.reset();
   if (identified_[1] && identified_[2]) {
     const double f3 = identified_[2]->frequency_hz;
@@ -346,15 +345,6 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
 
 void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
                         const RunObserver& on_run, const std::vector<RunRecord>& history) {
-  // The SISO problems LIST learns: each moving axis with an identified mode, except that θ2 and
-  // θ3 are one problem when they ring at one frequency. The parallelogram arm is a planar 2-DOF
-  // linkage: its low mode moves both joints (joint-space M_axis of both see it), and only one
-  // shaper on both commands cancels it; tuned apart, each axis's step disturbs the other's
-  // measure. The swing moves across the arm's plane (M12 = M13 = 0) and stays its own problem.
-  struct Group {
-    std::vector<int> axes;
-    AxisLearner learner;
-  };
   // The axes LIST does not learn: unshaped, or held at conventional IST where the user asks
   // (only then is IST's frequency map built).
   std::array<quell_AxisShaper, 3> held = design_shapers("none");
@@ -364,88 +354,20 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     if (!ist) ist = design_shapers("ist");
     held[i] = (*ist)[i];
   }
-  std::vector<Group> groups;
-  auto initial = [&](const std::vector<int>& axes) {
-    // Step 1: A1, T2 from eq. 16 and eq. 17 at the identified ω, ζ (their mean over a group).
-    double f = 0, zeta = 0;
-    for (int i : axes) {
-      f += identified_[i]->natural_hz / static_cast<double>(axes.size());
-      zeta += identified_[i]->damping_ratio / static_cast<double>(axes.size());
-    }
-    const auto zv = shaper::design(shaper::ShaperKind::kZv, f, zeta);
-    // A user's own starting point wins (the group's first axis's, as both axes share one).
-    return ShaperParameters{config_.list_initial_a1[axes[0]].value_or(zv[0].amplitude),
-                            config_.list_initial_t2_s[axes[0]].value_or(zv[1].time_s)};
-  };
-  auto learns = [&](int i) { return identified_[i].has_value() && !config_.list_fixed_ist[i]; };
-  if (learns(0)) groups.push_back({{0}, AxisLearner(initial({0}), config_.list)});
-  if (learns(1) && learns(2) &&
-      std::abs(identified_[1]->natural_hz / identified_[2]->natural_hz - 1) <= kSharedModeTolerance) {
-    groups.push_back({{1, 2}, AxisLearner(initial({1, 2}), config_.list)});
-  } else {
-    for (int i : {1, 2}) {
-      if (learns(i)) groups.push_back({{i}, AxisLearner(initial({i}), config_.list)});
-    }
-  }
-  // The arm's upper mode. One shaper on θ2 and θ3 cancels the lower mode both ring at; where
-  // the upper mode rings clearly too (trajectory 2), it stays. The elbow moves most in it
-  // (θ2/θ3 amplitude 0.4-0.7 there, 1.4-1.7 in the lower mode), so the trial after Step 1
-  // shapes θ3 from eq. 16 and eq. 17 at that mode (its peak as the damped frequency, θ3's ζ) with θ2
-  // held, while the other problems go on. θ2 and θ3 then learn apart (θ2's A1 also takes up the
-  // lower mode θ3 no longer cancels) unless M_arm grew more than kArmSplitMaxGrowth
-  // times: out of step, the two joints can excite the lower mode more than no shaping at all
-  // (docs/learning.md "LIST"). The check uses stored results only, so a resume replays it.
-  enum class ArmSplit { kNotTried, kTrying, kDecided };
-  const auto arm = static_cast<std::size_t>(
-      std::find_if(groups.begin(), groups.end(), [](const Group& g) { return g.axes.size() == 2; }) - groups.begin());
-  // A user's own starting point for the arm is kept as given.
-  const bool user_start = config_.list_initial_a1[1] || config_.list_initial_a1[2] || config_.list_initial_t2_s[1] ||
-                          config_.list_initial_t2_s[2];
-  const bool try_split = arm < groups.size() && elbow_upper_mode_ && !user_start;
-  ArmSplit arm_split = try_split ? ArmSplit::kNotTried : ArmSplit::kDecided;
-  ShaperParameters elbow_start{}, shoulder_start{};
-  double arm_M_grouped = 0;
-  if (try_split) {
-    const double zeta = identified_[2]->damping_ratio;
-    const auto zv =
-        shaper::design(shaper::ShaperKind::kZv, elbow_upper_mode_->frequency_hz / std::sqrt(1 - zeta * zeta), zeta);
-    elbow_start = {zv[0].amplitude, zv[1].time_s};
-    shoulder_start = groups[arm].learner.next();
-  }
-  const std::array<bool, 3> drowned = phases_drowned(identified_, runs.front().M_axis);
-  struct Best {
-    double M;
-    std::array<ShaperParameters, 3> params;
-  };
-  std::optional<Best> best;
-  for (uint32_t k = 1; k <= config_.list_trials; ++k) {
-    bool all_converged = true;
-    for (const auto& g : groups) all_converged = all_converged && g.learner.converged();
-    // The last trial runs on the best trial's parameters (M_list is measured there).
-    const bool final = best && (k == config_.list_trials || all_converged);
-    const bool trying_split = !final && arm_split == ArmSplit::kTrying;
+  ListTrials trials(identified_, elbow_upper_mode_, runs.front().M_axis,
+                    ListTrialsConfig{config_.list_trials, config_.list_fixed_ist, config_.list_initial_a1,
+                                     config_.list_initial_t2_s, config_.list});
+  while (!trials.done()) {
+    const ListPlan plan = trials.next();
     std::array<quell_AxisShaper, 3> shapers = held;
     std::array<UpdateRule, 3> rules{};
     std::array<bool, 3> clipped{};
-    std::array<ShaperParameters, 3> params{};
-    for (std::size_t n = 0; n < groups.size(); ++n) {
-      for (int i : groups[n].axes) {
-        const AxisLearner& learner = groups[n].learner;
-        if (final) {
-          params[i] = best->params[i];
-          rules[i] = UpdateRule::kBest;
-        } else if (trying_split && n == arm) {
-          params[i] = i == 2 ? elbow_start : shoulder_start;
-          rules[i] = UpdateRule::kInitial;
-        } else {
-          params[i] = learner.next();
-          rules[i] = learner.rule();
-          clipped[i] = learner.clipped();
-        }
-        const double A1 = params[i].A1, T2 = params[i].T2_s;
-        shapers[i] =
-            from_impulses(quell_SHAPER_LIST, {{A1, 0.0}, {1 - A1, T2}}, 0.5 / T2, identified_[i]->damping_ratio);
-      }
+    for (int i = 0; i < 3; ++i) {
+      if (!plan.axes[i]) continue;
+      const double A1 = plan.axes[i]->params.A1, T2 = plan.axes[i]->params.T2_s;
+      shapers[i] = from_impulses(quell_SHAPER_LIST, {{A1, 0.0}, {1 - A1, T2}}, 0.5 / T2, identified_[i]->damping_ratio);
+      rules[i] = plan.axes[i]->rule;
+      clipped[i] = plan.axes[i]->clipped;
     }
     const quell_Trial trial = make_trial(index, "list", shapers);
     RunRecord r = run_one(index, "list", trial, execute, history);
@@ -455,37 +377,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
     on_run(runs.back(), replays(index, history));
     release_samples(runs.back());
     ++index;
-    if (final) return;
-    auto phi_of = [&](int i) {
-      return r.phi && r.phi_valid[i] && !drowned[i] ? std::optional<double>((*r.phi)[i]) : std::nullopt;
-    };
-    for (std::size_t n = 0; n < groups.size(); ++n) {
-      if (trying_split && n == arm) continue;  // decided below
-      // A single axis's measure is its M_axis; the arm group's is M_arm, the tip vibration of
-      // both joints together. Its phase is that of the axis that vibrates most, where trustworthy.
-      Group& g = groups[n];
-      int loudest = g.axes.front();
-      for (int i : g.axes) {
-        if (r.M_axis[i] > r.M_axis[loudest]) loudest = i;
-      }
-      g.learner.observe({g.axes.size() == 2 ? r.M_arm : r.M_axis[loudest], phi_of(loudest)});
-    }
-    if (arm_split == ArmSplit::kNotTried) {  // Step 1's trial: the split is tried next
-      arm_split = ArmSplit::kTrying;
-      arm_M_grouped = r.M_arm;
-    } else if (trying_split) {
-      arm_split = ArmSplit::kDecided;
-      if (r.M_arm <= kArmSplitMaxGrowth * arm_M_grouped) {
-        // Two problems from this trial on. θ3's φ is against the baseline's lower mode,
-        // meaningless at the upper one: its phases go by trial and error.
-        groups[arm].axes = {1};
-        groups[arm].learner = AxisLearner(shoulder_start, config_.list);
-        groups[arm].learner.observe({r.M_axis[1], phi_of(1)});
-        groups.push_back({{2}, AxisLearner(elbow_start, config_.list)});
-        groups.back().learner.observe({r.M_axis[2], std::nullopt});
-      }  // else the group goes on from its Step 1, this trial spent
-    }
-    if (!best || r.M < best->M) best = Best{r.M, params};
+    trials.observe({r.M, r.M_axis, r.M_arm, r.phi, r.phi_valid});
   }
 }
 
