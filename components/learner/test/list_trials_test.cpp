@@ -92,12 +92,13 @@ TEST(ListTrials, TheLastTrialOfTheBudgetRunsTheBestParametersAndThenItIsDone) {
   four.trials = 4;
   ListTrials t({mode(3.0), std::nullopt, std::nullopt}, std::nullopt, Eigen::Vector3d(1, 1, 1), four);
   std::optional<ShaperParameters> best;
-  const double Ms[] = {0.8, 0.5, 0.7};
-  for (double M : Ms) {
+  // The best is the lowest M (the tip's), not the lowest of the axis's own M_axis (what it learns from).
+  const double Ms[] = {0.8, 0.5, 0.7}, M_swing[] = {0.3, 0.9, 0.2};
+  for (int n = 0; n < 3; ++n) {
     const ListPlan plan = t.next();
     ASSERT_FALSE(plan.final);
-    if (M == 0.5) best = plan.axes[0]->params;
-    t.observe(measured(M, 0, Eigen::Vector3d(M, 0, 0)));
+    if (n == 1) best = plan.axes[0]->params;
+    t.observe(measured(Ms[n], 0, Eigen::Vector3d(M_swing[n], 0, 0)));
   }
   const ListPlan last = t.next();
   EXPECT_TRUE(last.final);
