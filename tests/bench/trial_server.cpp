@@ -20,6 +20,7 @@
 #include "direct.hpp"
 #include "quell/launch/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
+#include "quell/launch/output.hpp"
 #include "quell/node.hpp"
 
 namespace {
@@ -92,11 +93,7 @@ int main(int argc, char** argv) {
       const auto rec = campaign.measure_run(1000, "mlist", trial, samples);
       if (req.csv) {
         std::ofstream out(*req.csv);
-        out.precision(17);
-        out << "t,ax,ay,az\n";
-        for (std::size_t n = 0; n < samples.size(); ++n)
-          out << static_cast<double>(n) * config.campaign.dt_s << ',' << samples[n][0] << ',' << samples[n][1] << ','
-              << samples[n][2] << '\n';
+        out << launch::run_csv(samples, config.campaign.dt_s);  // as a launch writes runs/*.csv
         if (!out.flush()) throw std::runtime_error("request " + std::to_string(number) + ": cannot write " + *req.csv);
       }
       std::printf("{\"M\": %.17g, \"M_axis\": [%.17g, %.17g, %.17g]}\n", rec.M, rec.M_axis[0], rec.M_axis[1],

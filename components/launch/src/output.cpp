@@ -275,18 +275,14 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
   std::fflush(stdout);
 }
 
-void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
-  const std::filesystem::path runs = std::filesystem::path(dir) / "runs";
-  std::filesystem::create_directories(runs);
-  char name[64];
-  std::snprintf(name, sizeof name, "%03u-%s.csv", run.index, run.mode.c_str());
+std::string run_csv(const std::vector<Vector3>& samples, double dt_s) {
   // Each sample as the shortest text that reads back to the same double (std::to_chars): exact
   // like %.17g, and several times faster than printf, which the learner pays between trials.
   std::string text = "t,ax,ay,az\n";
-  text.reserve(text.size() + run.samples.size() * 72);
+  text.reserve(text.size() + samples.size() * 72);
   char line[160];
-  for (std::size_t n = 0; n < run.samples.size(); ++n) {
-    const auto& s = run.samples[n];
+  for (std::size_t n = 0; n < samples.size(); ++n) {
+    const auto& s = samples[n];
     char* end = line + sizeof line;
     char* p = std::to_chars(line, end, static_cast<double>(n) * dt_s, std::chars_format::fixed, 6).ptr;
     for (int i = 0; i < 3; ++i) {
@@ -296,7 +292,15 @@ void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
     *p++ = '\n';
     text.append(line, p);
   }
-  write_atomically(runs / name, text);
+  return text;
+}
+
+void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
+  const std::filesystem::path runs = std::filesystem::path(dir) / "runs";
+  std::filesystem::create_directories(runs);
+  char name[64];
+  std::snprintf(name, sizeof name, "%03u-%s.csv", run.index, run.mode.c_str());
+  write_atomically(runs / name, run_csv(run.samples, dt_s));
 }
 
 }  // namespace quell::launch

@@ -37,7 +37,9 @@ void write_summary(const std::string& dir, const CampaignConfig& config, const C
 void print_run(const RunRecord& run);
 void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign);
 
-// Writes DIR/runs/NNN-MODE.csv: header t,ax,ay,az, one row per raw sample [m/s²].
+// A run's CSV text: header t,ax,ay,az, one row per raw sample [m/s²], each value exact.
+std::string run_csv(const std::vector<Vector3>& samples, double dt_s);
+// Writes DIR/runs/NNN-MODE.csv (run_csv of the run's samples).
 void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s);
 
 }  // namespace quell::launch
