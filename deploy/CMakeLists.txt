@@ -18,6 +18,6 @@ target_compile_definitions(quell-launch PRIVATE
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"
   QUELL_ACCEL_BIN="$<TARGET_FILE:quell-accel>"
   QUELL_LEARNER_BIN="$<TARGET_FILE:quell-learner>")
-target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_servo quell_accel quell_shaper quell_plant
+target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_servo quell_accel quell_analysis quell_plant
                       quell_dds CLI11::CLI11 quell_warnings)
 add_dependencies(quell-launch quell-plant quell-servo quell-shaper quell-accel quell-learner)

@@ -6,7 +6,7 @@ find_package(SQLite3 REQUIRED)
 add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
                          src/progress.cpp)
 target_include_directories(quell_launch PUBLIC include)
-target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_shaper quell_impulses
+target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_analysis quell_impulses
                                           quell_motion quell_servo quell_robot quell_plant quell_accel CLI11::CLI11
                                           nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_warnings)
 

@@ -1,5 +1,6 @@
-# The servo: P position / PI velocity cascade per axis (pure library), its analysis, its node.
-add_library(quell_servo src/servo.cpp src/params.cpp src/analysis.cpp src/config.cpp)
+# The servo: P position / PI velocity cascade per axis (pure library; its linearised closed loop
+# is in components/analysis), its node.
+add_library(quell_servo src/servo.cpp src/params.cpp src/config.cpp)
 target_include_directories(quell_servo PUBLIC include)
 target_link_libraries(quell_servo PUBLIC quell_robot quell_motion quell_base PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_servo)

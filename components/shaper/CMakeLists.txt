@@ -1,26 +1,19 @@
 # The shaper. quell_impulses: the input shapers' impulses and a trajectory shaped by them
-# (pure); quell_shaper: TVIST's frequency map from the closed-loop model (pure);
-# quell_trial_shaper (in node/, beside the node it serves): what the shaper process computes per
+# (pure; TVIST's frequency map is in components/analysis); quell_trial_shaper (in node/, beside the node it serves): what the shaper process computes per
 # Trial, which it reads as the IDL's type; and the node.
 add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp)
 target_include_directories(quell_impulses PUBLIC include)
 target_link_libraries(quell_impulses PUBLIC quell_motion PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_impulses)
 
-add_library(quell_shaper src/frequency_map.cpp)
-target_include_directories(quell_shaper PUBLIC include)
-target_link_libraries(quell_shaper PUBLIC quell_impulses quell_servo quell_robot PRIVATE quell_warnings)
-quell_assert_no_middleware(quell_shaper)
-
 add_library(quell_trial_shaper node/trial_shaper.cpp)
 target_include_directories(quell_trial_shaper PUBLIC node)
-target_link_libraries(quell_trial_shaper PUBLIC quell_shaper quell_impulses quell_motion quell_robot quell_topics PRIVATE quell_warnings)
+target_link_libraries(quell_trial_shaper PUBLIC quell_analysis quell_impulses quell_motion quell_robot quell_topics PRIVATE quell_warnings)
 
 add_executable(quell_shaper_test
   test/impulses_test.cpp
-  test/shaped_reference_test.cpp
-  test/frequency_map_test.cpp)
-target_link_libraries(quell_shaper_test PRIVATE quell_shaper quell_test_support quell_warnings)
+  test/shaped_reference_test.cpp)
+target_link_libraries(quell_shaper_test PRIVATE quell_impulses quell_test_support quell_warnings)
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 add_executable(quell-shaper node/shaper_node.cpp)

@@ -1,11 +1,11 @@
 # Benchmarks (not tests): tests/bench/run builds and runs them and prints the figures.
 find_package(benchmark REQUIRED)
 add_executable(quell_plant_bench plant_bench.cpp)
-target_link_libraries(quell_plant_bench PRIVATE quell_plant benchmark::benchmark quell_warnings)
+target_link_libraries(quell_plant_bench PRIVATE quell_plant quell_analysis benchmark::benchmark quell_warnings)
 
 # A study: the plant's modes over poses and payloads (docs/model.md).
 add_executable(quell_frequency_map frequency_map.cpp)
-target_link_libraries(quell_frequency_map PRIVATE quell_robot quell_base quell_warnings)
+target_link_libraries(quell_frequency_map PRIVATE quell_analysis quell_base quell_warnings)
 
 # A study: the lowest M any per-axis two-impulse shaper reaches on a launch configuration.
 add_executable(quell_shaper_floor shaper_floor.cpp)
@@ -14,7 +14,7 @@ target_link_libraries(quell_shaper_floor PRIVATE quell_direct quell_launch CLI11
 
 # The other hot paths: shaper tick, band-pass, LIST update.
 add_executable(quell_hot_paths_bench hot_paths_bench.cpp)
-target_link_libraries(quell_hot_paths_bench PRIVATE quell_launch quell_shaper benchmark::benchmark quell_warnings)
+target_link_libraries(quell_hot_paths_bench PRIVATE quell_launch quell_analysis benchmark::benchmark quell_warnings)
 
 # Round trip of Quell's DDS layer between two processes (tests/bench/bench.py runs it).
 add_executable(quell_rtt_bench rtt.cpp)

@@ -6,12 +6,14 @@
 #include <utility>
 #include <vector>
 
-#include "quell/robot/analysis.hpp"
+#include "quell/analysis/modes.hpp"
 #include "quell/robot/model.hpp"
 #include "quell/units.hpp"
 
 int main() {
   using namespace quell::robot;
+  using quell::analysis::modes_at;
+  using quell::analysis::Motors;
   std::printf("swing mode with the motor held [Hz] (small amplitude / 2 mrad), and linear modes of the free system\n");
   std::printf("%8s %6s %6s %8s %8s   %s\n", "payload", "th2", "th3", "f_small", "f_2mrad",
               "motor-held modes [Hz] (zeta) | free-motor modes");

@@ -9,7 +9,7 @@
 #include "quell/learner/filter.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/motion/trajectory.hpp"
-#include "quell/shaper/frequency_map.hpp"
+#include "quell/analysis/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 #include "quell/shaper/shaped_reference.hpp"
 
@@ -72,7 +72,7 @@ void BM_FrequencyMapTrajectory2(benchmark::State& state) {
   const auto servo = quell::servo::ServoParams::defaults();
   const auto points = quell::motion::table3_trajectory(2).points_rad;
   for (auto _ : state) {
-    const quell::shaper::FrequencyMap map(robot, servo, 1e-3, points, Eigen::Vector3d(5.97, 5.94, 8.75));
+    const quell::analysis::FrequencyMap map(robot, servo, 1e-3, points, Eigen::Vector3d(5.97, 5.94, 8.75));
     benchmark::DoNotOptimize(map.frequency_hz(points.back()));
   }
 }

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "quell/plant/simulation.hpp"
-#include "quell/robot/analysis.hpp"
+#include "quell/analysis/modes.hpp"
 
 namespace {
 
@@ -29,7 +29,7 @@ BENCHMARK(BM_PlantRightHandSide);
 void BM_PlantStateJacobianFiniteDifference(benchmark::State& state) {
   const quell::robot::RobotModel model(quell::robot::RobotParams::defaults());
   const quell::robot::State x = model.equilibrium(deg(0, 57, 36));
-  for (auto _ : state) benchmark::DoNotOptimize(quell::robot::state_jacobian(model, x, Vector3(1, 2, 3)));
+  for (auto _ : state) benchmark::DoNotOptimize(quell::analysis::state_jacobian(model, x, Vector3(1, 2, 3)));
 }
 BENCHMARK(BM_PlantStateJacobianFiniteDifference);
 

@@ -9,7 +9,7 @@
 #include "quell/learner/list_trials.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/robot/model.hpp"
-#include "quell/shaper/frequency_map.hpp"
+#include "quell/analysis/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 
 namespace quell::launch {
@@ -200,7 +200,7 @@ std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode
   std::optional<Vector3> mean_f;
   if (mode == "ist") {
     // Conventional IST: ZV at the mean of the frequencies each axis sees over the move.
-    const shaper::FrequencyMap map(config_.robot_params.with_payload(config_.payload_kg), config_.servo, config_.dt_s,
+    const analysis::FrequencyMap map(config_.robot_params.with_payload(config_.payload_kg), config_.servo, config_.dt_s,
                                    config_.trajectory.points_rad, anchor);
     Vector3 sum = Vector3::Zero();
     int n = 0;

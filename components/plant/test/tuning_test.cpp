@@ -9,18 +9,13 @@
 #include <utility>
 
 #include "quell/plant/integrator.hpp"
-#include "quell/robot/analysis.hpp"
 #include "quell/units.hpp"
+#include "vibration.hpp"
 
 namespace quell::plant {
 namespace {
 
-// The model's linearisation, which these tests hold the simulation against.
-using robot::Mode;
-using robot::modes_at;
-using robot::Motors;
-using robot::swing_frequency_motor_held;
-using robot::zero_crossing_frequency;
+using test::zero_crossing_frequency;
 
 // Trapezoidal velocity move of `distance` in `duration`, accelerating for `ramp` at each end.
 double trapezoid_acceleration(double t, double distance, double duration, double ramp) {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 namespace quell::robot {
 
@@ -37,7 +38,8 @@ Matrix3 RobotModel::inertia(const Vector3& q) const {
   const double rd = k.l_c_m * c2 + k.l_gd_m * c3;
   const double rp = k.l_c_m * c2 + t.L * c3;
   Matrix3 M = Matrix3::Zero();
-  M(0, 0) = t.A * c2 * c2 + t.B * c3 * c3 + k.m_c_kg * rc * rc + k.m_d_kg * rd * rd + params_.payload_kg * rp * rp;  // eq. 8
+  M(0, 0) =
+      t.A * c2 * c2 + t.B * c3 * c3 + k.m_c_kg * rc * rc + k.m_d_kg * rd * rd + params_.payload_kg * rp * rp;  // eq. 8
   M(1, 1) = t.M44;
   M(1, 2) = M(2, 1) = t.C * std::cos(q[1] - q[2]);  // eq. 11, and eq. 12: M64 = M46
   M(2, 2) = t.M66;
@@ -240,7 +242,7 @@ Kinematics RobotModel::kinematics(const Vector3& q, const Vector3& qd) const {
   Kinematics out;
   out.p_WTip_W = {rho * c1, rho * s1, k.l_c_m * s2 + L * s3};
   out.J << -rho * s1, -k.l_c_m * s2 * c1, -L * s3 * c1,  //
-      rho * c1, -k.l_c_m * s2 * s1, -L * s3 * s1,          //
+      rho * c1, -k.l_c_m * s2 * s1, -L * s3 * s1,        //
       0.0, k.l_c_m * c2, L * c3;
   // The tip acceleration's terms without θ̈ (see tip_acceleration).
   const double rho_ddot_v = -k.l_c_m * c2 * qd[1] * qd[1] - L * c3 * qd[2] * qd[2];
@@ -273,6 +275,11 @@ State RobotModel::equilibrium(const Vector3& theta) const {
     x[3 + i] = theta[i];
   }
   return x;
+}
+
+double swing_frequency_motor_held(const RobotModel& model, const Vector3& theta, double amplitude_rad) {
+  const double k = effective_stiffness(model.params().drives[0].stiffness, amplitude_rad);
+  return std::sqrt(k / model.inertia(theta)(0, 0)) / (2 * std::numbers::pi);
 }
 
 }  // namespace quell::robot

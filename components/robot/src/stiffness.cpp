@@ -1,6 +1,7 @@
 #include "quell/robot/stiffness.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace quell::robot {
@@ -29,6 +30,18 @@ double Stiffness::deflection_for(double torque_Nm) const {
     if (std::abs(step) <= 1e-15 * (1.0 + std::abs(d))) return d;
   }
   throw std::runtime_error("Stiffness::deflection_for: no convergence for torque " + std::to_string(torque_Nm));
+}
+
+double effective_stiffness(const Stiffness& spring, double a) {
+  if (a <= 0) return spring.stiffness(0.0);
+  // k_eff = (1/(π a)) ∫₀^{2π} τ(a sin φ) sin φ dφ, by the midpoint rule (smooth, periodic).
+  constexpr int kSamples = 512;
+  double sum = 0;
+  for (int n = 0; n < kSamples; ++n) {
+    const double phi = 2 * std::numbers::pi * (n + 0.5) / kSamples;
+    sum += spring.torque(a * std::sin(phi)) * std::sin(phi);
+  }
+  return sum * (2 * std::numbers::pi / kSamples) / (std::numbers::pi * a);
 }
 
 }  // namespace quell::robot

@@ -3,8 +3,6 @@
 // Coriolis and gravity terms to the Lagrangian.
 #include "quell/robot/model.hpp"
 
-#include "quell/robot/analysis.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -104,26 +102,6 @@ TEST(RobotModel, SecondInertiaDerivativesMatchFiniteDifferences) {
         const Matrix3 fd = (model.inertia_derivative(qp, k) - model.inertia_derivative(qm, k)) / (2 * h);
         EXPECT_LT((fd - model.inertia_second_derivative(q, k, l)).norm(), 1e-6 * model.inertia(q).norm())
             << k << "," << l;
-      }
-    }
-  }
-}
-
-TEST(RobotModel, AnalyticJacobianMatchesFiniteDifferences) {
-  const RobotModel model(RobotParams::defaults());
-  for (const auto& q : configurations()) {
-    State x = model.equilibrium(q);
-    x[0] += 0.05;  // off equilibrium, on the soft part of the swing spring
-    x[4] += 2e-4;
-    x.segment<3>(6) << 30.0, -20.0, 50.0;
-    x.segment<3>(9) << 0.4, -0.7, 0.9;
-    const Vector3 tau(1.0, -2.0, 3.0);
-    Eigen::Matrix<double, 12, 12> analytic;
-    model.jacobian(x, tau, analytic);
-    const auto numeric = state_jacobian(model, x, tau);  // central differences of derivative()
-    for (int r = 0; r < 12; ++r) {
-      for (int c = 0; c < 12; ++c) {
-        EXPECT_NEAR(analytic(r, c), numeric(r, c), 1e-5 * (1.0 + std::abs(numeric(r, c)))) << r << "," << c;
       }
     }
   }

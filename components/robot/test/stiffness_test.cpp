@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "quell/robot/analysis.hpp"
-
 namespace quell::robot {
 namespace {
 

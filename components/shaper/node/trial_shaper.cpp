@@ -71,8 +71,8 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const robot::RobotParams& rob
   }
   shaped_ = std::make_unique<ShapedReference>(trajectory_, axes);
   if (tvist_.any()) {
-    map_ = std::make_unique<FrequencyMap>(robot.with_payload(trial.payload_kg), servo, trial.dt_s,
-                                          trajectory_.spec().points_rad, anchor);
+    map_ = std::make_unique<analysis::FrequencyMap>(robot.with_payload(trial.payload_kg), servo, trial.dt_s,
+                                                    trajectory_.spec().points_rad, anchor);
     const Vector3 f0 = map_->frequency_hz(trajectory_.spec().points_rad.front());
     for (int i = 0; i < 3; ++i) {
       if (tvist_[i]) t2_[i] = half_damped_period_s(f0[i], zeta_[i]);  // eq. 17 at the start

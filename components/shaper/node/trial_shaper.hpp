@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "Trial.h"
+#include "quell/analysis/frequency_map.hpp"
 #include "quell/robot/params.hpp"
-#include "quell/shaper/frequency_map.hpp"
 #include "quell/shaper/shaped_reference.hpp"
 
 namespace quell::shaper {
@@ -33,7 +33,7 @@ class TrialShaper {
  private:
   motion::Trajectory trajectory_;
   std::unique_ptr<ShapedReference> shaped_;
-  std::unique_ptr<FrequencyMap> map_;
+  std::unique_ptr<analysis::FrequencyMap> map_;
   Eigen::Array<bool, 3, 1> tvist_ = Eigen::Array<bool, 3, 1>::Constant(false);
   Vector3 a1_ = Vector3::Ones(), zeta_ = Vector3::Zero(), t2_ = Vector3::Zero(), t2_rate_ = Vector3::Zero();
   double dt_;

@@ -78,4 +78,9 @@ class RobotModel {
   RobotParams params_;
 };
 
+// The swing axis's mode with its motor held: ω² = k(δ) / M22(θ), with k the effective
+// (harmonic-balance) stiffness of the spring at vibration amplitude `amplitude_rad`
+// (0: the small-amplitude stiffness k_low). [Hz]
+double swing_frequency_motor_held(const RobotModel& model, const Vector3& theta, double amplitude_rad);
+
 }  // namespace quell::robot

@@ -29,4 +29,8 @@ struct Stiffness {
   bool operator==(const Stiffness&) const = default;
 };
 
+// Effective stiffness of a spring vibrating as δ = a sin(ωt): the first harmonic of τ(δ)
+// divided by a (harmonic balance); k(0) at a = 0.
+double effective_stiffness(const Stiffness& spring, double amplitude_rad);
+
 }  // namespace quell::robot

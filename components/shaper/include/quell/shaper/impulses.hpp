@@ -32,7 +32,7 @@ ImpulseSequence two_impulse(double a1, double t2_s);
 //   V = e^{−ζ ω T_N} √(C² + S²),  C = Σ A_i e^{ζ ω T_i} cos(ω_d T_i),  S = … sin(ω_d T_i).
 double residual_vibration(const ImpulseSequence& impulses, double omega_rad_s, double damping_ratio);
 
-// Parses none, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei; throws std::invalid_argument otherwise.
+// Parses a name to_string gives (one of shaper_kinds()); throws std::invalid_argument otherwise.
 ShaperKind parse_shaper_kind(const std::string& name);
 const char* to_string(ShaperKind kind) noexcept;
 // Every kind, in the enum's order.

@@ -1,13 +1,13 @@
-#include "quell/shaper/frequency_map.hpp"
+#include "quell/analysis/frequency_map.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "quell/robot/analysis.hpp"
-#include "quell/servo/analysis.hpp"
+#include "quell/analysis/closed_loop.hpp"
+#include "quell/analysis/modes.hpp"
 
-namespace quell::shaper {
+namespace quell::analysis {
 
 namespace {
 constexpr double kStep = 2.0 * std::numbers::pi / 180.0;
@@ -18,7 +18,7 @@ Eigen::Vector3d closed_loop_modes(const robot::RobotModel& model, const servo::S
                                   double theta2, double theta3) {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
   int arm = 0;
-  for (const auto& p : servo::closed_loop_poles(servo, model, Eigen::Vector3d(0, theta2, theta3), dt)) {
+  for (const auto& p : closed_loop_poles(servo, model, Eigen::Vector3d(0, theta2, theta3), dt)) {
     if (p.frequency_hz < 0.5 || p.damping_ratio > 0.5) continue;
     if (p.swing_share > 0.5) {
       if (f[0] == 0) f[0] = p.frequency_hz;
@@ -49,7 +49,8 @@ FrequencyMap::FrequencyMap(const robot::RobotParams& robot, const servo::ServoPa
   grid_.resize(static_cast<std::size_t>(n2_ * n3_));
   for (int i = 0; i < n2_; ++i) {
     for (int j = 0; j < n3_; ++j) {
-      grid_[static_cast<std::size_t>(i * n3_ + j)] = closed_loop_modes(model, servo, dt, t2_min_ + i * step_, t3_min_ + j * step_);
+      grid_[static_cast<std::size_t>(i * n3_ + j)] =
+          closed_loop_modes(model, servo, dt, t2_min_ + i * step_, t3_min_ + j * step_);
     }
   }
   // From the table itself, so that the map gives the anchor exactly at the final pose.
@@ -87,7 +88,8 @@ Eigen::Vector3d FrequencyMap::lookup(double theta2, double theta3) const {
   const int i = static_cast<int>(u), j = static_cast<int>(v);
   const double a = u - i, b = v - j;
   auto at = [&](int ii, int jj) { return grid_[static_cast<std::size_t>(ii * n3_ + jj)]; };
-  return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) + a * b * at(i + 1, j + 1);
+  return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) +
+         a * b * at(i + 1, j + 1);
 }
 
 Eigen::Vector3d FrequencyMap::frequency_hz(const Eigen::Vector3d& theta) const {
@@ -100,4 +102,4 @@ Eigen::Vector3d FrequencyMap::frequency_hz(const Eigen::Vector3d& theta) const {
   return f;
 }
 
-}  // namespace quell::shaper
+}  // namespace quell::analysis

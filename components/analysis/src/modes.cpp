@@ -1,12 +1,16 @@
-#include "quell/robot/analysis.hpp"
+#include "quell/analysis/modes.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <unsupported/Eigen/MatrixFunctions>
 
-namespace quell::robot {
+namespace quell::analysis {
+
+using robot::RobotModel;
+using robot::State;
+using robot::Vector3;
 
 Matrix12 state_jacobian(const RobotModel& model, const State& x, const Vector3& tau) {
   Matrix12 A;
@@ -69,41 +73,4 @@ DiscreteLinearization discretize_at(const RobotModel& model, const Vector3& thet
   return out;
 }
 
-double zero_crossing_frequency(const std::vector<double>& signal, double dt) {
-  double start = 0;
-  for (std::size_t i = 0; i < std::max<std::size_t>(1, signal.size() / 20); ++i) start = std::max(start, std::abs(signal[i]));
-  std::size_t end = signal.size();
-  for (std::size_t i = signal.size(); i-- > 0;) {
-    if (std::abs(signal[i]) > 0.01 * start) {
-      end = i + 1;
-      break;
-    }
-  }
-  std::vector<double> crossings;
-  for (std::size_t i = 1; i < end; ++i) {
-    if (signal[i - 1] < 0 && signal[i] >= 0) {
-      crossings.push_back((static_cast<double>(i - 1) + signal[i - 1] / (signal[i - 1] - signal[i])) * dt);
-    }
-  }
-  if (crossings.size() < 3) return 0;
-  return static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
-}
-
-double effective_stiffness(const Stiffness& spring, double a) {
-  if (a <= 0) return spring.stiffness(0.0);
-  // k_eff = (1/(π a)) ∫₀^{2π} τ(a sin φ) sin φ dφ, by the midpoint rule (smooth, periodic).
-  constexpr int kSamples = 512;
-  double sum = 0;
-  for (int n = 0; n < kSamples; ++n) {
-    const double phi = 2 * std::numbers::pi * (n + 0.5) / kSamples;
-    sum += spring.torque(a * std::sin(phi)) * std::sin(phi);
-  }
-  return sum * (2 * std::numbers::pi / kSamples) / (std::numbers::pi * a);
-}
-
-double swing_frequency_motor_held(const RobotModel& model, const Vector3& theta, double amplitude_rad) {
-  const double k = effective_stiffness(model.params().drives[0].stiffness, amplitude_rad);
-  return std::sqrt(k / model.inertia(theta)(0, 0)) / (2 * std::numbers::pi);
-}
-
-}  // namespace quell::robot
+}  // namespace quell::analysis

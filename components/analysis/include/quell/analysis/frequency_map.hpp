@@ -3,7 +3,7 @@
 // identified at the final pose (the model supplies only how it varies, as Rappole's look-up
 // table does):
 //   f_i(θ) = f_i,id · f_k(θ) / f_k(θ_final)
-// with f_k the closed-loop mode (plant and servo linearised at θ, servo/analysis.hpp) that
+// with f_k the closed-loop mode (plant and servo linearised at θ, closed_loop.hpp) that
 // axis i follows: the swing mode for θ1; for θ2 and θ3 the arm mode (of the two, lower first)
 // nearest to the identified frequency at the final pose. Tabulated on a 2° grid over the
 // trajectory's range of θ2, θ3 and interpolated bilinearly.
@@ -15,7 +15,7 @@
 #include "quell/robot/model.hpp"
 #include "quell/servo/servo.hpp"
 
-namespace quell::shaper {
+namespace quell::analysis {
 
 class FrequencyMap {
  public:
@@ -48,4 +48,4 @@ class FrequencyMap {
   std::vector<Eigen::Vector3d> grid_;  // [i2 * n3 + i3]
 };
 
-}  // namespace quell::shaper
+}  // namespace quell::analysis

@@ -2,10 +2,10 @@
 // along a trajectory (a jump in T2(t) while an axis moves fast would be a jump of the command).
 #include <gtest/gtest.h>
 
+#include "quell/analysis/frequency_map.hpp"
 #include "quell/motion/trajectory.hpp"
-#include "quell/shaper/frequency_map.hpp"
 
-namespace quell::shaper {
+namespace quell::analysis {
 namespace {
 
 TEST(FrequencyMap, AnchoredAtTheFinalPoseAndSmoothAlongTrajectoryTwo) {
@@ -33,4 +33,4 @@ TEST(FrequencyMap, AnchoredAtTheFinalPoseAndSmoothAlongTrajectoryTwo) {
 }
 
 }  // namespace
-}  // namespace quell::shaper
+}  // namespace quell::analysis

@@ -1,14 +1,16 @@
-#include "quell/servo/analysis.hpp"
+#include "quell/analysis/closed_loop.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <numbers>
 
-namespace quell::servo {
+#include "quell/analysis/modes.hpp"
 
-std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const robot::RobotModel& model,
-                                              const Vector3& theta, double dt_s, double gain_scale) {
-  const auto lin = robot::discretize_at(model, theta, dt_s);
+namespace quell::analysis {
+
+std::vector<ClosedLoopPole> closed_loop_poles(const servo::ServoParams& params, const robot::RobotModel& model,
+                                              const robot::Vector3& theta, double dt_s, double gain_scale) {
+  const auto lin = discretize_at(model, theta, dt_s);
   // Deviations: Δτ = −K_v K_p Δθ_m − K_v Δθ̇_m + ΔI;  ΔI⁺ = ΔI + K_i dt (−K_p Δθ_m − Δθ̇_m).
   Eigen::Matrix<double, 3, 12> K = Eigen::Matrix<double, 3, 12>::Zero();
   Eigen::Matrix<double, 3, 12> C = Eigen::Matrix<double, 3, 12>::Zero();
@@ -37,8 +39,8 @@ std::vector<ClosedLoopPole> closed_loop_poles(const ServoParams& params, const r
     const std::complex<double> s = std::log(z) / dt_s;
     const auto v = vectors.col(k);
     const double link = std::abs(v[3]) + std::abs(v[4]) + std::abs(v[5]);
-    poles.push_back({z, std::abs(s.imag()) / (2 * std::numbers::pi),
-                     std::abs(s) > 0 ? -s.real() / std::abs(s) : 1.0, link > 0 ? std::abs(v[3]) / link : 0.0});
+    poles.push_back({z, std::abs(s.imag()) / (2 * std::numbers::pi), std::abs(s) > 0 ? -s.real() / std::abs(s) : 1.0,
+                     link > 0 ? std::abs(v[3]) / link : 0.0});
   }
   std::sort(poles.begin(), poles.end(), [](const auto& a, const auto& b) { return a.frequency_hz < b.frequency_hz; });
   return poles;
@@ -50,4 +52,4 @@ double spectral_radius(const std::vector<ClosedLoopPole>& poles) {
   return r;
 }
 
-}  // namespace quell::servo
+}  // namespace quell::analysis
