@@ -7,7 +7,7 @@
 #include "quell/plant/simulation.hpp"
 #include "trial_shaper.hpp"
 
-namespace quell::launch {
+namespace quell::launcher {
 
 ChainConfig load_chain(const std::string& plant_config, const servo::ServoParams& servo,
                        const std::string& accel_config) {
@@ -47,4 +47,4 @@ std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainCon
   return samples;
 }
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

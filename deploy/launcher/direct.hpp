@@ -13,7 +13,7 @@
 #include "quell/plant/config.hpp"
 #include "quell/servo/servo.hpp"
 
-namespace quell::launch {
+namespace quell::launcher {
 
 struct ChainConfig {
   plant::PlantConfig plant;
@@ -37,4 +37,4 @@ struct DirectTiming {
 std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config,
                                         DirectTiming* timing = nullptr);
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

@@ -10,7 +10,7 @@
 
 #include "quell/config.hpp"
 
-namespace quell::launch {
+namespace quell::launcher {
 
 FolderLock::FolderLock(const std::string& dir) {
   std::error_code error;
@@ -43,4 +43,4 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

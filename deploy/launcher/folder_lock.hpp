@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace quell::launch {
+namespace quell::launcher {
 
 // Holds an exclusive flock(2) on DIR/.quell-launch.lock (holding this process's pid) for its
 // life; the kernel drops it when the process ends however it ends, so nothing stale remains.
@@ -22,4 +22,4 @@ class FolderLock {
   int fd_ = -1;
 };
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

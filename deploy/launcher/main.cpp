@@ -23,11 +23,11 @@ namespace {
 // The launch itself: its exit code.
 int run(const quell::launch::LaunchConfig& config, const quell::launch::LaunchFlags& flags, const char* argv0) {
   try {
-    if (config.campaign.deployment != "single") return quell::launch::run_processes(config, flags, argv0);
-    const auto chain = quell::launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
+    if (config.campaign.deployment != "single") return quell::launcher::run_processes(config, flags, argv0);
+    const auto chain = quell::launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     quell::launch::Campaign campaign(config.campaign);
     quell::launch::run_launch(config, campaign,
-                              [&](const quell_Trial& trial) { return quell::launch::run_direct(trial, chain); });
+                              [&](const quell_Trial& trial) { return quell::launcher::run_direct(trial, chain); });
     return quell::kExitOk;
   } catch (const quell::ConfigError& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   quell::launch::add_launch_flags(app, flags);
   if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;
   quell::launch::LaunchConfig config;
-  std::optional<quell::launch::FolderLock> folder_lock;
+  std::optional<quell::launcher::FolderLock> folder_lock;
   try {
     // Before anything in the folder is read or removed: --resume names it, else the
     // configuration does.
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   const int code = run(config, flags, argv[0]);
   if (code != quell::kExitOk || !config.plots) return code;
   // The results are complete before the report is drawn: a report that fails loses none of them.
-  if (const int drawn = quell::launch::draw_report(config.out_dir); drawn != 0) {
+  if (const int drawn = quell::launcher::draw_report(config.out_dir); drawn != 0) {
     std::cerr << "quell-launch: the report could not be drawn (deploy/report exit " << drawn << "); the results in "
               << config.out_dir << " are complete: redraw with deploy/report " << config.out_dir << "\n";
     return quell::kExitFailure;

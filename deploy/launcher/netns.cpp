@@ -15,7 +15,7 @@
 
 extern char** environ;
 
-namespace quell::launch {
+namespace quell::launcher {
 
 namespace {
 
@@ -131,4 +131,4 @@ std::vector<std::string> NetnsTopology::existing(const std::string& prefix) {
   return names;
 }
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace quell::launch {
+namespace quell::launcher {
 
 class NetnsTopology {
  public:
@@ -49,4 +49,4 @@ class NetnsTopology {
 // Why this machine cannot run --deployment netns, or empty when it can.
 std::string netns_unavailable();
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

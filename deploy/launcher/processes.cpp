@@ -26,7 +26,7 @@
 
 extern char** environ;
 
-namespace quell::launch {
+namespace quell::launcher {
 
 namespace {
 
@@ -313,4 +313,4 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
   }
 }
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

@@ -5,8 +5,8 @@
 
 #include "quell/launch/launch_config.hpp"
 
-namespace quell::launch {
+namespace quell::launcher {
 
 int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char* argv0);
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

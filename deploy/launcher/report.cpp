@@ -10,7 +10,7 @@
 
 extern char** environ;
 
-namespace quell::launch {
+namespace quell::launcher {
 
 int draw_report(const std::string& out_dir) {
   std::string script = QUELL_REPORT_SCRIPT;
@@ -32,4 +32,4 @@ int draw_report(const std::string& out_dir) {
   return 1;
 }
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

@@ -3,10 +3,10 @@
 
 #include <string>
 
-namespace quell::launch {
+namespace quell::launcher {
 
 // Runs deploy/report on `out_dir` and waits for it. Returns its exit code (0 drawn), or names
 // why it could not be started or how it ended on stderr and returns 1.
 int draw_report(const std::string& out_dir);
 
-}  // namespace quell::launch
+}  // namespace quell::launcher

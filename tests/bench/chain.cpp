@@ -24,20 +24,20 @@ int main(int argc, char** argv) {
   launch::add_launch_flags(app, flags);
   return run_program("quell_chain_bench", app, argc, argv, [&] {
     const auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
-    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
+    const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     launch::Campaign campaign(config.campaign);
-    std::vector<launch::DirectTiming> runs;
+    std::vector<launcher::DirectTiming> runs;
     campaign.run(
         [&](const quell_Trial& t) {
           runs.emplace_back();
-          return launch::run_direct(t, chain, &runs.back());
+          return launcher::run_direct(t, chain, &runs.back());
         },
         [](const launch::RunRecord&, bool) {});
     if (runs.size() < 2) {
       std::fprintf(stderr, "quell_chain_bench: a launch of at least 2 runs is needed (run 0 is not timed)\n");
       return kExitBadInput;
     }
-    launch::DirectTiming after_first;
+    launcher::DirectTiming after_first;
     for (size_t k = 1; k < runs.size(); ++k) {
       after_first.plant_s += runs[k].plant_s;
       after_first.total_s += runs[k].total_s;

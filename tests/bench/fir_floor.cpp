@@ -92,11 +92,11 @@ int main(int argc, char** argv) {
   return run_program("quell_fir_floor", app, argc, argv, [&] {
     auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"3hump_ei", "mlist"};
-    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
+    const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     launch::Campaign campaign(config.campaign);
     Search search;
     search.campaign = &campaign;
-    search.execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
+    search.execute = [&](const quell_Trial& t) { return launcher::run_direct(t, chain); };
     learner::Signals baseline;
     double M_ei3 = 0;
     std::vector<launch::RunRecord> mlist;

@@ -72,9 +72,9 @@ int main(int argc, char** argv) {
   return run_program("quell_shaper_floor", app, argc, argv, [&] {
     auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
-    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
+    const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     launch::Campaign campaign(config.campaign);
-    auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
+    auto execute = [&](const quell_Trial& t) { return launcher::run_direct(t, chain); };
     double M_none = 0;
     campaign.run(execute, [&](const launch::RunRecord& r, bool) {
       if (r.mode == "none") M_none = r.M;

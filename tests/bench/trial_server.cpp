@@ -74,9 +74,9 @@ int main(int argc, char** argv) {
     auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     // The campaign runs its baseline first (it sets the window and M_none); one cheap mode after.
     config.campaign.modes = {"zv"};
-    const auto chain = launch::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
+    const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     launch::Campaign campaign(config.campaign);
-    auto execute = [&](const quell_Trial& t) { return launch::run_direct(t, chain); };
+    auto execute = [&](const quell_Trial& t) { return launcher::run_direct(t, chain); };
     double M_none = 0;
     campaign.run(execute, [&](const launch::RunRecord& r, bool) {
       if (r.mode == "none") M_none = r.M;
