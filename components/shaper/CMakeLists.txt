@@ -1,7 +1,7 @@
 # The shaper. quell_impulses: the input shapers' impulses and a trajectory shaped by them
 # (pure; TVIST's frequency map is in components/analysis); quell_trial_shaper (in node/, beside the node it serves): what the shaper process computes per
 # Trial, which it reads as the IDL's type; and the node.
-add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp)
+add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp src/shaper_file.cpp)
 target_include_directories(quell_impulses PUBLIC include)
 target_link_libraries(quell_impulses PUBLIC quell_motion PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_impulses)
@@ -12,7 +12,8 @@ target_link_libraries(quell_trial_shaper PUBLIC quell_analysis quell_impulses qu
 
 add_executable(quell_shaper_test
   test/impulses_test.cpp
-  test/shaped_reference_test.cpp)
+  test/shaped_reference_test.cpp
+  test/shaper_file_test.cpp)
 target_link_libraries(quell_shaper_test PRIVATE quell_impulses quell_test_support quell_warnings)
 gtest_discover_tests(quell_shaper_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 

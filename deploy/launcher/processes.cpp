@@ -185,12 +185,15 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
     flag("--out", config.out_dir);
     flag("--mode", config.mode);
     flag("--trajectory", config.campaign.trajectory_label);
+    flag("--shaper", config.shaper_file);
     char payload[40];
     std::snprintf(payload, sizeof payload, "%.17g", config.campaign.payload_kg);
     learner_flags.insert(learner_flags.end(),
                          {"--payload", payload, "--seed", std::to_string(config.campaign.seed), "--trials",
                           std::to_string(config.list_trials), "--deployment", config.campaign.deployment});
   }
+  // The learner resolves the launch again from these flags: it must find this one.
+  learner_flags.insert(learner_flags.end(), {"--fingerprint", config.fingerprint});
   auto file_flags = [](std::initializer_list<std::pair<const char*, std::string>> files) {
     std::vector<std::string> out;
     for (const auto& [name, path] : files) {

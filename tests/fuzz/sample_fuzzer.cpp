@@ -44,7 +44,7 @@ void check_trial(const quell_Trial& t) {
   for (const auto& a : t.shaper) {
     int32_t type;
     std::memcpy(&type, &a.type, sizeof type);
-    require(type >= quell_SHAPER_NONE && type <= quell_SHAPER_MLIST);
+    require(type >= quell_SHAPER_NONE && type <= quell_SHAPER_GIVEN);
     require(a.impulse_count >= 1 && a.impulse_count <= quell_MAX_IMPULSES);
     double sum = 0;
     for (int k = 0; k < a.impulse_count; ++k) {

@@ -79,6 +79,40 @@ TEST_F(Launch, FiveProcessesAndOneProcessGiveEqualDigests) {
   }
 }
 
+// Every launch writes its best shaper to shaper.toml (summary.json's result.recommended), and
+// --shaper runs that file as mode given, with the same impulses and the same digests in five
+// processes and in one.
+TEST_F(Launch, TheBestShaperIsWrittenAndReplayedByShaper) {
+  const auto first = launch({"--deployment", "single", "--mode", "none,zv,zvd"});
+  ASSERT_EQ(first.exit_code, 0) << first.log;
+  const auto& result = first.summary["result"];
+  const std::string best = result["recommended"];
+  EXPECT_EQ(best, result["shapers"]["zv"]["M"] < result["shapers"]["zvd"]["M"] ? "zv" : "zvd");
+  const std::string file = first.out + "/shaper.toml";
+  ASSERT_TRUE(std::filesystem::exists(file)) << first.log;
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("mode = \"" + best + "\""), std::string::npos) << text;
+
+  const auto multi = launch({"--deployment", "processes", "--mode", "none", "--shaper", file});
+  const auto single = launch({"--deployment", "single", "--mode", "none", "--shaper", file});
+  ASSERT_EQ(multi.exit_code, 0) << multi.log;
+  ASSERT_EQ(single.exit_code, 0) << single.log;
+  EXPECT_EQ(digests(multi.summary), digests(single.summary));
+  ASSERT_EQ(single.summary["runs"].size(), 2u);
+  const auto& given = single.summary["runs"][1];
+  EXPECT_EQ(given["mode"], "given");
+  for (const char* axis : {"theta1", "theta2", "theta3"}) {
+    EXPECT_EQ(given["shaper"][axis]["A"], result["shapers"][best]["shaper"][axis]["A"]) << axis;
+    EXPECT_EQ(given["shaper"][axis]["T"], result["shapers"][best]["shaper"][axis]["T"]) << axis;
+    EXPECT_EQ(given["shaper"][axis]["type"], "given") << axis;
+  }
+  // Another run index, another noise realisation: the same shaper's M within the noise.
+  EXPECT_NEAR(given["M"].get<double>(), result["shapers"][best]["M"].get<double>(),
+              0.05 * result["shapers"][best]["M"].get<double>());
+  EXPECT_FALSE(single.summary["result"]["best_fixed"].is_string()) << "given is no standard shaper to beat";
+}
+
 TEST_F(Launch, TheSeedFixesTheDigests) {
   const auto a = launch({"--deployment", "single", "--mode", "none,zv", "--seed", "5"});
   const auto b = launch({"--deployment", "single", "--mode", "none,zv", "--seed", "5"});

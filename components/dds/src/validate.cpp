@@ -64,7 +64,7 @@ int impulses_of_type(int32_t type) {
     case quell_SHAPER_EI_3HUMP:
       return 5;
     default:
-      return 0;  // NONE (its impulses are not used), MLIST
+      return 0;  // NONE (its impulses are not used), MLIST, GIVEN
   }
 }
 std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
@@ -74,7 +74,7 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
   int32_t type = 0;
   static_assert(sizeof type == sizeof a.type);
   std::memcpy(&type, &a.type, sizeof type);
-  if (type < quell_SHAPER_NONE || type > quell_SHAPER_MLIST)
+  if (type < quell_SHAPER_NONE || type > quell_SHAPER_GIVEN)
     return at + ".type = " + std::to_string(type) + " is no known shaper";
   if (a.impulse_count < 1 || a.impulse_count > quell_MAX_IMPULSES) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +

@@ -141,10 +141,10 @@ TEST(Validate, AnMlistFirOfEveryImpulsePassesAndOtherTypesKeepTheirCounts) {
             }),
             "shaper[0].impulse_count = 40: a shaper of type 9 has 2");
   EXPECT_EQ(reason_after([](auto& t) {
-              const int32_t next = quell_SHAPER_MLIST + 1;
+              const int32_t next = quell_SHAPER_GIVEN + 1;
               std::memcpy(&t.shaper[0].type, &next, sizeof next);
             }),
-            "shaper[0].type = 11 is no known shaper");
+            "shaper[0].type = 12 is no known shaper");
 }
 
 TEST(Validate, StreamSamplesOutsideAnyPhysicalRangeAreRefused) {

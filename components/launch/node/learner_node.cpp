@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "quell/config.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/dds/qos.hpp"
 #include "quell/launch/launch_config.hpp"
@@ -66,8 +67,16 @@ int main(int argc, char** argv) {
   quell::add_node_options(app, options);
   quell::launch::LaunchFlags flags;
   quell::launch::add_launch_flags(app, flags);
+  std::string expected_fingerprint;
+  app.add_option("--fingerprint", expected_fingerprint,
+                 "the launch's fingerprint as the launcher resolved it: refuse to run any other");
   return quell::run_node("learner", app, argc, argv, [&] {
     quell::launch::LaunchConfig config = quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    if (!expected_fingerprint.empty() && expected_fingerprint != config.fingerprint) {
+      throw quell::ConfigError("the learner resolved its flags to another launch than the launcher's (fingerprint " +
+                               config.fingerprint.substr(0, 16) + ", expected " + expected_fingerprint.substr(0, 16) +
+                               ")");
+    }
     config.campaign.robot = options.robot;
     quell::dds::Participant participant(options.domain, "learner");
     quell::lockstep::Session session(participant, quell::session_params(options, "learner", quell_INPUT_ACCELERATION));

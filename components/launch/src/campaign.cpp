@@ -8,6 +8,7 @@
 #include "quell/digest.hpp"
 #include "quell/learner/list_trials.hpp"
 #include "quell/lockstep/session.hpp"
+#include "quell/limits.hpp"
 #include "quell/robot/model.hpp"
 #include "quell/analysis/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
@@ -93,6 +94,8 @@ quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
   return t;
 }
 
+static_assert(quell_MAX_IMPULSES == limits::kMaxImpulses, "one limit of a shaper's impulses");
+
 quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSequence& seq, double f, double zeta) {
   if (seq.empty() || seq.size() > quell_MAX_IMPULSES)
     throw std::logic_error("a shaper of " + std::to_string(seq.size()) + " impulses does not fit a Trial");
@@ -123,7 +126,8 @@ constexpr ModeInfo kModes[] = {{"none", quell_SHAPER_NONE, false, true},
                                {"mzv", quell_SHAPER_MZV, false, false},
                                {"ei", quell_SHAPER_EI, false, false},
                                {"2hump_ei", quell_SHAPER_EI_2HUMP, false, false},
-                               {"3hump_ei", quell_SHAPER_EI_3HUMP, false, false}};
+                               {"3hump_ei", quell_SHAPER_EI_3HUMP, false, false},
+                               {"given", quell_SHAPER_GIVEN, false, false}};
 
 const ModeInfo* find_mode(const std::string& name) {
   for (const auto& m : kModes) {
@@ -151,7 +155,7 @@ std::vector<std::string> all_modes() {
 
 bool is_fixed_mode(const std::string& name) {
   const ModeInfo* m = find_mode(name);
-  return m && !m->learns && m->type != quell_SHAPER_NONE;
+  return m && !m->learns && m->type != quell_SHAPER_NONE && m->type != quell_SHAPER_GIVEN;
 }
 
 bool is_mode(const std::string& name) { return find_mode(name) != nullptr; }
@@ -193,6 +197,12 @@ std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode
   std::array<quell_AxisShaper, 3> out{};
   for (auto& a : out) a = from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}}, 0, 0);
   if (mode == "none") return out;
+  if (mode == "given") {
+    // The user's own shaper, every axis as given (one impulse at 0: unshaped).
+    if (!config_.given_shaper) throw std::logic_error("mode given without a shaper (finalise checks --shaper)");
+    for (int i = 0; i < 3; ++i) out[i] = from_impulses(quell_SHAPER_GIVEN, (*config_.given_shaper)[i]);
+    return out;
+  }
   Vector3 anchor = Vector3::Zero();
   for (int i = 0; i < 3; ++i) {
     if (identified_[i]) anchor[i] = identified_[i]->natural_hz;

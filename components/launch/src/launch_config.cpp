@@ -19,6 +19,7 @@
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
+#include "quell/shaper/shaper_file.hpp"
 
 namespace quell::launch {
 
@@ -43,6 +44,8 @@ LaunchConfig load_launch_config(const std::string& path) {
   r.number("run.residual_window_s", c.campaign.residual_window_s, 0.2, 10, "s");
   r.text("run.out", c.out_dir, 4096);
   r.text("run.external", c.external_list, 256);
+  std::string shaper;
+  r.text("run.shaper", shaper, 4096);
   int64_t domain = c.domain, robot = c.campaign.robot;
   r.integer("dds.domain", domain, 0, kMaxDomainId);
   r.integer("dds.robot", robot, 0, 1000000);
@@ -85,6 +88,7 @@ LaunchConfig load_launch_config(const std::string& path) {
   c.servo_config = servo.empty() ? "" : relative(servo);
   c.accel_config = accel.empty() ? "" : relative(accel);
   c.out_dir = relative(c.out_dir);
+  c.shaper_file = shaper.empty() ? "" : relative(shaper);
   return c;
 }
 
@@ -132,6 +136,14 @@ void finalise(LaunchConfig& c) {
   }
   c.campaign.trajectory = resolve_trajectory(c.campaign.trajectory_label);
   c.campaign.modes = expand_modes(c.mode);
+  const bool given = std::find(c.campaign.modes.begin(), c.campaign.modes.end(), "given") != c.campaign.modes.end();
+  c.campaign.given_shaper.reset();
+  if (!c.shaper_file.empty()) {
+    c.campaign.given_shaper = shaper::read_shaper_file(c.shaper_file).axes;
+    if (!given) c.campaign.modes.emplace_back("given");
+  } else if (given) {
+    throw ConfigError("--mode given runs the shaper of --shaper FILE (run.shaper), and none was given");
+  }
   c.campaign.list_trials = c.campaign.mlist_trials = static_cast<uint32_t>(c.list_trials);
   c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
 }
@@ -161,6 +173,7 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
   app.add_option("--external", f.external,
                  "components played from outside, not started: comma list of plant, servo, shaper, accel");
+  app.add_option("--shaper", f.shaper, "run the shaper of FILE (shaper.toml) as mode given: run.shaper");
   app.add_flag("--plots,!--no-plots", f.plots, "draw the report (PNG plots, report.md) after the launch: report.plots");
 }
 
@@ -215,6 +228,15 @@ std::string describe(const LaunchConfig& c) {
   line("plant file sha256", file_digest(c.plant_config));
   line("servo file sha256", file_digest(c.servo_config));
   line("accel file sha256", file_digest(c.accel_config));
+  // Only when given (the fingerprints of launches without one stay as they were): the impulses
+  // themselves, whatever the file's comments or provenance say.
+  if (k.given_shaper) {
+    shaper::ShaperFile impulses;
+    impulses.axes = *k.given_shaper;
+    Sha256 sha;
+    sha.update(shaper::shaper_file_text(impulses));
+    line("given shaper sha256", sha.hex());
+  }
   return d;
 }
 
@@ -239,7 +261,8 @@ std::string flags_to_json(const LaunchConfig& c, const LaunchFlags& f) {
                       {"payload", c.campaign.payload_kg},
                       {"seed", c.campaign.seed},
                       {"trials", c.list_trials},
-                      {"deployment", c.campaign.deployment}};
+                      {"deployment", c.campaign.deployment},
+                      {"shaper", absolute(c.shaper_file)}};
   return j.dump();
 }
 
@@ -251,7 +274,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!given.resume.empty()) {
     // Everything but the placement comes from the interrupted launch.
     if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload || given.seed ||
-        given.trials || (!given.out.empty() && given.out != given.resume)) {
+        given.trials || !given.shaper.empty() || (!given.out.empty() && given.out != given.resume)) {
       throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
     }
     try {
@@ -269,6 +292,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
       f.payload = j.at("payload").get<double>();
       f.seed = j.at("seed").get<int64_t>();
       f.trials = j.at("trials").get<int64_t>();
+      f.shaper = j.value("shaper", std::string());
       if (f.deployment.empty()) f.deployment = j.at("deployment").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
       throw ConfigError("--resume: the stored flags of " + given.resume + "/learning.db cannot be read: " + e.what());
@@ -279,6 +303,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!f.out.empty()) config.out_dir = f.out;
   if (!f.mode.empty()) config.mode = f.mode;
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
+  if (!f.shaper.empty()) config.shaper_file = f.shaper;
   if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
   if (given.plots != 0) config.plots = given.plots > 0;
   if (!given.external.empty()) config.external_list = given.external;

@@ -43,7 +43,10 @@ void write_nested(std::ostream& out, const nlohmann::json& value, int depth) {
 }
 
 nlohmann::json vec(const Vector3& v) { return nlohmann::json::array({v[0], v[1], v[2]}); }
-const char* const kAxisNames[3] = {"theta1", "theta2", "theta3"};
+using motion::kAxisNames;
+
+// result.shapers: each mode's final shaper per axis, its M, and what LIST learned (A1, T2).
+nlohmann::json final_shapers(const std::vector<RunRecord>& runs);
 }  // namespace
 
 nlohmann::json run_to_json(const RunRecord& r) {
@@ -157,6 +160,59 @@ CampaignResult result_of(const std::vector<RunRecord>& runs) {
   return r;
 }
 
+namespace {
+nlohmann::json final_shapers(const std::vector<RunRecord>& runs) {
+  using nlohmann::json;
+  json out = json::object();
+  for (const RunRecord* r : final_runs(runs)) {
+    json axes = json::object();
+    for (int i = 0; i < 3; ++i) {
+      const auto& a = r->shaper[i];
+      json axis = {{"type", a.type}, {"A", a.A}, {"T", a.T}};
+      if (a.type == "list" && a.A.size() == 2 && a.T.size() == 2) {
+        axis["A1"] = a.A[0];
+        axis["T2_s"] = a.T[1];
+      }
+      axes[kAxisNames[i]] = axis;
+    }
+    out[r->mode] = {{"M", r->M}, {"run", r->index}, {"shaper", axes}};
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<const RunRecord*> final_runs(const std::vector<RunRecord>& runs) {
+  std::vector<const RunRecord*> out;
+  for (const auto& run : runs) {
+    if (run.mode == "none") continue;
+    const auto same = std::find_if(out.begin(), out.end(), [&](const RunRecord* r) { return r->mode == run.mode; });
+    if (same == out.end()) {
+      out.push_back(&run);
+    } else {
+      *same = &run;
+    }
+  }
+  return out;
+}
+
+std::optional<shaper::ShaperFile> best_shaper(const std::vector<RunRecord>& runs) {
+  const RunRecord* best = nullptr;
+  for (const RunRecord* r : final_runs(runs)) {
+    if (r->mode == "tvist") continue;
+    if (best == nullptr || r->M < best->M) best = r;
+  }
+  if (best == nullptr) return std::nullopt;
+  shaper::ShaperFile f;
+  f.mode = best->mode;
+  f.M_m_s = best->M;
+  if (!runs.empty() && runs.front().mode == "none" && runs.front().M > 0) f.M_over_M_none = best->M / runs.front().M;
+  for (int i = 0; i < 3; ++i) {
+    const auto& a = best->shaper[i];
+    for (std::size_t k = 0; k < a.A.size(); ++k) f.axes[i].push_back({a.A[k], a.T.at(k)});
+  }
+  return f;
+}
+
 void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
                         const nlohmann::json& result, const std::vector<RunRecord>& runs) {
   // The text of json::dump(2) of {config, identified, result, runs} (keys in that order, as its
@@ -204,6 +260,7 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
           : json(nullptr));
   }
   const CampaignResult res = result_of(runs);
+  const std::optional<shaper::ShaperFile> best = best_shaper(runs);
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   const json result = {
       {"M_none", opt(res.M_none)},
@@ -217,10 +274,13 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
       {"mlist_duration_s", opt(res.mlist_duration_s)},
       {"mlist_settling_s", opt(res.mlist_settling_s)},
       {"best_fixed", res.best_fixed ? json(*res.best_fixed) : json(nullptr)},
-      {"M_best_fixed", opt(res.M_best_fixed)}};
+      {"M_best_fixed", opt(res.M_best_fixed)},
+      {"shapers", final_shapers(runs)},
+      {"recommended", best ? json(best->mode) : json(nullptr)}};
   std::filesystem::create_directories(dir);
   write_atomically(std::filesystem::path(dir) / "summary.json",
                    [&](std::ostream& out) { write_summary_json(out, config, identified, result, runs); });
+  if (best) write_atomically(std::filesystem::path(dir) / "shaper.toml", shaper::shaper_file_text(*best));
 }
 
 void print_run(const RunRecord& r) {

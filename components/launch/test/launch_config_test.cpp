@@ -16,6 +16,7 @@
 #include "quell/launch/campaign.hpp"
 #include "quell/lockstep/validate.hpp"
 #include "quell/shaper/impulses.hpp"
+#include "quell/shaper/shaper_file.hpp"
 
 namespace quell::launch {
 namespace {
@@ -65,7 +66,7 @@ TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   const std::map<std::string, std::string> key_of{
       {"--out", "out"},           {"--mode", "mode"},  {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
       {"--trials", "trials"},     {"--seed", "seed"},  {"--deployment", "deployment"}, {"--secure", "secure"},
-      {"--external", "external"}, {"--plots", "plots"}};
+      {"--external", "external"}, {"--plots", "plots"},    {"--shaper", "shaper"}};
   std::ifstream in(QUELL_DEFAULT_CONFIG);
   const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CLI::App app;
@@ -109,7 +110,8 @@ TEST(LaunchConfig, OneTableNamesEveryModeAndShaperKind) {
   EXPECT_TRUE(is_fixed_mode("tvist"));
   EXPECT_EQ(expand_modes("all"), (std::vector<std::string>{"none", "ist", "tvist", "list", "mlist"}));
   EXPECT_EQ(expand_modes("mlist,zv,mlist"), (std::vector<std::string>{"none", "mlist", "zv"}));
-  EXPECT_EQ(mode_list(), "none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei");
+  EXPECT_EQ(mode_list(), "none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei, given");
+  EXPECT_FALSE(is_fixed_mode("given")) << "the user's shaper is no standard one to beat";
   LaunchFlags f;
   f.mode = "none,zvv";
   EXPECT_EQ(error_of(f), "--mode: unknown mode 'zvv' (all, or a comma list of " + mode_list() + ")");
@@ -135,6 +137,44 @@ TEST(LaunchConfig, EveryShaperDesignPassesTheTopicValidation) {
       }
     }
   }
+}
+
+// --shaper FILE: mode given runs the file's impulses after the other modes, the impulses (not
+// the file's comments or provenance) are part of the fingerprint, and a missing or broken file,
+// or mode given without one, is refused before anything starts.
+TEST(LaunchConfig, AGivenShaperRunsAsModeGiven) {
+  shaper::ShaperFile file;
+  file.axes = {shaper::ImpulseSequence{{1.0, 0.0}}, shaper::two_impulse(0.6, 0.09), shaper::two_impulse(0.6, 0.09)};
+  file.mode = "mlist";
+  const std::string path = write("given.toml", shaper::shaper_file_text(file));
+  LaunchFlags f;
+  f.mode = "none,zv";
+  f.shaper = path;
+  const LaunchConfig c = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  EXPECT_EQ(c.campaign.modes, (std::vector<std::string>{"zv", "given"}));
+  ASSERT_TRUE(c.campaign.given_shaper);
+  EXPECT_EQ((*c.campaign.given_shaper)[1].size(), 2u);
+  EXPECT_DOUBLE_EQ((*c.campaign.given_shaper)[1][1].time_s, 0.09);
+
+  file.mode = "list";  // provenance only: the same launch
+  write("given.toml", shaper::shaper_file_text(file) + "# a comment\n");
+  EXPECT_EQ(resolve_launch(f, QUELL_DEFAULT_CONFIG).fingerprint, c.fingerprint);
+  file.axes[2] = shaper::two_impulse(0.6, 0.091);  // another shaper: another launch
+  write("given.toml", shaper::shaper_file_text(file));
+  EXPECT_NE(resolve_launch(f, QUELL_DEFAULT_CONFIG).fingerprint, c.fingerprint);
+  LaunchFlags none = f;
+  none.shaper.clear();
+  EXPECT_NE(resolve_launch(none, QUELL_DEFAULT_CONFIG).fingerprint, c.fingerprint);
+
+  LaunchFlags missing = f;
+  missing.shaper = test::test_dir() + "/no-such.toml";
+  EXPECT_NE(error_of(missing).find("no-such.toml"), std::string::npos) << error_of(missing);
+  LaunchFlags broken = f;
+  broken.shaper = write("broken.toml", "[theta1]\namplitude = [0.5]\ntime_s = [0]\n");
+  EXPECT_NE(error_of(broken).find("broken.toml: theta1.amplitude sums to"), std::string::npos) << error_of(broken);
+  LaunchFlags alone;
+  alone.mode = "none,given";
+  EXPECT_EQ(error_of(alone), "--mode given runs the shaper of --shaper FILE (run.shaper), and none was given");
 }
 
 TEST(LaunchConfig, BadValuesAreNamed) {

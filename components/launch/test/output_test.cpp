@@ -124,5 +124,31 @@ TEST(RunJson, AnMlistRunRoundTripsAndTheResultSummarisesIt) {
   EXPECT_EQ(res.M_best_fixed, 0.4);
 }
 
+// shaper.toml's shaper: each mode's last run is its final one; the lowest M among them wins,
+// TVIST excepted (its T2 varies along the move, no fixed impulses hold it), and the baseline is
+// never one.
+TEST(BestShaper, TheLowestFinalRunOfAFixedSequence) {
+  auto run = [](const std::string& mode, double M, double a1) {
+    RunRecord r;
+    r.mode = mode;
+    r.M = M;
+    for (auto& a : r.shaper) a = {mode == "none" ? "none" : mode, {a1, 1 - a1}, {0.0, 0.1}};
+    return r;
+  };
+  std::vector<RunRecord> runs{run("none", 1.0, 1.0), run("tvist", 0.05, 0.6), run("zv", 0.3, 0.55),
+                              run("list", 0.1, 0.7), run("list", 0.2, 0.75)};
+  EXPECT_FALSE(best_shaper({runs[0], runs[1]})) << "neither the baseline nor TVIST";
+  ASSERT_EQ(final_runs(runs).size(), 3u);
+  EXPECT_EQ(final_runs(runs)[2], &runs[4]) << "LIST's final trial is its last run";
+  auto best = best_shaper(runs);
+  ASSERT_TRUE(best);
+  EXPECT_EQ(best->mode, "list") << "0.2 (LIST's final run), not 0.1 (an earlier trial)";
+  EXPECT_EQ(best->M_m_s, 0.2);
+  EXPECT_EQ(best->M_over_M_none, 0.2);
+  EXPECT_EQ(best->axes[1][0].amplitude, 0.75);
+  runs.push_back(run("zvd", 0.15, 0.5));
+  EXPECT_EQ(best_shaper(runs)->mode, "zvd");
+}
+
 }  // namespace
 }  // namespace quell::launch

@@ -16,7 +16,6 @@ std::string degrees(double rad) {
   out << rad / kDeg;
   return out.str();
 }
-const char* kAxis[3] = {"theta1", "theta2", "theta3"};
 }  // namespace
 
 JointLimits JointLimits::defaults() {
@@ -52,7 +51,7 @@ Trajectory::Trajectory(TrajectorySpec spec, const JointLimits& limits) : spec_(s
     for (int i = 0; i < 3; ++i) {
       if (!std::isfinite(p[k][i])) throw std::invalid_argument("point " + std::to_string(k) + " is not finite");
       if (p[k][i] < limits.min_rad[i] || p[k][i] > limits.max_rad[i]) {
-        throw std::invalid_argument("point " + std::to_string(k) + ": " + kAxis[i] + " = " + degrees(p[k][i]) +
+        throw std::invalid_argument("point " + std::to_string(k) + ": " + kAxisNames[i] + " = " + degrees(p[k][i]) +
                                     " deg is outside its range [" + degrees(limits.min_rad[i]) + ", " +
                                     degrees(limits.max_rad[i]) + "] deg");
       }
@@ -87,7 +86,7 @@ Trajectory::Trajectory(TrajectorySpec spec, const JointLimits& limits) : spec_(s
       cruise_velocities_[j][i] = vc;
       const double speed = std::max({std::abs(vs), std::abs(ve), std::abs(vc)});
       const double accel = std::max(std::abs(vc - vs), std::abs(ve - vc)) / ta;
-      const std::string where = "segment " + std::to_string(j) + ": " + kAxis[i];
+      const std::string where = "segment " + std::to_string(j) + ": " + kAxisNames[i];
       if (speed > limits.max_speed_rad_s[i] * (1 + 1e-12)) {
         throw std::invalid_argument(where + " needs " + degrees(speed) + " deg/s, above its limit of " +
                                     degrees(limits.max_speed_rad_s[i]) + " deg/s: lengthen durations_s[" +

@@ -10,4 +10,5 @@ inline constexpr int kMaxPoints = 8;                                      // a t
 inline constexpr double kMinSegment_s = 0.01, kMaxSegment_s = 60.0;       // a segment's duration
 inline constexpr double kMinRampFraction = 0.01, kMaxRampFraction = 0.5;  // t_a / D of a segment
 inline constexpr double kMaxImpulseTime_s = 10.0;                         // a shaper's last impulse
+inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
 }  // namespace quell::limits

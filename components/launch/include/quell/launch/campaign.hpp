@@ -59,6 +59,8 @@ struct CampaignConfig {
   ListSettings list;
   uint32_t mlist_trials = 10;  // MLIST's trial budget, its final trial included
   MlistSettings mlist;         // max_duration_s is set from the identified modes (run_mlist)
+  // Mode `given`: the user's shaper per axis (--shaper FILE, shaper.toml).
+  std::optional<std::array<shaper::ImpulseSequence, 3>> given_shaper;
 };
 
 struct AxisShaperRecord {
@@ -167,7 +169,8 @@ std::span<const ModeInfo> modes();
 std::string mode_list();
 // The modes `--mode all` runs: "none, ist, tvist, list, mlist".
 std::vector<std::string> all_modes();
-// A fixed shaper: neither the baseline nor a learning mode (the best fixed shaper of a launch).
+// A fixed shaper Quell designs: neither the baseline, a learning mode nor the user's `given` one
+// (the best fixed shaper of a launch is the lowest of these).
 bool is_fixed_mode(const std::string& name);
 
 // An axis's shaper of `type` as a Trial carries it (impulses, and the mode it was designed for);

@@ -25,6 +25,7 @@ struct LaunchConfig {
   std::string plant_config;  // path of plant.toml ("" = built-in defaults)
   std::string servo_config;  // servo.toml
   std::string accel_config;  // accel.toml
+  std::string shaper_file;   // run.shaper, --shaper: the shaper mode `given` runs ("" = none)
   bool resume = false;       // continue the launch in out_dir (learning.db)
   bool plots = true;         // draw the report (deploy/report) when the launch ends
   // --deployment processes: components something outside plays (a real sensor, another
@@ -47,7 +48,8 @@ std::vector<std::string> expand_modes(const std::string& mode);
 // The trajectory: "1", "2" (Table 3) or a trajectory file (load_trajectory_file).
 motion::TrajectorySpec resolve_trajectory(const std::string& which);
 
-// Fills campaign.trajectory and campaign.modes from the other fields; call after overrides.
+// Fills campaign.trajectory, campaign.modes and campaign.given_shaper from the other fields (a
+// shaper file adds mode given; given without one is a ConfigError); call after overrides.
 void finalise(LaunchConfig& config);
 
 // The command-line flags of a launch (docs/architecture.md), each overriding a key of the file.
@@ -58,6 +60,7 @@ struct LaunchFlags {
   bool secure = false;
   std::string resume;    // DIR of an interrupted launch: continue it (only --deployment may change)
   std::string external;  // --external: comma list (run.external)
+  std::string shaper;    // --shaper FILE (run.shaper): run that shaper.toml as mode given
   int plots = 0;         // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);

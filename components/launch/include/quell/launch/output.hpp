@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "quell/launch/campaign.hpp"
+#include "quell/shaper/shaper_file.hpp"
 
 namespace quell::launch {
 
@@ -22,6 +23,13 @@ struct CampaignResult {
 };
 CampaignResult result_of(const std::vector<RunRecord>& runs);
 
+// The last run of each mode but the baseline, in the launch's order: each mode's final shaper.
+std::vector<const RunRecord*> final_runs(const std::vector<RunRecord>& runs);
+// The launch's best shaper as shaper.toml holds it: the final run of lowest M among the modes
+// whose shaper is a fixed sequence of impulses (not the baseline, not TVIST, whose T2 varies
+// along the move); none before such a run.
+std::optional<shaper::ShaperFile> best_shaper(const std::vector<RunRecord>& runs);
+
 // A run as summary.json and learning.db hold it (no samples); doubles round-trip exactly.
 nlohmann::json run_to_json(const RunRecord& run);
 RunRecord run_from_json(const nlohmann::json& json);  // throws nlohmann::json::exception
@@ -30,7 +38,8 @@ RunRecord run_from_json(const nlohmann::json& json);  // throws nlohmann::json::
 // run at a time (no tree or string of the whole).
 void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
                         const nlohmann::json& result, const std::vector<RunRecord>& runs);
-// Writes DIR/summary.json (atomically: a temporary file renamed into place).
+// Writes DIR/summary.json, and DIR/shaper.toml once there is a best shaper (each atomically: a
+// temporary file renamed into place).
 void write_summary(const std::string& dir, const CampaignConfig& config, const Campaign& campaign,
                    const std::vector<RunRecord>& runs);
 // The line printed per run, and the final table (stdout).

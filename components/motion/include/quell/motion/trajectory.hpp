@@ -11,10 +11,15 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
 #include <string>
 #include <vector>
 
 namespace quell::motion {
+
+// The three axes' names, [θ1, θ2, θ3], wherever a file or a message names an axis (summary.json,
+// shaper.toml, trajectory files' errors).
+inline constexpr std::array<const char*, 3> kAxisNames{"theta1", "theta2", "theta3"};
 
 using Vector3 = Eigen::Vector3d;
 
