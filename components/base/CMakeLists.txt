@@ -8,3 +8,17 @@ quell_assert_no_middleware(quell_base)
 add_executable(quell_base_test test/config_test.cpp test/digest_test.cpp)
 target_link_libraries(quell_base_test PRIVATE quell_base quell_test_support quell_warnings)
 gtest_discover_tests(quell_base_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+
+# The version and commit (version.hpp): a source written at every build by
+# cmake/QuellVersion.cmake, rewritten only when they change; linked by the commands and by
+# what writes summary.json, not by the cores.
+set(QUELL_VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_custom_target(quell_version_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${QUELL_VERSION_SOURCE} -P ${PROJECT_SOURCE_DIR}/cmake/QuellVersion.cmake
+  BYPRODUCTS ${QUELL_VERSION_SOURCE}
+  COMMENT "" VERBATIM)
+add_library(quell_version STATIC ${QUELL_VERSION_SOURCE})
+add_dependencies(quell_version quell_version_source)
+target_include_directories(quell_version PUBLIC include)
+target_link_libraries(quell_version PRIVATE quell_warnings)

@@ -8,7 +8,7 @@ add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp
 target_include_directories(quell_launch PUBLIC include)
 target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_analysis quell_impulses
                                           quell_motion quell_servo quell_robot quell_plant quell_accel CLI11::CLI11
-                                          nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_warnings)
+                                          nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_version quell_warnings)
 
 add_executable(quell_launch_test test/launch_config_test.cpp test/progress_test.cpp test/output_test.cpp)
 target_link_libraries(quell_launch_test PRIVATE quell_launch quell_test_support quell_warnings)

@@ -305,6 +305,30 @@ TEST_F(Launch, ThreeNetworkNamespacesGiveTheLoopbackDigests) {
   EXPECT_TRUE(left("q" + std::to_string(interrupted.pid()) + "-").empty()) << interrupted.log();
 }
 
+// Every command says its version and the commit it is built from, as summary.json does.
+TEST_F(Launch, EveryCommandSaysItsVersionAndCommit) {
+  std::vector<std::string> commands{QUELL_LAUNCH_BIN, std::string(QUELL_DEPLOY_DIR) + "/report"};
+  std::stringstream nodes(QUELL_NODE_BINS);
+  for (std::string bin; std::getline(nodes, bin, ',');) commands.push_back(bin);
+  ASSERT_EQ(commands.size(), 7u);
+  std::string first_line;
+  for (const auto& bin : commands) {
+    const std::string name = std::filesystem::path(bin).filename().string();
+    Child child({bin, "--version"}, {}, dir + "/" + name + "-version.log");
+    EXPECT_EQ(child.wait_for(30s).value_or(-1), 0) << name << ": " << child.log();
+    const std::string log = child.log();
+    EXPECT_EQ(log.rfind(name + " ", 0), 0u) << log;
+    const auto open = log.find(" (commit ");
+    ASSERT_NE(open, std::string::npos) << log;
+    if (first_line.empty()) first_line = log.substr(log.find(' '));
+    EXPECT_EQ(log.substr(log.find(' ')), first_line) << name << ": one version and commit";
+  }
+  const auto run = launch({"--deployment", "single", "--mode", "none"});
+  ASSERT_EQ(run.exit_code, 0) << run.log;
+  const std::string version = run.summary["config"]["version"], commit = run.summary["config"]["commit"];
+  EXPECT_EQ(" " + version + " (commit " + commit + ")\n", first_line);
+}
+
 TEST_F(Launch, BadInputExitsTwoAndStartsNothing) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"--payload", "-3"},
                                                                 {"--mode", "none,zz"},

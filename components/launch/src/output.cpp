@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "quell/version.hpp"
+
 namespace quell::launch {
 
 using namespace learner;  // the core this application runs
@@ -243,7 +245,9 @@ void write_summary_json(std::ostream& out, const nlohmann::json& config, const n
 void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign,
                    const std::vector<RunRecord>& runs) {
   using nlohmann::json;
-  const json config = {{"trajectory", c.trajectory_label},
+  const json config = {{"version", version()},
+                       {"commit", commit()},
+                       {"trajectory", c.trajectory_label},
                        {"trajectory_name", c.trajectory.name},
                        {"payload_kg", c.payload_kg},
                        {"seed", c.seed},
