@@ -11,6 +11,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(QUELL_WERROR "Treat warnings as errors" OFF)
 option(QUELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QUELL_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang; the debug preset)" OFF)
+# tests/run's presets: a test tool that is missing (Fast DDS, tshark) fails the configuration
+# instead of leaving its tests out (deploy/launch installs only what running needs).
+option(QUELL_ALL_TESTS "Fail the configuration when a test's tool is missing" OFF)
 
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(SUNDIALS 6.4 REQUIRED)

@@ -62,16 +62,22 @@ target_compile_definitions(topic_input_test PRIVATE
 add_dependencies(topic_input_test quell-launch topic_injector)
 gtest_discover_tests(topic_input_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
 
-# DDS Security: --secure, credentials, intruders, the wire.
-find_program(TSHARK tshark REQUIRED)
-add_executable(security_test security_test.cpp)
-target_link_libraries(security_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
-target_compile_definitions(security_test PRIVATE
-  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
-  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
-  QUELL_TSHARK_BIN="${TSHARK}")
-add_dependencies(security_test quell-launch topic_injector)
-gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
+# DDS Security: --secure, credentials, intruders, the wire (tshark: tests/run's packages).
+find_program(TSHARK tshark)
+if(NOT TSHARK AND QUELL_ALL_TESTS)
+  message(FATAL_ERROR "security_test needs tshark: tools/ensure-packages test installs it")
+elseif(NOT TSHARK)
+  message(STATUS "security_test left out (tshark missing: tools/ensure-packages test installs it)")
+else()
+  add_executable(security_test security_test.cpp)
+  target_link_libraries(security_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+  target_compile_definitions(security_test PRIVATE
+    QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+    QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
+    QUELL_TSHARK_BIN="${TSHARK}")
+  add_dependencies(security_test quell-launch topic_injector)
+  gtest_discover_tests(security_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
+endif()
 
 # MLIST end to end: its targets, deployments, TrialResult, resume.
 add_executable(mlist_test mlist_test.cpp)

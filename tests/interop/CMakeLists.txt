@@ -1,12 +1,27 @@
 # Interoperability with DDS tools outside Quell (issue #6): Eclipse Fast DDS programs that
 # watch a launch and play its accelerometer, a tshark capture of its RTPS traffic, and
 # Cyclone's ddsperf sharing its domain.
-find_package(fastrtps 2.9 REQUIRED)  # Debian libfastrtps-dev
-find_package(fastcdr REQUIRED)
+# Their tools are tests/run's packages (tools/ensure-packages test), not deploy/launch's: without
+# them these tests are left out, said at configure time, except under QUELL_ALL_TESTS.
+find_package(fastrtps 2.9 QUIET)  # Debian libfastrtps-dev
+find_package(fastcdr QUIET)
 find_package(nlohmann_json 3 REQUIRED)
-find_program(FASTDDSGEN fastddsgen REQUIRED)
-find_program(TSHARK tshark REQUIRED)
-find_program(DDSPERF ddsperf REQUIRED)
+find_program(FASTDDSGEN fastddsgen)
+find_program(TSHARK tshark)
+find_program(DDSPERF ddsperf)
+set(missing "")
+foreach(found IN ITEMS fastrtps_FOUND fastcdr_FOUND FASTDDSGEN TSHARK DDSPERF)
+  if(NOT ${found})
+    list(APPEND missing ${found})
+  endif()
+endforeach()
+if(missing)
+  if(QUELL_ALL_TESTS)
+    message(FATAL_ERROR "tests/interop needs ${missing}: tools/ensure-packages test installs them")
+  endif()
+  message(STATUS "tests/interop left out (${missing} missing: tools/ensure-packages test installs them)")
+  return()
+endif()
 
 # Fast DDS type support from Quell's own IDL files, generated into the build tree at build
 # time (never committed). Without -typeobject: Cyclone 0.10 rejects the TYPE_INFORMATION
