@@ -18,7 +18,8 @@ ChainConfig load_chain(const std::string& plant_config, const servo::ServoParams
   return chain;
 }
 
-std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config, DirectTiming* timing) {
+std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config, DirectTiming* timing,
+                                        const std::function<void()>& poll) {
   using Clock = std::chrono::steady_clock;
   const auto trial_start = Clock::now();
   const auto robot = config.plant.robot.with_payload(trial.payload_kg);
@@ -31,6 +32,7 @@ std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainCon
   samples.reserve(trial.tick_count);
   std::optional<Eigen::Vector3d> previous_link;
   for (uint32_t n = 0; n < trial.tick_count; ++n) {
+    if (poll && n % kPollTicks == 0) poll();
     const plant::PlantSample s = plant.sample();
     const motion::JointSample command = shaper.command(n, previous_link);
     const servo::ServoOutput torque = servo.update(command, s.motor_angle_rad, s.motor_rate_rad_s);

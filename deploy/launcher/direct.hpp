@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,10 @@ struct DirectTiming {
   uint64_t ticks = 0;
 };
 
+// `poll` (when given) is called every kPollTicks ticks: it may throw to abandon the trial (a
+// signal's stop).
+inline constexpr uint32_t kPollTicks = 256;
 std::vector<Eigen::Vector3d> run_direct(const quell_Trial& trial, const ChainConfig& config,
-                                        DirectTiming* timing = nullptr);
+                                        DirectTiming* timing = nullptr, const std::function<void()>& poll = {});
 
 }  // namespace quell::launcher

@@ -15,6 +15,8 @@
 #include "quell/config.hpp"
 #include "quell/launch/launch_config.hpp"
 #include "quell/launch/launch_run.hpp"
+#include "quell/dds/error.hpp"
+#include "quell/dds/waitset.hpp"
 #include "quell/node.hpp"
 #include "report.hpp"
 
@@ -24,11 +26,23 @@ namespace {
 int run(const quell::launch::LaunchConfig& config, const quell::launch::LaunchFlags& flags, const char* argv0) {
   try {
     if (config.campaign.deployment != "single") return quell::launcher::run_processes(config, flags, argv0);
+    // SIGINT and SIGTERM stop the launch between two batches of ticks, as the five processes
+    // stop: the trial under way is dropped, completed runs and learning.db are kept.
+    quell::dds::ShutdownGuard::install();
+    const auto stop = [] {
+      if (const int signal_number = quell::dds::ShutdownGuard::requested(); signal_number != 0)
+        throw quell::dds::ShutdownRequested(signal_number);
+    };
     const auto chain = quell::launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     quell::launch::Campaign campaign(config.campaign);
-    quell::launch::run_launch(config, campaign,
-                              [&](const quell_Trial& trial) { return quell::launcher::run_direct(trial, chain); });
+    quell::launch::run_launch(config, campaign, [&](const quell_Trial& trial) {
+      return quell::launcher::run_direct(trial, chain, nullptr, stop);
+    });
     return quell::kExitOk;
+  } catch (const quell::dds::ShutdownRequested& e) {
+    std::cerr << "quell-launch: " << e.what() << ": completed runs and learning.db are kept (--resume "
+              << config.out_dir << " continues)\n";
+    return quell::kExitStopped;
   } catch (const quell::ConfigError& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";
     return quell::kExitBadInput;

@@ -256,6 +256,46 @@ TEST_F(Launch, CtrlCStopsEveryProcessAndExits130) {
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/001-ist.csv")) << "completed runs are kept";
 }
 
+// The single-process deployment stops on SIGTERM as the five processes do: exit 130, the
+// completed runs and learning.db kept, and --resume ends it with the digests of a launch never
+// stopped.
+TEST_F(Launch, SigtermStopsASingleProcessLaunchWith130AndResumeFinishesIt) {
+  const std::string out = dir + "/out-single-stopped";
+  // Long enough that the signal lands while it runs (under the sanitizers each trial is slower).
+#ifdef QUELL_SANITIZED
+  const char* trials = "12";
+#else
+  const char* trials = "50";
+#endif
+  const std::vector<std::string> what{"--deployment", "single", "--mode", "none,ist,list,mlist", "--trials", trials};
+  std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(), "--out", out};
+  argv.insert(argv.end(), what.begin(), what.end());
+  Child launcher(argv, {}, dir + "/single-stopped.log");
+  ASSERT_TRUE(launcher.wait_for_log("run   2 list", 120s)) << launcher.log();
+  launcher.signal(SIGTERM);
+  const auto code = launcher.wait_for(30s);
+  ASSERT_TRUE(code.has_value()) << "the launcher did not end";
+  EXPECT_EQ(*code, 130) << launcher.log();
+  EXPECT_NE(launcher.log().find("quell-launch: stopped by SIGTERM: completed runs and learning.db are kept (--resume"),
+            std::string::npos)
+      << launcher.log();
+  EXPECT_TRUE(std::filesystem::exists(out + "/runs/002-list.csv")) << "completed runs are kept";
+  EXPECT_FALSE(std::filesystem::exists(out + "/report.md")) << "no report of a stopped launch";
+
+  Child resumed({QUELL_LAUNCH_BIN, "--resume", out, "--no-plots"}, {}, dir + "/single-resumed.log");
+  ASSERT_EQ(resumed.wait_for(300s).value_or(-1), 0) << resumed.log();
+  EXPECT_NE(resumed.log().find("(stored) run   2 list"), std::string::npos) << resumed.log();
+  const auto stopped_and_resumed = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  std::vector<std::string> again = what;
+  again.emplace_back("--no-plots");
+  const auto whole = launch(again);
+  ASSERT_EQ(whole.exit_code, 0) << whole.log;
+  ASSERT_EQ(stopped_and_resumed["runs"].size(), whole.summary["runs"].size());
+  for (std::size_t k = 0; k < whole.summary["runs"].size(); ++k) {
+    EXPECT_EQ(stopped_and_resumed["runs"][k]["accel_sha256"], whole.summary["runs"][k]["accel_sha256"]) << "run " << k;
+  }
+}
+
 // --deployment netns: three network namespaces on a bridge, one component group in each;
 // the same digests as one process, and the namespaces gone afterwards, also after Ctrl-C.
 TEST_F(Launch, ThreeNetworkNamespacesGiveTheLoopbackDigests) {
