@@ -13,10 +13,10 @@
 #include "processes.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/config.hpp"
-#include "quell/launch/launch_config.hpp"
-#include "quell/launch/launch_run.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/dds/waitset.hpp"
+#include "quell/launch/launch_config.hpp"
+#include "quell/launch/launch_run.hpp"
 #include "quell/node.hpp"
 #include "report.hpp"
 
@@ -62,12 +62,17 @@ int main(int argc, char** argv) {
   quell::launch::LaunchConfig config;
   std::optional<quell::launcher::FolderLock> folder_lock;
   try {
+    if (flags.print_config) {  // resolved and printed; no folder made, locked or touched
+      std::fputs(quell::launch::config_text(quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG)).c_str(),
+                 stdout);
+      return quell::kExitOk;
+    }
     // Before anything in the folder is read or removed: --resume names it, else the
     // configuration does.
     if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume)) folder_lock.emplace(flags.resume);
     config = quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     if (!folder_lock) folder_lock.emplace(config.out_dir);
-    quell::launch::check_output_folder(config);
+    quell::launch::check_output_folder(config, flags.overwrite);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
     std::cerr << "quell-launch: " << e.what() << "\n";
     return quell::kExitBadInput;

@@ -37,7 +37,7 @@ struct Component {
       : name(std::move(n)), argv(std::move(a)), log(std::move(l)) {}
   std::string name;
   std::vector<std::string> argv;
-  std::string log;  // empty: stdout and stderr are the launcher's
+  std::string log;               // empty: stdout and stderr are the launcher's
   std::vector<std::string> env;  // NAME=VALUE over the launcher's environment
   pid_t pid = -1;
   std::optional<int> exit_code;
@@ -186,6 +186,7 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
     flag("--mode", config.mode);
     flag("--trajectory", config.campaign.trajectory_label);
     flag("--shaper", config.shaper_file);
+    for (const auto& assignment : flags.sets) learner_flags.insert(learner_flags.end(), {"--set", assignment});
     char payload[40];
     std::snprintf(payload, sizeof payload, "%.17g", config.campaign.payload_kg);
     learner_flags.insert(learner_flags.end(),

@@ -369,6 +369,47 @@ TEST_F(Launch, EveryCommandSaysItsVersionAndCommit) {
   EXPECT_EQ(" " + version + " (commit " + commit + ")\n", first_line);
 }
 
+// A launch never deletes an earlier one's results silently: into a folder that holds a finished
+// launch it is refused (exit 2, nothing changed); --overwrite replaces that launch's outputs,
+// says so, and leaves the folder's other files alone. --print-config runs nothing and writes
+// nothing; --set sets a key of the launch file.
+TEST_F(Launch, AFinishedLaunchIsReplacedOnlyWithOverwrite) {
+  const auto first = launch({"--deployment", "single", "--mode", "none,zv"});
+  ASSERT_EQ(first.exit_code, 0) << first.log;
+  std::ofstream(first.out + "/notes.txt") << "mine";
+  const auto summary_before = first.summary.dump();
+  std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(), "--out", first.out,
+                                "--deployment",   "single",   "--mode", "none"};
+  Child refused(argv, {}, dir + "/refused.log");
+  EXPECT_EQ(refused.wait_for(60s).value_or(-1), 2) << refused.log();
+  EXPECT_NE(
+      refused.log().find("holds a finished launch (2 runs): choose another --out, or replace it with --overwrite"),
+      std::string::npos)
+      << refused.log();
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(first.out + "/summary.json")).dump(), summary_before);
+  EXPECT_TRUE(std::filesystem::exists(first.out + "/runs/001-zv.csv"));
+
+  const std::vector<std::string> print{QUELL_LAUNCH_BIN, "--config",       config(), "--out",
+                                       dir + "/never",   "--print-config", "--set",  "run.payload_kg=50"};
+  Child printed(print, {}, dir + "/printed.log");
+  EXPECT_EQ(printed.wait_for(60s).value_or(-1), 0) << printed.log();
+  EXPECT_NE(printed.log().find("\npayload_kg = 50\n"), std::string::npos) << printed.log();
+  EXPECT_FALSE(std::filesystem::exists(dir + "/never")) << "--print-config makes no folder";
+
+  argv.insert(argv.end(), {"--overwrite", "--set", "run.payload_kg=50", "--no-plots"});
+  Child replaced(argv, {}, dir + "/replaced.log");
+  ASSERT_EQ(replaced.wait_for(120s).value_or(-1), 0) << replaced.log();
+  EXPECT_NE(replaced.log().find("--overwrite: replacing the finished launch in " + first.out + " (2 runs)"),
+            std::string::npos)
+      << replaced.log();
+  const auto now = nlohmann::json::parse(std::ifstream(first.out + "/summary.json"));
+  EXPECT_EQ(now["runs"].size(), 1u);
+  EXPECT_EQ(now["config"]["payload_kg"], 50.0);
+  EXPECT_FALSE(std::filesystem::exists(first.out + "/runs/001-zv.csv")) << "the replaced launch's runs are gone";
+  EXPECT_FALSE(std::filesystem::exists(first.out + "/report.md")) << "and its report";
+  EXPECT_TRUE(std::filesystem::exists(first.out + "/notes.txt")) << "the user's own file stays";
+}
+
 TEST_F(Launch, BadInputExitsTwoAndStartsNothing) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"--payload", "-3"},
                                                                 {"--mode", "none,zz"},

@@ -237,7 +237,8 @@ TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
 }
 
 // A folder a launch is writing into is refused to a second launch, which changes nothing.
-// A finished launch of an older Quell (schema version 1) is replaced by a new launch; it cannot
+// A finished launch of an older Quell (schema version 1) is replaced by a new launch given
+// --overwrite (without it, refused); it cannot
 // be resumed, and an unfinished one of that version is refused and left untouched.
 TEST_F(List, AnOlderFinishedLaunchIsReplacedAndAnOlderUnfinishedOneRefused) {
   auto older = [&](const std::string& folder, const char* state) {
@@ -265,8 +266,19 @@ TEST_F(List, AnOlderFinishedLaunchIsReplacedAndAnOlderUnfinishedOneRefused) {
   const auto resumed = launch(finished, {"--resume", finished}, "resume-finished");
   EXPECT_EQ(resumed.exit_code, 2) << resumed.log;
   EXPECT_NE(resumed.log.find("finished already"), std::string::npos) << resumed.log;
-  const auto fresh = launch(finished, {"--deployment", "single", "--mode", "none"}, "replace");
+  const std::string stored = bytes_of(finished + "/learning.db");
+  const auto refused = launch(finished, {"--deployment", "single", "--mode", "none"}, "refused");
+  EXPECT_EQ(refused.exit_code, 2) << refused.log;
+  EXPECT_NE(refused.log.find(finished + " holds a finished launch (0 runs): choose another --out, or replace it with "
+                                        "--overwrite"),
+            std::string::npos)
+      << refused.log;
+  EXPECT_EQ(bytes_of(finished + "/learning.db"), stored) << "refused, and nothing changed";
+  const auto fresh = launch(finished, {"--deployment", "single", "--mode", "none", "--overwrite"}, "replace");
   ASSERT_EQ(fresh.exit_code, 0) << fresh.log;
+  EXPECT_NE(fresh.log.find("quell-launch: --overwrite: replacing the finished launch in " + finished),
+            std::string::npos)
+      << fresh.log;
   EXPECT_EQ(fresh.summary["runs"].size(), 1u);
   EXPECT_EQ(stored_runs(finished), 1);
 }

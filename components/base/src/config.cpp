@@ -1,17 +1,36 @@
 #include "quell/config.hpp"
 
+#include <toml++/toml.h>
+#include <cctype>
 #include <cmath>
 #include <optional>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace quell {
 
 namespace {
 
+constexpr std::string_view kSetOrigin = "--set ";
+
 std::string where(const std::string& name, const toml::node& node) {
   const auto& source = node.source();
+  // A value from the command line: its assignment, not the file's line.
+  if (source.path && source.path->starts_with(kSetOrigin)) return *source.path;
   return name + ":" + std::to_string(source.begin.line);
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+bool bare_key(std::string_view s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  }
+  return true;
 }
 
 std::string number_text(double v) {
@@ -25,7 +44,8 @@ std::string closed_range(double min, double max, std::string_view unit) {
   return "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
 }
 
-void collect_leaves(const toml::table& table, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+void collect_leaves(const toml::table& table, const std::string& prefix,
+                    std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (const auto& [key, node] : table) {
     const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     if (const auto* sub = node.as_table()) {
@@ -59,7 +79,7 @@ ConfigReader::~ConfigReader() = default;
 
 // The number at `key`, or nullopt when absent; `range` is for the type error's text.
 std::optional<std::pair<double, const toml::node*>> ConfigReader::read_number(std::string_view key,
-                                                                            const std::string& range) {
+                                                                              const std::string& range) {
   known_.insert(std::string(key));
   const toml::node* node = table_->at_path(key).node();
   if (node == nullptr) return std::nullopt;
@@ -98,7 +118,8 @@ void ConfigReader::integer(std::string_view key, int64_t& value, int64_t min, in
   if (node == nullptr) return;
   const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
   const auto* i = node->as_integer();
-  if (i == nullptr) throw ConfigError(where(name_, *node) + ": " + std::string(key) + " must be an integer in " + range);
+  if (i == nullptr)
+    throw ConfigError(where(name_, *node) + ": " + std::string(key) + " must be an integer in " + range);
   if (i->get() < min || i->get() > max) {
     throw ConfigError(where(name_, *node) + ": " + std::string(key) + " = " + std::to_string(i->get()) +
                       " is out of range: allowed " + range);
@@ -197,19 +218,56 @@ void ConfigReader::number_rows(std::string_view key, std::vector<std::vector<dou
     }
     std::vector<double> values;
     for (std::size_t c = 0; c < columns; ++c) {
-      values.push_back(element(*row->get(c), name_, k + "[" + std::to_string(r) + "][" + std::to_string(c) + "]", min,
-                               max, range));
+      values.push_back(
+          element(*row->get(c), name_, k + "[" + std::to_string(r) + "][" + std::to_string(c) + "]", min, max, range));
     }
     out.push_back(std::move(values));
   }
   if (out.size() < min_rows || out.size() > max_rows) {
-    throw ConfigError(where(name_, *node) + ": " + k + " must have " + count_text(min_rows, max_rows) +
-                      " rows, got " + std::to_string(out.size()));
+    throw ConfigError(where(name_, *node) + ": " + k + " must have " + count_text(min_rows, max_rows) + " rows, got " +
+                      std::to_string(out.size()));
   }
   rows = std::move(out);
 }
 
 bool ConfigReader::has(std::string_view key) const { return table_->at_path(key).node() != nullptr; }
+
+void ConfigReader::set(std::string_view assignment) {
+  const std::string origin = std::string(kSetOrigin) + std::string(assignment);
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos) throw ConfigError(origin + ": expected KEY=VALUE (e.g. run.dt_s=0.002)");
+  const std::string_view key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
+  std::vector<std::string_view> parts;
+  for (std::string_view rest = key;;) {
+    const auto dot = rest.find('.');
+    parts.push_back(rest.substr(0, dot));
+    if (dot == std::string_view::npos) break;
+    rest.remove_prefix(dot + 1);
+  }
+  for (const auto part : parts) {
+    if (!bare_key(part))
+      throw ConfigError(origin + ": '" + std::string(key) + "' is no key (letters, digits, _ and - between dots)");
+  }
+  // The value as TOML, else as text (a literal string, which holds anything but ' and newlines).
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + std::string(value), origin);
+  } catch (const toml::parse_error&) {
+    if (value.find('\'') != std::string_view::npos || value.find('\n') != std::string_view::npos)
+      throw ConfigError(origin + ": the value is neither TOML nor plain text (quote it as a TOML string)");
+    parsed = toml::parse("v = '" + std::string(value) + "'", origin);
+  }
+  toml::table* table = table_.get();
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* next = table->get(parts[i]);
+    if (next == nullptr) next = &table->insert(parts[i], toml::table{}).first->second;
+    table = next->as_table();
+    if (table == nullptr) throw ConfigError(origin + ": " + std::string(parts[i]) + " is a value, not a table");
+  }
+  if (const toml::node* old = table->get(parts.back()); old != nullptr && old->is_table())
+    throw ConfigError(origin + ": " + std::string(key) + " is a table, not a value");
+  table->insert_or_assign(parts.back(), std::move(*parsed.get("v")));
+}
 
 void ConfigReader::reject_unknown_keys() const {
   std::vector<std::pair<std::string, const toml::node*>> leaves;

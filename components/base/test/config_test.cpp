@@ -42,8 +42,10 @@ TEST(Config, ClearErrorsNameTheLineTheKeyAndTheRange) {
             "plant.toml:3: drive.swing.gear_ratio = 0 is out of range: allowed (0, 1000]");
   EXPECT_EQ(error_of("payload_kg = \"heavy\"\n", read_gear),
             "plant.toml:1: payload_kg must be a number in [0, 500] kg");
-  EXPECT_EQ(error_of("payload_kg = nan\n", read_gear), "plant.toml:1: payload_kg = nan is out of range: allowed [0, 500] kg");
-  EXPECT_EQ(error_of("[drive.swing]\ngear_ratoi = 3\n", read_gear), "plant.toml:2: unknown key 'drive.swing.gear_ratoi'");
+  EXPECT_EQ(error_of("payload_kg = nan\n", read_gear),
+            "plant.toml:1: payload_kg = nan is out of range: allowed [0, 500] kg");
+  EXPECT_EQ(error_of("[drive.swing]\ngear_ratoi = 3\n", read_gear),
+            "plant.toml:2: unknown key 'drive.swing.gear_ratoi'");
   EXPECT_NE(error_of("payload_kg = = 3\n", read_gear).find("plant.toml:1: "), std::string::npos);
 }
 
@@ -62,9 +64,7 @@ TEST(Config, BooleansAreTrueOrFalseOnly) {
   EXPECT_EQ(error_of("[report]\nplots = \"yes\"\n", read_plots), "plant.toml:2: report.plots must be true or false");
 }
 
-TEST(Config, AMissingFileIsAConfigError) {
-  EXPECT_THROW(ConfigReader("/nonexistent/quell.toml"), ConfigError);
-}
+TEST(Config, AMissingFileIsAConfigError) { EXPECT_THROW(ConfigReader("/nonexistent/quell.toml"), ConfigError); }
 
 }  // namespace
 }  // namespace quell
@@ -73,9 +73,10 @@ namespace quell {
 namespace {
 
 TEST(Config, ArraysAndRowsAreCheckedElementByElement) {
-  ConfigReader r("name = \"swing\"\npoints_deg = [[-30.0, 57, 36], [30.0, 57.0, 36.0]]\ndurations_s = [1.0]\n"
-                 "speed = 90\n",
-                 "t.toml");
+  ConfigReader r(
+      "name = \"swing\"\npoints_deg = [[-30.0, 57, 36], [30.0, 57.0, 36.0]]\ndurations_s = [1.0]\n"
+      "speed = 90\n",
+      "t.toml");
   std::string name;
   std::vector<std::vector<double>> points;
   std::vector<double> durations, speed;
@@ -107,6 +108,53 @@ TEST(Config, ArraysAndRowsAreCheckedElementByElement) {
             "t.toml:1: points_deg[1][2] = 999 is out of range: allowed [-360, 360] deg");
   EXPECT_EQ(error("points_deg = [[0, 1, 2], [0, 1, \"x\"]]"),
             "t.toml:1: points_deg[1][2] must be a number in [-360, 360] deg");
+}
+
+// --set KEY=VALUE: a key set as if the file held it, checked as the file's keys are, and named
+// by its assignment when refused.
+TEST(Config, ASetKeyIsReadAsTheFilesAndNamedByItsAssignment) {
+  ConfigReader r("[run]\npayload_kg = 120\nmode = \"all\"\n", "launch.toml");
+  r.set("run.payload_kg=60");
+  r.set(" run.mode = none,zv ");  // not TOML: text
+  r.set("run.label=\"a b\"");
+  r.set("list.fixed=[1, 3]");  // a table made for it
+  double kg = 0;
+  std::string mode, label;
+  std::vector<double> fixed;
+  r.number("run.payload_kg", kg, 0, 200, "kg");
+  r.text("run.mode", mode, 64);
+  r.text("run.label", label, 64);
+  r.numbers("list.fixed", fixed, 0, 3, 1, 3, "");
+  r.reject_unknown_keys();
+  EXPECT_EQ(kg, 60);
+  EXPECT_EQ(mode, "none,zv");
+  EXPECT_EQ(label, "a b");
+  EXPECT_EQ(fixed, (std::vector<double>{1, 3}));
+
+  auto error_of_set = [](const std::string& assignment, bool read_payload) {
+    try {
+      ConfigReader c("[run]\npayload_kg = 120\n", "launch.toml");
+      c.set(assignment);
+      double v = 0;
+      if (read_payload) c.number("run.payload_kg", v, 0, 200, "kg");
+      c.reject_unknown_keys();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of_set("run.payload_kg=500", true),
+            "--set run.payload_kg=500: run.payload_kg = 500 is out of range: allowed [0, 200] kg");
+  EXPECT_EQ(error_of_set("run.payload_kgg=5", true), "--set run.payload_kgg=5: unknown key 'run.payload_kgg'");
+  EXPECT_EQ(error_of_set("run.payload_kg", true), "--set run.payload_kg: expected KEY=VALUE (e.g. run.dt_s=0.002)");
+  EXPECT_EQ(error_of_set("run..x=1", true),
+            "--set run..x=1: 'run..x' is no key (letters, digits, _ and - between dots)");
+  EXPECT_EQ(error_of_set("run.payload_kg.x=1", true), "--set run.payload_kg.x=1: payload_kg is a value, not a table");
+  EXPECT_EQ(error_of_set("run=1", true), "--set run=1: run is a table, not a value");
+  EXPECT_EQ(error_of_set("run.payload_kg=it's", true),
+            "--set run.payload_kg=it's: the value is neither TOML nor plain text (quote it as a TOML string)");
+  EXPECT_EQ(error_of_set("run.payload_kg=abc", true),
+            "--set run.payload_kg=abc: run.payload_kg must be a number in [0, 200] kg");
 }
 
 }  // namespace

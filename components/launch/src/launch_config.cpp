@@ -29,9 +29,10 @@ constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;
 constexpr double kMaxPayload_kg = limits::kMaxPayload_kg;
 }  // namespace
 
-LaunchConfig load_launch_config(const std::string& path) {
+LaunchConfig load_launch_config(const std::string& path, const std::vector<std::string>& sets) {
   LaunchConfig c;
   ConfigReader r(path);
+  for (const auto& s : sets) r.set(s);
   std::string trajectory = c.campaign.trajectory_label;
   r.text("run.trajectory", trajectory, 4096);
   r.number("run.payload_kg", c.campaign.payload_kg, 0, kMaxPayload_kg, "kg");
@@ -173,6 +174,10 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
   app.add_option("--external", f.external,
                  "components played from outside, not started: comma list of plant, servo, shaper, accel");
+  app.add_option("--set", f.sets, "KEY=VALUE: set a key of the launch file (e.g. run.dt_s=0.002), repeatable")
+      ->allow_extra_args(false);
+  app.add_flag("--print-config", f.print_config, "print the launch these flags resolve to, and run nothing");
+  app.add_flag("--overwrite", f.overwrite, "replace the finished launch in the output folder (else refused)");
   app.add_option("--shaper", f.shaper, "run the shaper of FILE (shaper.toml) as mode given: run.shaper");
   app.add_flag("--plots,!--no-plots", f.plots, "draw the report (PNG plots, report.md) after the launch: report.plots");
 }
@@ -262,7 +267,8 @@ std::string flags_to_json(const LaunchConfig& c, const LaunchFlags& f) {
                       {"seed", c.campaign.seed},
                       {"trials", c.list_trials},
                       {"deployment", c.campaign.deployment},
-                      {"shaper", absolute(c.shaper_file)}};
+                      {"shaper", absolute(c.shaper_file)},
+                      {"set", f.sets}};
   return j.dump();
 }
 
@@ -274,7 +280,8 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!given.resume.empty()) {
     // Everything but the placement comes from the interrupted launch.
     if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload || given.seed ||
-        given.trials || !given.shaper.empty() || (!given.out.empty() && given.out != given.resume)) {
+        given.trials || !given.shaper.empty() || !given.sets.empty() ||
+        (!given.out.empty() && given.out != given.resume)) {
       throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
     }
     try {
@@ -293,13 +300,14 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
       f.seed = j.at("seed").get<int64_t>();
       f.trials = j.at("trials").get<int64_t>();
       f.shaper = j.value("shaper", std::string());
+      f.sets = j.value("set", std::vector<std::string>());
       if (f.deployment.empty()) f.deployment = j.at("deployment").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
       throw ConfigError("--resume: the stored flags of " + given.resume + "/learning.db cannot be read: " + e.what());
     }
     f.out = given.resume;
   }
-  LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file);
+  LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file, f.sets);
   if (!f.out.empty()) config.out_dir = f.out;
   if (!f.mode.empty()) config.mode = f.mode;
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
@@ -351,7 +359,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   return config;
 }
 
-void check_output_folder(const LaunchConfig& config) {
+void check_output_folder(const LaunchConfig& config, bool overwrite) {
   if (config.resume) return;  // resolve_launch found an unfinished launch of this configuration there
   std::optional<StoredLaunch> stored;
   try {
@@ -365,9 +373,31 @@ void check_output_folder(const LaunchConfig& config) {
                       std::to_string(stored->runs.size()) + " runs): continue it with --resume " + config.out_dir +
                       ", or choose another --out");
   }
-  // A finished launch, replaced by this one: its database and the runs it wrote.
+  if (!overwrite) {
+    throw ConfigError(config.out_dir + " holds a finished launch (" + std::to_string(stored->runs.size()) +
+                      " runs): choose another --out, or replace it with --overwrite");
+  }
+  // A finished launch, replaced by this one: what a launch writes, nothing else in the folder.
+  const std::filesystem::path dir(config.out_dir);
+  std::fprintf(stderr, "quell-launch: --overwrite: replacing the finished launch in %s (%zu runs)\n",
+               config.out_dir.c_str(), stored->runs.size());
   LearningDb::remove(config.out_dir);
-  std::filesystem::remove_all(std::filesystem::path(config.out_dir) / "runs");
+  for (const char* d : {"runs", "logs"}) std::filesystem::remove_all(dir / d);
+  for (const char* f : {"summary.json", "shaper.toml", "report.md"}) std::filesystem::remove(dir / f);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("fig-") && name.ends_with(".png")) std::filesystem::remove(entry.path());
+  }
+}
+
+std::string config_text(const LaunchConfig& c) {
+  std::string out = "# the launch these flags resolve to (fingerprint " + c.fingerprint + "); nothing run\n";
+  out += "out = " + c.out_dir + "\n";
+  out += "deployment = " + c.campaign.deployment + "\n";
+  out += "domain = " + std::to_string(c.domain) + "\n";
+  out += "external = " + c.external_list + "\n";
+  out += "shaper = " + c.shaper_file + "\n";
+  return out + c.description;
 }
 
 }  // namespace quell::launch

@@ -64,9 +64,9 @@ TEST(LaunchConfig, FlagsOverrideTheFile) {
 // (and documents): a new flag without its key fails here.
 TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   const std::map<std::string, std::string> key_of{
-      {"--out", "out"},           {"--mode", "mode"},  {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
-      {"--trials", "trials"},     {"--seed", "seed"},  {"--deployment", "deployment"}, {"--secure", "secure"},
-      {"--external", "external"}, {"--plots", "plots"},    {"--shaper", "shaper"}};
+      {"--out", "out"},           {"--mode", "mode"},   {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
+      {"--trials", "trials"},     {"--seed", "seed"},   {"--deployment", "deployment"}, {"--secure", "secure"},
+      {"--external", "external"}, {"--plots", "plots"}, {"--shaper", "shaper"}};
   std::ifstream in(QUELL_DEFAULT_CONFIG);
   const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CLI::App app;
@@ -74,7 +74,9 @@ TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   add_launch_flags(app, flags);
   for (const CLI::Option* option : app.get_options()) {
     const std::string name = "--" + option->get_lnames().front();
-    if (name == "--config" || name == "--resume" || name == "--help") continue;
+    if (name == "--config" || name == "--resume" || name == "--help" || name == "--set" || name == "--print-config" ||
+        name == "--overwrite" || name == "--version")
+      continue;  // no setting of the launch: where it comes from, or what to do with it
     ASSERT_TRUE(key_of.contains(name)) << name << " overrides no key of deploy/default.toml";
     const std::string line = "\n" + key_of.at(name) + " = ";
     const auto at = defaults.find(line);

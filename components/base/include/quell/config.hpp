@@ -33,6 +33,12 @@ class ConfigReader {
   // Parses TOML text (tests; `name` stands for the file in messages).
   ConfigReader(std::string_view text, std::string name);
   ~ConfigReader();
+
+  // `--set KEY=VALUE`: sets the dotted KEY as if the file held it (tables made as needed), before
+  // any key is read. VALUE is TOML (0.002, true, "text", [1, 2]); what TOML does not read is
+  // taken as text (run.mode=none,zv). A message about such a key names "--set KEY=VALUE" in
+  // place of the file and line; a KEY that is no key path, or runs through a value, is refused.
+  void set(std::string_view assignment);
   ConfigReader(const ConfigReader&) = delete;
   ConfigReader& operator=(const ConfigReader&) = delete;
 

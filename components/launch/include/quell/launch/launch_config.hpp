@@ -37,9 +37,9 @@ struct LaunchConfig {
   std::string description, fingerprint, flags_json;
 };
 
-// Reads `path` (strict: unknown keys, types and ranges are ConfigErrors). Relative file paths
-// in it are relative to its folder.
-LaunchConfig load_launch_config(const std::string& path);
+// Reads `path` (strict: unknown keys, types and ranges are ConfigErrors), each of `sets`
+// (--set KEY=VALUE) applied to it first. Relative file paths in it are relative to its folder.
+LaunchConfig load_launch_config(const std::string& path, const std::vector<std::string>& sets = {});
 
 // "all" → none, ist, tvist; a comma list of modes → the baseline first, then the list without
 // repetitions. Throws ConfigError naming a mode that does not exist.
@@ -61,6 +61,9 @@ struct LaunchFlags {
   std::string resume;    // DIR of an interrupted launch: continue it (only --deployment may change)
   std::string external;  // --external: comma list (run.external)
   std::string shaper;    // --shaper FILE (run.shaper): run that shaper.toml as mode given
+  std::vector<std::string> sets;  // --set KEY=VALUE: a key of the launch file (the flags still win)
+  bool print_config = false;      // --print-config: print the resolved launch, run nothing
+  bool overwrite = false;         // --overwrite: replace a finished launch in the output folder
   int plots = 0;         // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);
@@ -71,9 +74,14 @@ void add_launch_flags(CLI::App& app, LaunchFlags& flags);
 LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default_config);
 
 // Before a fresh launch starts: it refuses a folder whose learning.db is unfinished or not
-// Quell's, and deletes a finished one it replaces (a resumed launch was checked by
-// resolve_launch).
+// Quell's, and one that holds a finished launch unless `overwrite`: then it deletes that
+// launch's outputs (learning.db, summary.json, shaper.toml, runs/, logs/, the report) and says
+// so on stderr. (A resumed launch was checked by resolve_launch.)
 // Throws ConfigError naming the problem (nothing is changed then).
-void check_output_folder(const LaunchConfig& config);
+void check_output_folder(const LaunchConfig& config, bool overwrite = false);
+
+// What --print-config prints: the resolved launch, one `key = value` per line, its placement
+// (out, deployment, domain, external) first, then what fixes its results (the fingerprint's).
+std::string config_text(const LaunchConfig& config);
 
 }  // namespace quell::launch
