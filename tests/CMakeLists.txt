@@ -18,3 +18,12 @@ add_test(NAME Rooms.ACoreWithoutMiddlewareConfigures
          COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-clean
                  -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUELL_ROOMS_CLEAN=ON)
 set_tests_properties(Rooms.ACoreWithoutMiddlewareConfigures PROPERTIES LABELS unit)
+
+# cmake --install, find_package(Quell), pkg-config and the .deb, from outside (tests/install/check).
+# Not under the sanitizers: an outside project does not link their runtime.
+if(NOT QUELL_SANITIZE)
+  add_test(NAME Install.AnOutsideProjectBuildsAgainstTheInstalledTreeAndThePackage
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/install/check ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/install-check)
+  set_tests_properties(Install.AnOutsideProjectBuildsAgainstTheInstalledTreeAndThePackage PROPERTIES
+                       LABELS integration TIMEOUT 600)
+endif()

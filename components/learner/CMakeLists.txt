@@ -4,7 +4,7 @@ find_package(NLopt REQUIRED)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 add_library(quell_learner src/filter.cpp src/measures.cpp src/identify.cpp src/list.cpp src/list_trials.cpp src/mlist.cpp)
-target_include_directories(quell_learner PUBLIC include PRIVATE ${FFTW3_INCLUDE_DIR})
+target_include_directories(quell_learner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include> PRIVATE ${FFTW3_INCLUDE_DIR})
 target_link_libraries(quell_learner PUBLIC Eigen3::Eigen quell_impulses PRIVATE ${FFTW3_LIBRARY} NLopt::nlopt quell_warnings)
 quell_assert_no_middleware(quell_learner)
 

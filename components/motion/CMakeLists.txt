@@ -1,7 +1,7 @@
 # The motion: reference trajectories in joint space (paper section 4.1) and the trajectory
 # files users write. Pure: the servo, the shaper and the learner read it.
 add_library(quell_motion src/trajectory.cpp src/trajectory_file.cpp)
-target_include_directories(quell_motion PUBLIC include)
+target_include_directories(quell_motion PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(quell_motion PUBLIC Eigen3::Eigen quell_base PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_motion)
 

@@ -2,7 +2,7 @@
 # (pure; TVIST's frequency map is in components/analysis); quell_trial_shaper (in node/, beside the node it serves): what the shaper process computes per
 # Trial, which it reads as the IDL's type; and the node.
 add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp src/shaper_file.cpp)
-target_include_directories(quell_impulses PUBLIC include)
+target_include_directories(quell_impulses PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(quell_impulses PUBLIC quell_motion PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_impulses)
 

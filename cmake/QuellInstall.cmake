@@ -1,0 +1,43 @@
+# cmake --install: the pure libraries and their headers with a CMake package (find_package(Quell))
+# and a pkg-config file (quell.pc), the commands, the launch's files and the docs; CPack makes a
+# .deb of it (docs/architecture.md "Install").
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set_target_properties(quell_base PROPERTIES EXPORT_NAME base)
+set_target_properties(quell_motion PROPERTIES EXPORT_NAME motion)
+set_target_properties(quell_impulses PROPERTIES EXPORT_NAME shaper)
+set_target_properties(quell_learner PROPERTIES EXPORT_NAME learner)
+# quell_warnings: only the build's own warning flags, in the set because the static libraries
+# name it as a link-only dependency; it carries nothing to a consumer.
+install(TARGETS quell_base quell_motion quell_impulses quell_learner quell_warnings EXPORT QuellTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(room base motion shaper learner)
+  # version.hpp: the commands' (its source is generated, not installed).
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/components/${room}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          PATTERN version.hpp EXCLUDE)
+endforeach()
+install(EXPORT QuellTargets NAMESPACE Quell:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Quell)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/QuellConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/QuellConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Quell)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/QuellConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/QuellConfig.cmake ${PROJECT_BINARY_DIR}/QuellConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Quell)
+# quell.pc finds its prefix from where it lies (${pcfiledir}): any --prefix or DESTDIR.
+file(RELATIVE_PATH QUELL_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/quell.pc.in ${PROJECT_BINARY_DIR}/quell.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/quell.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+set(CPACK_PACKAGE_NAME quell)
+set(CPACK_PACKAGE_VENDOR "Quell")
+set(CPACK_PACKAGE_CONTACT "Quell developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev, libnlopt-dev, libfftw3-dev, libtomlplusplus-dev, libssl-dev, libcli11-dev")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+include(CPack)
