@@ -410,6 +410,29 @@ TEST_F(Launch, AFinishedLaunchIsReplacedOnlyWithOverwrite) {
   EXPECT_TRUE(std::filesystem::exists(first.out + "/notes.txt")) << "the user's own file stays";
 }
 
+// The sample figures README.md shows are drawn from the runs deploy/sample/digests.txt names:
+// when the default launch no longer gives them, deploy/sample/regenerate must run (a sample is
+// never stale).
+TEST_F(Launch, TheSampleFiguresAreTheCurrentCodes) {
+  const std::string out = dir + "/out-sample";
+  Child child({QUELL_LAUNCH_BIN, "--config", std::string(QUELL_DEPLOY_DIR) + "/default.toml", "--deployment", "single",
+               "--out", out, "--no-plots"},
+              {}, dir + "/sample.log");
+  ASSERT_EQ(child.wait_for(600s).value_or(-1), 0) << child.log();
+  const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  std::ifstream sample(std::string(QUELL_DEPLOY_DIR) + "/sample/digests.txt");
+  ASSERT_TRUE(sample) << "deploy/sample/digests.txt";
+  std::vector<std::string> stored, now;
+  for (std::string line; std::getline(sample, line);) {
+    if (!line.empty() && line[0] != '#') stored.push_back(line);
+  }
+  for (const auto& run : summary["runs"]) {
+    now.push_back(std::to_string(run["index"].get<int>()) + " " + run["mode"].get<std::string>() + " " +
+                  run["accel_sha256"].get<std::string>());
+  }
+  EXPECT_EQ(now, stored) << "the sample figures are stale: run deploy/sample/regenerate";
+}
+
 TEST_F(Launch, BadInputExitsTwoAndStartsNothing) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"--payload", "-3"},
                                                                 {"--mode", "none,zz"},
