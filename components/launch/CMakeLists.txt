@@ -4,6 +4,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
+                         src/offline.cpp
                          src/progress.cpp)
 target_include_directories(quell_launch PUBLIC include)
 target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_analysis quell_impulses

@@ -5,12 +5,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "quell/analysis/frequency_map.hpp"
 #include "quell/digest.hpp"
 #include "quell/learner/list_trials.hpp"
-#include "quell/lockstep/session.hpp"
 #include "quell/limits.hpp"
+#include "quell/lockstep/session.hpp"
 #include "quell/robot/model.hpp"
-#include "quell/analysis/frequency_map.hpp"
 #include "quell/shaper/impulses.hpp"
 
 namespace quell::launch {
@@ -67,6 +67,18 @@ Campaign::Campaign(CampaignConfig config)
       if (std::abs(p[i] - config_.trajectory.points_rad.front()[i]) > 1e-9) moving_[i] = true;
     }
   }
+}
+
+Campaign::Campaign(CampaignConfig config, const MachineGeometry& machine)
+    : config_(std::move(config)), trajectory_(config_.trajectory), window_(machine.window) {
+  if (!(config_.dt_s > 0) || !(window_.length_s > 0)) throw std::invalid_argument("dt and the window must be positive");
+  for (const auto& mode : config_.modes) {
+    if (!is_mode(mode)) throw std::invalid_argument("unknown mode '" + mode + "'");
+  }
+  tick_count_ = machine.tick_count;
+  jacobian_final_ = machine.jacobian_final;
+  theta1_final_ = machine.theta1_final;
+  moving_ = machine.moving;
 }
 
 quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
@@ -211,7 +223,7 @@ std::array<quell_AxisShaper, 3> Campaign::design_shapers(const std::string& mode
   if (mode == "ist") {
     // Conventional IST: ZV at the mean of the frequencies each axis sees over the move.
     const analysis::FrequencyMap map(config_.robot_params.with_payload(config_.payload_kg), config_.servo, config_.dt_s,
-                                   config_.trajectory.points_rad, anchor);
+                                     config_.trajectory.points_rad, anchor);
     Vector3 sum = Vector3::Zero();
     int n = 0;
     for (double t = 0; t <= trajectory_.duration() + 1e-12; t += config_.dt_s, ++n)

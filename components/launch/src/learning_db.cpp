@@ -216,7 +216,7 @@ void LearningDb::exec(const char* sql) {
   }
 }
 
-void LearningDb::append(const RunRecord& r) {
+void LearningDb::append(const RunRecord& r, bool with_samples) {
   exec("BEGIN IMMEDIATE");
   try {
     Statement st(
@@ -244,7 +244,7 @@ void LearningDb::append(const RunRecord& r) {
     static_assert(std::endian::native == std::endian::little && sizeof(Vector3) == 3 * sizeof(double));
     if (needs_samples(r) && r.samples.empty())
       throw LearningDbError(path_ + ": MLIST run " + std::to_string(r.index) + " came without its samples");
-    if (needs_samples(r)) {
+    if (needs_samples(r) || (with_samples && !r.samples.empty())) {
       sqlite3_bind_blob64(st.s, 22, r.samples.data(), r.samples.size() * sizeof(Vector3), SQLITE_TRANSIENT);
     }
     if (sqlite3_step(st.s) != SQLITE_DONE) fail(db_, path_, "cannot write run " + std::to_string(r.index));

@@ -97,6 +97,19 @@ struct RunRecord {
   std::vector<Vector3> samples;  // raw Acceleration, tick order; the campaign keeps only the baseline's after on_run
 };
 
+// What the campaign measures against: where the residual window lies, how long a record is,
+// the tip's Jacobian and the swing's angle at the final pose (measures.hpp splits ν into the
+// axes with them), and which axes move (MLIST shapes those). A launch derives it from its
+// trajectory and robot; quell-learn, for a machine of the user's, from the recordings: the
+// sensor's axes as the machine's (identity, no swing), every axis moving.
+struct MachineGeometry {
+  ResidualWindow window;
+  uint32_t tick_count = 0;
+  Matrix3 jacobian_final = Matrix3::Identity();
+  double theta1_final = 0;
+  std::array<bool, 3> moving{true, true, true};
+};
+
 // Runs one Trial and returns its raw Acceleration samples in tick order (tick_count of them).
 using TrialExecutor = std::function<std::vector<Vector3>(const quell_Trial&)>;
 // Sees each run as it completes; `replayed` runs come from a resumed launch's learning.db and
@@ -106,6 +119,9 @@ using RunObserver = std::function<void(const RunRecord&, bool replayed)>;
 class Campaign {
  public:
   explicit Campaign(CampaignConfig config);
+  // The same on a machine whose geometry is given (quell-learn): config's trajectory and robot
+  // are not read for it.
+  Campaign(CampaignConfig config, const MachineGeometry& machine);
 
   // Runs the baseline and every mode; `on_run` sees each run as it completes. `history` holds
   // the runs of an interrupted launch (learning.db; samples only for MLIST's learning trials): the baseline is executed

@@ -59,8 +59,10 @@ class LearningDb {
   LearningDb(const LearningDb&) = delete;
   ~LearningDb();
 
-  // Stores one run in one transaction (a run stored already is replaced by the same run).
-  void append(const RunRecord& run);
+  // Stores one run in one transaction (a run stored already is replaced by the same run), with
+  // its samples when MLIST's learner needs them again or `with_samples` (quell-learn keeps
+  // every recording: it has no plant to run the baseline again).
+  void append(const RunRecord& run, bool with_samples = false);
   // Marks the launch finished: a new launch into DIR may then replace it.
   void finish();
 

@@ -1,0 +1,62 @@
+// quell-learn: the launch's learner on recordings made outside Quell, one at a time
+// (docs/architecture.md "quell-learn"). The state is a folder holding a learning.db that the
+// first, unshaped recording creates; every call adds one recording, replays the campaign's own
+// code (Campaign: identification, LIST, MLIST) over every recording so far, and answers with the
+// shaper to apply for the next one, or, when the learning is done, the final shaper. So a
+// launch's CSVs, fed in order, give that launch's shapers exactly.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quell/launch/campaign.hpp"
+#include "quell/launch/launch_config.hpp"
+#include "quell/shaper/shaper_file.hpp"
+
+namespace quell::launch {
+
+// A recording: the tip's acceleration in the sensor's frame, evenly sampled.
+struct Recording {
+  std::vector<Vector3> samples;  // [m/s²], ax ay az per sample
+  double dt_s = 0;
+};
+inline constexpr double kMinRecordingRate_Hz = 200;
+
+// Reads a CSV of `t,ax,ay,az` (s, m/s²; a header line, then one row per sample). Refused with a
+// ConfigError naming the file and row: another header, a row that is not four numbers, a value
+// that is not finite, times that do not increase evenly (a gap, a jitter above 1 % of the
+// period), a rate below kMinRecordingRate_Hz, fewer than 100 samples, and a clipped sensor (an
+// axis held at its record's extreme for 8 samples or more).
+Recording read_recording(const std::string& path);
+
+struct OfflineRequest {
+  std::string recording;               // the CSV
+  std::optional<std::string> applied;  // the shaper.toml it was recorded with (none: unshaped)
+  // The state's configuration, given with the first recording only (the state keeps it):
+  std::string mode = "mlist";  // list or mlist
+  int64_t trials = 10;         // the budget, the final trial included
+  // A machine of the user's: when its commanded motion ended in the recording [s], and the
+  // residual window after it [s]; the sensor's axes are the machine's.
+  std::optional<double> motion_end_s;
+  double window_s = 1.5;
+  // Else Quell's robot, as the launch these flags resolve to runs it (its trajectory, robot and
+  // window): the way to replay a simulated launch's CSVs.
+  LaunchFlags launch;
+};
+
+struct OfflineStep {
+  uint32_t recordings = 0;  // in the state, this one included
+  RunRecord last;           // what the learner made of this recording: M, M_axis, LIST's rule, MLIST's step
+  double M_none = 0;        // the first (unshaped) recording's M
+  std::array<std::optional<IdentifiedMode>, 3> identified;
+  bool finished = false;      // the recording was the final trial's: nothing more to record
+  shaper::ShaperFile shaper;  // the shaper to record with next, or (finished) the final one
+};
+
+// One step in `state_dir` (created on the first call). A refused recording or request (a
+// ConfigError naming why) leaves the state exactly as it was.
+OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& request, const std::string& default_config);
+
+}  // namespace quell::launch

@@ -1,0 +1,341 @@
+#include "quell/launch/offline.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "quell/config.hpp"
+#include "quell/digest.hpp"
+#include "quell/launch/learning_db.hpp"
+#include "quell/launch/output.hpp"
+#include "quell/shaper/impulses.hpp"
+
+namespace quell::launch {
+
+namespace {
+
+constexpr std::size_t kMinSamples = 100;
+constexpr int kClippedRun = 8;  // samples held at the extreme: a sensor on its rail
+
+// The campaign asks for a trial no recording answers yet: that trial's shaper is the answer.
+struct NeedRecording {
+  quell_Trial trial;
+};
+
+std::string row_of(const std::string& path, std::size_t line) { return path + ":" + std::to_string(line); }
+
+// The state's configuration as learning.db's flags keep it.
+struct StateConfig {
+  std::string mode;
+  int64_t trials = 10;
+  std::optional<double> motion_end_s;  // a machine of the user's
+  double window_s = 1.5, dt_s = 0;
+  uint32_t tick_count = 0;
+  nlohmann::json launch;  // Quell's robot: the flags of the launch whose geometry it uses
+};
+
+LaunchFlags flags_from(const nlohmann::json& j) {
+  LaunchFlags f;
+  f.config_file = j.value("config", std::string());
+  f.trajectory = j.value("trajectory", std::string());
+  if (j.contains("payload")) f.payload = j.at("payload").get<double>();
+  if (j.contains("seed")) f.seed = j.at("seed").get<int64_t>();
+  f.sets = j.value("set", std::vector<std::string>());
+  f.deployment = "single";
+  return f;
+}
+
+nlohmann::json flags_json(const LaunchFlags& f) {
+  nlohmann::json j = {{"config", f.config_file.empty() ? "" : std::filesystem::absolute(f.config_file).string()},
+                      {"trajectory", f.trajectory},
+                      {"set", f.sets}};
+  if (f.payload) j["payload"] = *f.payload;
+  if (f.seed) j["seed"] = *f.seed;
+  return j;
+}
+
+// The campaign of the state: Quell's robot as its launch has it, or the user's machine.
+Campaign campaign_of(const StateConfig& s, const std::string& default_config) {
+  CampaignConfig cc;
+  if (s.motion_end_s) {
+    cc.dt_s = s.dt_s;
+    cc.residual_window_s = s.window_s;
+  } else {
+    const LaunchConfig lc = resolve_launch(flags_from(s.launch), default_config);
+    cc = lc.campaign;
+  }
+  cc.modes = {s.mode};
+  cc.list_trials = cc.mlist_trials = static_cast<uint32_t>(s.trials);
+  if (!s.motion_end_s) return Campaign(cc);
+  MachineGeometry machine;
+  machine.window = {*s.motion_end_s, s.window_s};
+  machine.tick_count = s.tick_count;
+  return Campaign(cc, machine);
+}
+
+std::string describe(const StateConfig& s) {
+  std::string d = "quell-learn\nmode = " + s.mode + "\ntrials = " + std::to_string(s.trials) + "\n";
+  if (s.motion_end_s) {
+    char b[160];
+    std::snprintf(b, sizeof b, "motion_end_s = %.17g\nwindow_s = %.17g\ndt_s = %.17g\ntick_count = %u\n",
+                  *s.motion_end_s, s.window_s, s.dt_s, s.tick_count);
+    return d + b;
+  }
+  return d + "launch = " + s.launch.dump() + "\n";
+}
+
+nlohmann::json state_json(const StateConfig& s) {
+  nlohmann::json j = {{"tool", "quell-learn"}, {"mode", s.mode}, {"trials", s.trials}};
+  if (s.motion_end_s) {
+    j["motion_end_s"] = *s.motion_end_s;
+    j["window_s"] = s.window_s;
+    j["dt_s"] = s.dt_s;
+    j["tick_count"] = s.tick_count;
+  } else {
+    j["launch"] = s.launch;
+  }
+  return j;
+}
+
+StateConfig state_from(const std::string& flags) {
+  const auto j = nlohmann::json::parse(flags);
+  if (j.value("tool", "") != "quell-learn") throw ConfigError("its learning.db is a launch's, not quell-learn's state");
+  StateConfig s;
+  s.mode = j.at("mode").get<std::string>();
+  s.trials = j.at("trials").get<int64_t>();
+  if (j.contains("motion_end_s")) {
+    s.motion_end_s = j.at("motion_end_s").get<double>();
+    s.window_s = j.at("window_s").get<double>();
+    s.dt_s = j.at("dt_s").get<double>();
+    s.tick_count = j.at("tick_count").get<uint32_t>();
+  } else {
+    s.launch = j.at("launch");
+  }
+  return s;
+}
+
+shaper::ImpulseSequence impulses_of(const quell_AxisShaper& a) {
+  if (a.type == quell_SHAPER_NONE) return {{1.0, 0.0}};
+  shaper::ImpulseSequence seq;
+  for (int k = 0; k < a.impulse_count; ++k) seq.push_back({a.amplitude[k], a.time_s[k]});
+  return seq;
+}
+
+bool same_impulses(const shaper::ImpulseSequence& a, const shaper::ImpulseSequence& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (std::abs(a[k].amplitude - b[k].amplitude) > 1e-12 || std::abs(a[k].time_s - b[k].time_s) > 1e-12) return false;
+  }
+  return true;
+}
+
+// The shapers of a stored run, as they were applied.
+shaper::ShaperFile shapers_of_record(const RunRecord& r) {
+  shaper::ShaperFile f;
+  for (int i = 0; i < 3; ++i) {
+    for (std::size_t k = 0; k < r.shaper[i].A.size(); ++k) f.axes[i].push_back({r.shaper[i].A[k], r.shaper[i].T.at(k)});
+  }
+  return f;
+}
+
+}  // namespace
+
+Recording read_recording(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot read the recording");
+  std::string line;
+  if (!std::getline(in, line)) throw ConfigError(path + ": empty: a recording is a header t,ax,ay,az and its rows");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "t,ax,ay,az") throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
+  std::vector<double> t;
+  Recording r;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    double v[4];
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (int c = 0; c < 4; ++c) {
+      const auto [next, ec] = std::from_chars(p, end, v[c]);
+      if (ec != std::errc() || (c < 3 && (next == end || *next != ',')) || (c == 3 && next != end))
+        throw ConfigError(row_of(path, number) + ": a row is four numbers t,ax,ay,az, got '" + line + "'");
+      if (!std::isfinite(v[c])) throw ConfigError(row_of(path, number) + ": a value that is not finite");
+      p = next + 1;
+    }
+    t.push_back(v[0]);
+    r.samples.emplace_back(v[1], v[2], v[3]);
+  }
+  if (r.samples.size() < kMinSamples) {
+    throw ConfigError(path + ": " + std::to_string(r.samples.size()) + " samples; a recording has " +
+                      std::to_string(kMinSamples) + " at least");
+  }
+  r.dt_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  for (std::size_t n = 1; n < t.size(); ++n) {
+    const double step = t[n] - t[n - 1];
+    if (!(std::abs(step - r.dt_s) <= 0.01 * r.dt_s)) {
+      char b[160];
+      std::snprintf(b, sizeof b,
+                    ": t steps by %.6g s where the mean period is %.6g s (a gap or jitter: resample evenly)", step,
+                    r.dt_s);
+      throw ConfigError(row_of(path, n + 2) + b);
+    }
+  }
+  if (1 / r.dt_s < kMinRecordingRate_Hz - 1e-9) {
+    char b[120];
+    std::snprintf(b, sizeof b, ": sampled at %.4g Hz; quell-learn needs %.0f Hz at least", 1 / r.dt_s,
+                  kMinRecordingRate_Hz);
+    throw ConfigError(path + b);
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    double extreme = 0;
+    for (const auto& s : r.samples) extreme = std::max(extreme, std::abs(s[axis]));
+    int held = 0;
+    for (std::size_t n = 0; n < r.samples.size(); ++n) {
+      held = std::abs(r.samples[n][axis]) == extreme && (held == 0 || r.samples[n][axis] == r.samples[n - 1][axis])
+                 ? held + 1
+                 : 0;
+      if (held >= kClippedRun && extreme > 0) {
+        char b[160];
+        std::snprintf(b, sizeof b, ": the sensor is clipped: %s held at %.6g m/s² for %d samples",
+                      axis == 0   ? "ax"
+                      : axis == 1 ? "ay"
+                                  : "az",
+                      r.samples[n][axis], kClippedRun);
+        throw ConfigError(row_of(path, n + 2) + b);
+      }
+    }
+  }
+  return r;
+}
+
+OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, const std::string& default_config) {
+  Recording rec = read_recording(req.recording);
+  std::optional<shaper::ShaperFile> applied;
+  if (req.applied) applied = shaper::read_shaper_file(*req.applied);
+
+  std::optional<StoredLaunch> stored;
+  try {
+    stored = LearningDb::inspect(state_dir);
+  } catch (const LearningDbError& e) {
+    throw ConfigError(e.what());
+  }
+  StateConfig state;
+  if (!stored) {
+    if (req.mode != "list" && req.mode != "mlist")
+      throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
+    if (req.trials < 1 || req.trials > 1000) throw ConfigError("--trials must be in [1, 1000]");
+    state.mode = req.mode;
+    state.trials = req.trials;
+    if (req.motion_end_s) {
+      state.motion_end_s = *req.motion_end_s;
+      state.window_s = req.window_s;
+      state.dt_s = rec.dt_s;
+      state.tick_count = static_cast<uint32_t>(rec.samples.size());
+      const double duration = rec.dt_s * static_cast<double>(rec.samples.size() - 1);
+      if (!(*req.motion_end_s > 0) || *req.motion_end_s + req.window_s > duration + 1e-9) {
+        char b[200];
+        std::snprintf(b, sizeof b,
+                      ": the residual window (%.4g s from the motion's end at %.4g s) does not fit the %.4g s recorded",
+                      req.window_s, *req.motion_end_s, duration);
+        throw ConfigError(req.recording + b);
+      }
+    } else {
+      state.launch = flags_json(req.launch);
+    }
+    if (applied) {
+      for (int i = 0; i < 3; ++i) {
+        if (!same_impulses(applied->axes[i], {{1.0, 0.0}}))
+          throw ConfigError("the first recording is the unshaped baseline: --applied shapes " +
+                            std::string(motion::kAxisNames[i]));
+      }
+    }
+  } else {
+    try {
+      state = state_from(stored->flags);
+    } catch (const std::exception& e) {
+      throw ConfigError(state_dir + ": " + e.what());
+    }
+    if (stored->finished)
+      throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
+  }
+
+  // Every recording so far and this one, in order; the campaign's trials are answered by them.
+  std::vector<std::vector<Vector3>> recordings;
+  if (stored) {
+    for (const auto& r : stored->runs) recordings.push_back(r.samples);
+  }
+  Campaign campaign = campaign_of(state, default_config);
+  const double dt = campaign.config().dt_s;
+  if (std::abs(rec.dt_s - dt) > 1e-6 * dt) {
+    char b[160];
+    std::snprintf(b, sizeof b, ": sampled every %.6g s, the state every %.6g s", rec.dt_s, dt);
+    throw ConfigError(req.recording + b);
+  }
+  if (rec.samples.size() < campaign.tick_count()) {
+    throw ConfigError(req.recording + ": " + std::to_string(rec.samples.size()) +
+                      " samples, the state's recordings have " + std::to_string(campaign.tick_count()));
+  }
+  rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
+  recordings.push_back(rec.samples);
+  const std::size_t fresh = recordings.size() - 1;
+
+  std::vector<RunRecord> seen;
+  std::optional<quell_Trial> next;
+  std::size_t asked = 0;
+  try {
+    campaign.run(
+        [&](const quell_Trial& trial) {
+          if (asked == recordings.size()) throw NeedRecording{trial};
+          // Each recording was made with the shaper its trial carries.
+          const shaper::ShaperFile made = asked == fresh
+                                              ? applied.value_or(shaper::ShaperFile{
+                                                    {shaper::ImpulseSequence{{1.0, 0.0}}, {{1.0, 0.0}}, {{1.0, 0.0}}}})
+                                              : shapers_of_record(stored->runs[asked]);
+          for (int i = 0; i < 3; ++i) {
+            if (!same_impulses(made.axes[i], impulses_of(trial.shaper[i]))) {
+              throw ConfigError((asked == fresh ? "--applied" : "the state's recording " + std::to_string(asked)) +
+                                ": " + motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
+                                (asked == fresh ? " (apply next-shaper.toml as it is)" : ""));
+            }
+          }
+          return recordings[asked++];
+        },
+        [&](const RunRecord& r, bool) { seen.push_back(r); });
+  } catch (const NeedRecording& n) {
+    next = n.trial;
+  }
+  if (asked < recordings.size()) {
+    throw ConfigError(req.recording + ": the learning finished with the recording before: nothing more to record");
+  }
+
+  // Accepted: stored, then answered.
+  LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
+    const std::string description = describe(state);
+    Sha256 sha;
+    sha.update(description);
+    return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
+  }();
+  RunRecord last = seen.at(fresh);
+  last.samples = rec.samples;
+  db.append(last, true);
+  OfflineStep out;
+  out.recordings = static_cast<uint32_t>(recordings.size());
+  out.last = seen.at(fresh);
+  out.last.samples.clear();
+  out.M_none = seen.front().M;
+  out.identified = campaign.identified();
+  out.finished = !next;
+  if (next) {
+    for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(next->shaper[i]);
+    out.shaper.mode = state.mode;
+  } else {
+    db.finish();
+    std::vector<RunRecord> all = seen;
+    out.shaper = best_shaper(all).value();
+  }
+  return out;
+}
+
+}  // namespace quell::launch

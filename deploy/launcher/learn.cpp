@@ -1,0 +1,103 @@
+// quell-learn: learns a shaper from recordings made outside Quell, one per call
+// (docs/architecture.md "quell-learn"). Exit codes: 0 a step made, 2 bad input (named; the
+// state is left as it was), 1 a failure.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "quell/cli.hpp"
+#include "quell/config.hpp"
+#include "quell/launch/offline.hpp"
+#include "quell/node.hpp"
+
+namespace {
+
+nlohmann::json shaper_json(const quell::shaper::ShaperFile& f) {
+  nlohmann::json axes = nlohmann::json::object();
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::vector<double> a, t;
+    for (const auto& impulse : f.axes[i]) {
+      a.push_back(impulse.amplitude);
+      t.push_back(impulse.time_s);
+    }
+    axes[quell::motion::kAxisNames[i]] = {{"A", a}, {"T", t}};
+  }
+  return axes;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quell-learn: the next shaper from a recording of your machine's move, the learner of a launch"};
+  std::string state, recording, applied;
+  quell::launch::OfflineRequest req;
+  double motion_end = -1;
+  app.add_option("--state", state, "the learning state's folder (its learning.db; made by the first recording)")
+      ->required();
+  app.add_option("--recording", recording, "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled, 200 Hz or more")
+      ->required();
+  app.add_option("--applied", applied,
+                 "the shaper.toml the recording was made with (the one proposed; none: unshaped)");
+  app.add_option("--mode", req.mode, "first recording: list or mlist (default)");
+  app.add_option_function<int64_t>(
+         "--trials", [&](const int64_t& n) { req.trials = n; },
+         "first recording: the budget, the final trial included, 1-1000 (10)")
+      ->transform(quell::decimal<int64_t>());
+  app.add_option("--motion-end", motion_end,
+                 "first recording: when the commanded motion ended [s] (a machine of yours)")
+      ->transform(quell::decimal_number());
+  app.add_option("--window", req.window_s, "first recording: the residual window after it [s] (1.5)")
+      ->transform(quell::decimal_number());
+  app.add_option("--config", req.launch.config_file, "without --motion-end: Quell's robot as this launch file runs it");
+  app.add_option("--trajectory", req.launch.trajectory, "without --motion-end: the launch's trajectory");
+  app.add_option_function<double>(
+         "--payload", [&](const double& kg) { req.launch.payload = kg; },
+         "without --motion-end: the launch's payload [kg]")
+      ->transform(quell::decimal_number());
+  app.add_option("--set", req.launch.sets, "without --motion-end: KEY=VALUE of the launch file")
+      ->allow_extra_args(false);
+  if (const auto code = quell::parse_command_line("quell-learn", app, argc, argv)) return *code;
+  req.recording = recording;
+  if (!applied.empty()) req.applied = applied;
+  if (app.count("--motion-end") > 0) req.motion_end_s = motion_end;
+  try {
+    const auto step = quell::launch::learn_step(state, req, QUELL_DEFAULT_CONFIG);
+    const std::string file =
+        (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
+    std::ofstream(file) << quell::shaper::shaper_file_text(step.shaper);
+    nlohmann::json identified = nlohmann::json::array();
+    for (const auto& m : step.identified) {
+      identified.push_back(m ? nlohmann::json{{"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}
+                             : nlohmann::json(nullptr));
+    }
+    nlohmann::json last = {{"recording", step.recordings - 1},
+                           {"mode", step.last.mode},
+                           {"M", step.last.M},
+                           {"M_over_M_none", step.M_none > 0 ? step.last.M / step.M_none : 1.0},
+                           {"M_axis", {step.last.M_axis[0], step.last.M_axis[1], step.last.M_axis[2]}}};
+    if (step.last.rule) {
+      nlohmann::json rules = nlohmann::json::array();
+      for (const auto r : *step.last.rule) rules.push_back(quell::learner::rule_name(r));
+      last["rule"] = rules;
+    }
+    if (step.last.mlist) last["mlist_step"] = quell::learner::mlist_step_name(step.last.mlist->step);
+    const nlohmann::json out = {{"recordings", step.recordings},
+                                {"identified", identified},
+                                {"last", last},
+                                {"finished", step.finished},
+                                {step.finished ? "final" : "next", shaper_json(step.shaper)},
+                                {"file", file}};
+    std::cout << out.dump(2) << "\n";
+    return quell::kExitOk;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "quell-learn: " << e.what() << " (the state is as it was)\n";
+    return quell::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "quell-learn: " << e.what() << "\n";
+    return quell::kExitFailure;
+  }
+}
