@@ -87,3 +87,13 @@ target_compile_definitions(mlist_test PRIVATE
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(mlist_test quell-launch)
 gtest_discover_tests(mlist_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 600)
+
+# quell-learn end to end: a launch's CSVs give its shapers; bad recordings refused.
+add_executable(learn_test learn_test.cpp)
+target_link_libraries(learn_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(learn_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_LEARN_BIN="$<TARGET_FILE:quell-learn>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(learn_test quell-launch quell-learn)
+gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)

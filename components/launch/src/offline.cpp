@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
@@ -17,7 +18,8 @@ namespace quell::launch {
 namespace {
 
 constexpr std::size_t kMinSamples = 100;
-constexpr int kClippedRun = 8;  // samples held at the extreme: a sensor on its rail
+constexpr int kClippedRun = 8;              // samples held at the extreme: a sensor on its rail
+constexpr double kClipDistance_m_s2 = 1.0;  // ... that far at least from the axis's mean
 
 // The campaign asks for a trial no recording answers yet: that trial's shaper is the answer.
 struct NeedRecording {
@@ -62,6 +64,11 @@ Campaign campaign_of(const StateConfig& s, const std::string& default_config) {
   if (s.motion_end_s) {
     cc.dt_s = s.dt_s;
     cc.residual_window_s = s.window_s;
+    // The machine's own motion is not Quell's to know: its Trials hold a standstill as long as
+    // the move (only their shapers are read: the recordings answer them).
+    const Vector3 rest(0, std::numbers::pi / 2, 0);  // trajectory 1's start: a pose the robot's checks accept
+    cc.trajectory = {"machine", {rest, rest}, {*s.motion_end_s}, 0.25};
+    cc.trajectory_label = "machine";
   } else {
     const LaunchConfig lc = resolve_launch(flags_from(s.launch), default_config);
     cc = lc.campaign;
@@ -189,8 +196,13 @@ Recording read_recording(const std::string& path) {
     throw ConfigError(path + b);
   }
   for (int axis = 0; axis < 3; ++axis) {
-    double extreme = 0;
-    for (const auto& s : r.samples) extreme = std::max(extreme, std::abs(s[axis]));
+    double extreme = 0, mean = 0;
+    for (const auto& s : r.samples) {
+      extreme = std::max(extreme, std::abs(s[axis]));
+      mean += s[axis] / static_cast<double>(r.samples.size());
+    }
+    // A rail is far from where the axis dwells; a quiet axis held at its mean is no clipping.
+    if (std::abs(extreme - std::abs(mean)) < kClipDistance_m_s2) continue;
     int held = 0;
     for (std::size_t n = 0; n < r.samples.size(); ++n) {
       held = std::abs(r.samples[n][axis]) == extreme && (held == 0 || r.samples[n][axis] == r.samples[n - 1][axis])

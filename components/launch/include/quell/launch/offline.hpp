@@ -28,7 +28,7 @@ inline constexpr double kMinRecordingRate_Hz = 200;
 // ConfigError naming the file and row: another header, a row that is not four numbers, a value
 // that is not finite, times that do not increase evenly (a gap, a jitter above 1 % of the
 // period), a rate below kMinRecordingRate_Hz, fewer than 100 samples, and a clipped sensor (an
-// axis held at its record's extreme for 8 samples or more).
+// axis held at its record's extreme, 1 m/s² or more from its mean, for 8 samples or more).
 Recording read_recording(const std::string& path);
 
 struct OfflineRequest {

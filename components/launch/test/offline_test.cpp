@@ -1,0 +1,104 @@
+// quell-learn on a machine of the user's (no Quell robot): the sensor's axes as the machine's,
+// learned from recordings of a machine this test simulates, at a low and a high sample rate.
+#include "quell/launch/offline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include "process.hpp"
+#include "quell/config.hpp"
+
+namespace quell::launch {
+namespace {
+
+constexpr double kMotionEnd = 1.0, kRecord = 3.0;
+
+// A linear machine: each impulse of the command's shaper starts a copy of the move's ringing,
+// a 4 Hz mode on the sensor's x axis and a 9 Hz one on y (each axis its own, as a gantry's).
+std::string record(const std::string& path, double rate_hz, const shaper::ShaperFile& shaper) {
+  std::ofstream out(path);
+  out << "t,ax,ay,az\n";
+  const double dt = 1 / rate_hz;
+  const auto n = static_cast<int>(kRecord * rate_hz) + 1;
+  for (int k = 0; k < n; ++k) {
+    double a[3] = {0, 0, 9.80665};
+    for (int axis = 0; axis < 2; ++axis) {
+      const double f = axis == 0 ? 4.0 : 9.0, zeta = axis == 0 ? 0.03 : 0.05, w = 2 * std::numbers::pi * f;
+      for (const auto& impulse : shaper.axes[axis]) {
+        const double t = k * dt - kMotionEnd - impulse.time_s;
+        if (t >= 0)
+          a[axis] += impulse.amplitude * std::exp(-zeta * w * t) * std::sin(w * std::sqrt(1 - zeta * zeta) * t);
+      }
+    }
+    char line[128];
+    std::snprintf(line, sizeof line, "%.6f,%.17g,%.17g,%.17g\n", k * dt, a[0], a[1], a[2]);
+    out << line;
+  }
+  return path;
+}
+
+shaper::ShaperFile unshaped() {
+  shaper::ShaperFile f;
+  for (auto& a : f.axes) a = {{1.0, 0.0}};
+  return f;
+}
+
+// Learns to the end; returns the final M over the baseline's.
+double learn(const std::string& mode, double rate_hz, int trials) {
+  const std::string state = test::test_dir() + "/state-" + mode + std::to_string(static_cast<int>(rate_hz));
+  std::filesystem::remove_all(state);
+  OfflineRequest req;
+  req.mode = mode;
+  req.trials = trials;
+  req.motion_end_s = kMotionEnd;
+  req.recording = record(state + "-0.csv", rate_hz, unshaped());
+  auto step = learn_step(state, req, QUELL_DEFAULT_CONFIG);
+  EXPECT_TRUE(step.identified[0] && step.identified[1]) << "both sensor axes ring";
+  for (int k = 1; !step.finished; ++k) {
+    EXPECT_LE(k, trials) << "the budget holds the final trial";
+    if (k > trials) break;
+    const std::string applied = state + "-applied.toml";
+    std::ofstream(applied) << shaper::shaper_file_text(step.shaper);
+    OfflineRequest next;
+    next.recording = record(state + "-" + std::to_string(k) + ".csv", rate_hz, step.shaper);
+    next.applied = applied;
+    step = learn_step(state, next, QUELL_DEFAULT_CONFIG);
+  }
+  return step.last.M / step.M_none;
+}
+
+TEST(Offline, AMachineOfTheUsersIsLearnedAtTwoHundredAndAThousandHertz) {
+  for (const double rate : {200.0, 1000.0}) {
+    const double mlist = learn("mlist", rate, 4), list = learn("list", rate, 6);
+    std::printf("%.0f Hz: MLIST ends at %.3f x M_none, LIST at %.3f\n", rate, mlist, list);
+    EXPECT_LT(mlist, 0.1) << rate << " Hz";
+    EXPECT_LT(list, 0.2) << rate << " Hz";
+  }
+}
+
+TEST(Offline, TheFirstRecordingMustBeUnshapedAndHoldTheWindow) {
+  const std::string state = test::test_dir() + "/state-first";
+  OfflineRequest req;
+  req.motion_end_s = 2.0;  // 2 + 1.5 s beyond the 3 s recorded
+  req.recording = record(state + ".csv", 500, unshaped());
+  try {
+    (void)learn_step(state, req, QUELL_DEFAULT_CONFIG);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not fit the 3 s recorded"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(state + "/learning.db")) << "nothing made";
+  req.motion_end_s = kMotionEnd;
+  req.mode = "zv";
+  EXPECT_THROW((void)learn_step(state, req, QUELL_DEFAULT_CONFIG), ConfigError);
+  EXPECT_FALSE(std::filesystem::exists(state + "/learning.db"));
+}
+
+}  // namespace
+}  // namespace quell::launch

@@ -1,0 +1,174 @@
+// quell-learn end to end: a simulated launch's CSVs, fed one at a time, give that launch's
+// shapers exactly (LIST and MLIST), and a bad recording or request is refused by name, leaving
+// the state as it was.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "process.hpp"
+
+namespace quell::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Learn : public ::testing::Test {
+ protected:
+  DdsIsolation iso = isolate_dds();
+  std::string dir = test_dir();
+
+  std::string config() {
+    const std::string path = dir + "/launch.toml";
+    write_launch_config(path, iso.domain, QUELL_DEPLOY_DIR, 0.8);
+    return path;
+  }
+
+  struct Answer {
+    int code;
+    nlohmann::json json;
+    std::string log;
+  };
+  Answer learn(const std::vector<std::string>& args, const std::string& name) {
+    std::vector<std::string> argv{QUELL_LEARN_BIN};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Child child(argv, {}, dir + "/" + name + ".log");
+    Answer a{child.wait_for(120s).value_or(-1), nullptr, child.log()};
+    if (a.code == 0) a.json = nlohmann::json::parse(a.log.substr(0, a.log.rfind('}') + 1));
+    return a;
+  }
+
+  nlohmann::json launch(const std::string& out, const std::vector<std::string>& args) {
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(),    "--out", out,
+                                  "--deployment",   "single",   "--no-plots"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Child child(argv, {}, out + ".log");
+    EXPECT_EQ(child.wait_for(300s).value_or(-1), 0) << child.log();
+    return nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  }
+};
+
+std::string csv_of(const std::string& out, const nlohmann::json& run) {
+  char name[64];
+  std::snprintf(name, sizeof name, "/runs/%03d-%s.csv", run["index"].get<int>(),
+                run["mode"].get<std::string>().c_str());
+  return out + name;
+}
+
+TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
+  const std::string out = dir + "/launch";
+  const auto summary =
+      launch(out, {"--trajectory", "2", "--payload", "80", "--mode", "none,list,mlist", "--trials", "5"});
+  for (const std::string mode : {"list", "mlist"}) {
+    std::vector<nlohmann::json> runs{summary["runs"][0]};
+    for (const auto& r : summary["runs"]) {
+      if (r["mode"] == mode) runs.push_back(r);
+    }
+    const std::string state = dir + "/state-" + mode;
+    std::string applied;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      std::vector<std::string> args{"--state", state, "--recording", csv_of(out, runs[k])};
+      if (k == 0)
+        args.insert(args.end(),
+                    {"--config", config(), "--trajectory", "2", "--payload", "80", "--mode", mode, "--trials", "5"});
+      if (!applied.empty()) args.insert(args.end(), {"--applied", applied});
+      const auto a = learn(args, mode + std::to_string(k));
+      ASSERT_EQ(a.code, 0) << a.log;
+      EXPECT_EQ(a.json["last"]["M"], runs[k]["M"]) << mode << " recording " << k;
+      if (k + 1 == runs.size()) {
+        EXPECT_TRUE(a.json["finished"]) << a.log;
+        for (const char* axis : {"theta1", "theta2", "theta3"}) {
+          EXPECT_EQ(a.json["final"][axis]["A"], runs[k]["shaper"][axis]["A"]) << mode << " final " << axis;
+        }
+        break;
+      }
+      ASSERT_FALSE(a.json["finished"]) << mode << " finished early at " << k << ": " << a.log;
+      for (const char* axis : {"theta1", "theta2", "theta3"}) {
+        EXPECT_EQ(a.json["next"][axis]["A"], runs[k + 1]["shaper"][axis]["A"]) << mode << " trial " << k + 1 << axis;
+        EXPECT_EQ(a.json["next"][axis]["T"], runs[k + 1]["shaper"][axis]["T"]) << mode << " trial " << k + 1 << axis;
+      }
+      if (mode == "list" && k > 0) EXPECT_TRUE(a.json["last"]["rule"].is_array()) << a.log;
+      if (mode == "mlist" && k > 0) EXPECT_TRUE(a.json["last"]["mlist_step"].is_string()) << a.log;
+      applied = a.json["file"];
+    }
+  }
+}
+
+// Each bad input: exit 2, a message naming it, and learning.db byte for byte as it was.
+TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
+  const std::string out = dir + "/launch";
+  const auto summary = launch(out, {"--trajectory", "1", "--payload", "60", "--mode", "none,mlist", "--trials", "3"});
+  const std::string state = dir + "/state";
+  const std::string base_csv = csv_of(out, summary["runs"][0]);
+  const auto first =
+      learn({"--state", state, "--recording", base_csv, "--config", config(), "--trajectory", "1", "--payload", "60"},
+            "first");
+  ASSERT_EQ(first.code, 0) << first.log;
+  const std::string proposed = first.json["file"];
+  const std::string db = state + "/learning.db";
+  const std::string before = bytes_of(db);
+
+  // Bad recordings, made from the trial's real one.
+  std::ifstream in(csv_of(out, summary["runs"][1]));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(line);
+  auto write = [&](const std::string& name, const std::vector<std::string>& lines) {
+    const std::string path = dir + "/" + name + ".csv";
+    std::ofstream f(path);
+    for (const auto& l : lines) f << l << "\n";
+    return path;
+  };
+  std::vector<std::string> header = rows, shortened(rows.begin(), rows.begin() + 50), nan = rows, slow{rows[0]},
+                           gap = rows, clipped = rows;
+  header[0] = "time,x,y,z";
+  nan[700] = "0.699000,nan,0,9.8";
+  for (std::size_t k = 1; k < rows.size(); k += 10) {  // every tenth sample: 100 Hz
+    slow.push_back(rows[k]);
+  }
+  gap.erase(gap.begin() + 900);
+  for (std::size_t k = 1200; k < 1210; ++k) {
+    std::ostringstream row;
+    row << rows[k].substr(0, rows[k].find(',')) << ",200,0,9.8";
+    clipped[k] = row.str();
+  }
+  const std::pair<std::string, std::string> cases[] = {
+      {write("header", header), ":1: the header must be t,ax,ay,az"},
+      {write("short", shortened), "a recording has 100 at least"},
+      {write("nan", nan), ":701: a value that is not finite"},
+      {write("slow", slow), "quell-learn needs 200 Hz at least"},
+      {write("gap", gap), ":901: t steps by"},
+      {write("clipped", clipped), "the sensor is clipped: ax held at 200"},
+      {dir + "/missing.csv", "cannot read the recording"},
+  };
+  for (const auto& [path, expected] : cases) {
+    const auto a = learn({"--state", state, "--recording", path, "--applied", proposed}, "bad");
+    EXPECT_EQ(a.code, 2) << path << "\n" << a.log;
+    EXPECT_NE(a.log.find(expected), std::string::npos) << a.log;
+    EXPECT_NE(a.log.find("(the state is as it was)"), std::string::npos) << a.log;
+    EXPECT_EQ(bytes_of(db), before) << path;
+  }
+  // The right recording, with another shaper than the one proposed, or none.
+  const auto unshaped = learn({"--state", state, "--recording", csv_of(out, summary["runs"][1])}, "unshaped");
+  EXPECT_EQ(unshaped.code, 2) << unshaped.log;
+  EXPECT_NE(unshaped.log.find("was not recorded with the shaper proposed for it"), std::string::npos) << unshaped.log;
+  EXPECT_EQ(bytes_of(db), before);
+  // And then it is taken.
+  const auto taken =
+      learn({"--state", state, "--recording", csv_of(out, summary["runs"][1]), "--applied", proposed}, "taken");
+  ASSERT_EQ(taken.code, 0) << taken.log;
+  EXPECT_NE(bytes_of(db), before);
+  EXPECT_EQ(taken.json["recordings"], 2);
+}
+
+}  // namespace
+}  // namespace quell::test
