@@ -23,6 +23,6 @@ target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_servo
 add_dependencies(quell-launch quell-plant quell-servo quell-shaper quell-accel quell-learner)
 
 # quell-learn: the learner on recordings made outside Quell (components/launch/src/offline.cpp).
-add_executable(quell-learn launcher/learn.cpp)
+add_executable(quell-learn launcher/learn.cpp launcher/folder_lock.cpp)
 target_compile_definitions(quell-learn PRIVATE QUELL_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/default.toml")
 target_link_libraries(quell-learn PRIVATE quell_launch quell_dds CLI11::CLI11 quell_warnings)

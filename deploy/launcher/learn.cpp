@@ -9,6 +9,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "folder_lock.hpp"
 #include "quell/cli.hpp"
 #include "quell/config.hpp"
 #include "quell/launch/offline.hpp"
@@ -38,8 +39,11 @@ int main(int argc, char** argv) {
   double motion_end = -1;
   app.add_option("--state", state, "the learning state's folder (its learning.db; made by the first recording)")
       ->required();
-  app.add_option("--recording", recording, "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled, 200 Hz or more")
-      ->required();
+  bool again = false;
+  auto* rec_option = app.add_option("--recording", recording,
+                                    "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled, 200 Hz or more");
+  app.add_flag("--again", again, "the state's answer again, recording nothing (one lost, or never read)")
+      ->excludes(rec_option);
   app.add_option("--applied", applied,
                  "the shaper.toml the recording was made with (the one proposed; none: unshaped)");
   app.add_option("--mode", req.mode, "first recording: list or mlist (default)");
@@ -61,14 +65,27 @@ int main(int argc, char** argv) {
   app.add_option("--set", req.launch.sets, "without --motion-end: KEY=VALUE of the launch file")
       ->allow_extra_args(false);
   if (const auto code = quell::parse_command_line("quell-learn", app, argc, argv)) return *code;
+  if (recording.empty() && !again) {
+    std::cerr << "quell-learn: --recording FILE (or --again) is required\n";
+    return quell::kExitBadInput;
+  }
   req.recording = recording;
   if (!applied.empty()) req.applied = applied;
   if (app.count("--motion-end") > 0) req.motion_end_s = motion_end;
   try {
+    // One call at a time on a state: a second is refused, naming the first's pid.
+    const quell::launcher::FolderLock lock(state);
     const auto step = quell::launch::learn_step(state, req, QUELL_DEFAULT_CONFIG);
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
-    std::ofstream(file) << quell::shaper::shaper_file_text(step.shaper);
+    // Whole or not at all (an answer lost after the state took the recording: --again
+    // answers again).
+    {
+      std::ofstream out(file + ".tmp", std::ios::trunc);
+      out << quell::shaper::shaper_file_text(step.shaper);
+      if (!out.flush()) throw std::runtime_error("cannot write " + file + ".tmp");
+    }
+    std::filesystem::rename(file + ".tmp", file);
     nlohmann::json identified = nlohmann::json::array();
     for (const auto& m : step.identified) {
       identified.push_back(m ? nlohmann::json{{"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}

@@ -23,6 +23,7 @@
 #include "quell/dds/waitset.hpp"
 #include "quell/launch/learning_db.hpp"
 #include "quell/node.hpp"
+#include "spawn.hpp"
 
 extern char** environ;
 
@@ -51,13 +52,7 @@ void spawn(Component& c) {
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  // The children take SIGINT/SIGTERM themselves: unblock what the launcher blocked.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+  const UnblockedSignals attr;
   std::vector<char*> args;
   for (auto& a : c.argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -71,9 +66,8 @@ void spawn(Component& c) {
     if (!replaced) envp.push_back(*e);
   }
   envp.push_back(nullptr);
-  const int rc = posix_spawn(&c.pid, args[0], &actions, &attr, args.data(), envp.data());
+  const int rc = posix_spawn(&c.pid, args[0], &actions, attr.get(), args.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error("cannot start " + c.name + " (" + c.argv[0] + "): " + std::strerror(rc));
 }
 

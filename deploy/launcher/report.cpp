@@ -4,10 +4,11 @@
 #include <sys/wait.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <vector>
+
+#include "spawn.hpp"
 
 extern char** environ;
 
@@ -17,15 +18,8 @@ int draw_report(const std::string& out_dir) {
   std::string script = QUELL_REPORT_SCRIPT;
   std::vector<char*> args{script.data(), const_cast<char*>(out_dir.c_str()), nullptr};
   pid_t pid = 0;
-  // The launcher blocks SIGINT and SIGTERM for its signal thread; the report takes them itself.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-  const int rc = posix_spawn(&pid, script.c_str(), nullptr, &attr, args.data(), environ);
-  posix_spawnattr_destroy(&attr);
+  const UnblockedSignals attr;
+  const int rc = posix_spawn(&pid, script.c_str(), nullptr, attr.get(), args.data(), environ);
   if (rc != 0) {
     std::cerr << "quell-launch: cannot start " << script << ": " << std::strerror(rc) << "\n";
     return 1;

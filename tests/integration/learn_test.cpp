@@ -16,13 +16,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class Learn : public ::testing::Test {
  protected:
   DdsIsolation iso = isolate_dds();
@@ -68,7 +61,7 @@ std::string csv_of(const std::string& out, const nlohmann::json& run) {
 TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
   const std::string out = dir + "/launch";
   const auto summary =
-      launch(out, {"--trajectory", "2", "--payload", "80", "--mode", "none,list,mlist", "--trials", "5"});
+      launch(out, {"--trajectory", "2", "--payload", "80", "--mode", "none,list,mlist", "--set", "run.trials=5"});
   for (const std::string mode : {"list", "mlist"}) {
     std::vector<nlohmann::json> runs{summary["runs"][0]};
     for (const auto& r : summary["runs"]) {
@@ -78,9 +71,11 @@ TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
     std::string applied;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       std::vector<std::string> args{"--state", state, "--recording", csv_of(out, runs[k])};
-      if (k == 0)
-        args.insert(args.end(),
-                    {"--config", config(), "--trajectory", "2", "--payload", "80", "--mode", mode, "--trials", "5"});
+      // The launch's own budget, from its flags (--set run.trials), not a --trials of quell-learn's.
+      if (k == 0) {
+        args.insert(args.end(), {"--config", config(), "--trajectory", "2", "--payload", "80", "--set", "run.trials=5",
+                                 "--mode", mode});
+      }
       if (!applied.empty()) args.insert(args.end(), {"--applied", applied});
       const auto a = learn(args, mode + std::to_string(k));
       ASSERT_EQ(a.code, 0) << a.log;
@@ -89,6 +84,7 @@ TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
         EXPECT_TRUE(a.json["finished"]) << a.log;
         for (const char* axis : {"theta1", "theta2", "theta3"}) {
           EXPECT_EQ(a.json["final"][axis]["A"], runs[k]["shaper"][axis]["A"]) << mode << " final " << axis;
+          EXPECT_EQ(a.json["final"][axis]["T"], runs[k]["shaper"][axis]["T"]) << mode << " final " << axis;
         }
         break;
       }
@@ -97,8 +93,12 @@ TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
         EXPECT_EQ(a.json["next"][axis]["A"], runs[k + 1]["shaper"][axis]["A"]) << mode << " trial " << k + 1 << axis;
         EXPECT_EQ(a.json["next"][axis]["T"], runs[k + 1]["shaper"][axis]["T"]) << mode << " trial " << k + 1 << axis;
       }
-      if (mode == "list" && k > 0) EXPECT_TRUE(a.json["last"]["rule"].is_array()) << a.log;
-      if (mode == "mlist" && k > 0) EXPECT_TRUE(a.json["last"]["mlist_step"].is_string()) << a.log;
+      if (mode == "list" && k > 0) {
+        EXPECT_TRUE(a.json["last"]["rule"].is_array()) << a.log;
+      }
+      if (mode == "mlist" && k > 0) {
+        EXPECT_TRUE(a.json["last"]["mlist_step"].is_string()) << a.log;
+      }
       applied = a.json["file"];
     }
   }
@@ -136,7 +136,9 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
     slow.push_back(rows[k]);
   }
   gap.erase(gap.begin() + 900);
-  for (std::size_t k = 1200; k < 1210; ++k) {
+  std::vector<std::string> half{rows[0]}, cut(rows.begin(), rows.begin() + 1500);
+  for (std::size_t k = 1; k < rows.size(); k += 2) half.push_back(rows[k]);  // 500 Hz
+  for (std::size_t k = 1200; k < 1230; ++k) {
     std::ostringstream row;
     row << rows[k].substr(0, rows[k].find(',')) << ",200,0,9.8";
     clipped[k] = row.str();
@@ -149,6 +151,8 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
       {write("gap", gap), ":901: t steps by"},
       {write("clipped", clipped), "the sensor is clipped: ax held at 200"},
       {dir + "/missing.csv", "cannot read the recording"},
+      {write("half", half), "sampled every 0.002 s, the state every 0.001 s"},
+      {write("cut", cut), "1499 samples, the state's recordings have"},
   };
   for (const auto& [path, expected] : cases) {
     const auto a = learn({"--state", state, "--recording", path, "--applied", proposed}, "bad");
@@ -168,6 +172,13 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   ASSERT_EQ(taken.code, 0) << taken.log;
   EXPECT_NE(bytes_of(db), before);
   EXPECT_EQ(taken.json["recordings"], 2);
+  // The answer again (one lost): the same answer, nothing stored.
+  const std::string after = bytes_of(db);
+  const auto again = learn({"--state", state, "--again"}, "again");
+  ASSERT_EQ(again.code, 0) << again.log;
+  EXPECT_EQ(again.json["next"], taken.json["next"]);
+  EXPECT_EQ(again.json["recordings"], 2);
+  EXPECT_EQ(bytes_of(db), after);
 }
 
 }  // namespace

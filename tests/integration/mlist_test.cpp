@@ -201,11 +201,6 @@ TEST_F(Mlist, FiveProcessesMatchOneAndAKilledLearnerResumesToTheUninterruptedEnd
   EXPECT_EQ(reference.summary["result"], resumed.summary["result"]);
 }
 
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // Runs `sql` on DIR/learning.db.
 void alter(const std::string& dir, const std::string& sql) {
   sqlite3* db = nullptr;

@@ -135,8 +135,8 @@ void write_launch_config(const std::string& path, uint32_t domain, const std::st
   // is named (Faults) set their own.
   const std::string stall = more.find("stall_timeout_ms") == std::string::npos ? "stall_timeout_ms = 3000\n" : "";
   std::ofstream(path) << "[run]\nresidual_window_s = " << residual_window_s << "\n[dds]\ndomain = " << domain << "\n"
-                      << stall << more << "[files]\nplant = \"" << deploy_dir << "/plant.toml\"\nservo = \"" << deploy_dir
-                      << "/servo.toml\"\naccel = \"" << deploy_dir << "/accel.toml\"\n"
+                      << stall << more << "[files]\nplant = \"" << deploy_dir << "/plant.toml\"\nservo = \""
+                      << deploy_dir << "/servo.toml\"\naccel = \"" << deploy_dir << "/accel.toml\"\n"
                       << "[report]\nplots = false\n";  // the report's own test asks for it
 }
 
@@ -152,6 +152,11 @@ std::string name_of(pid_t pid) {
   std::string name;
   std::getline(in, name);
   return name;
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace quell::test

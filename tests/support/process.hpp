@@ -62,4 +62,7 @@ std::string name_of(pid_t pid);
 // Path of a program built next to the test binary.
 std::string built_program(const std::string& name);
 
+// A file's bytes ("" when it cannot be read): to check that something refused left it alone.
+std::string bytes_of(const std::string& path);
+
 }  // namespace quell::test

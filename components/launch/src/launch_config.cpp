@@ -24,8 +24,8 @@
 namespace quell::launch {
 
 namespace {
-// The trial budget's range (run.trials and --trials).
-constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;
+using limits::kMaxTrials;
+using limits::kMinTrials;
 constexpr double kMaxPayload_kg = limits::kMaxPayload_kg;
 }  // namespace
 

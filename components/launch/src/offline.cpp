@@ -11,6 +11,7 @@
 #include "quell/digest.hpp"
 #include "quell/launch/learning_db.hpp"
 #include "quell/launch/output.hpp"
+#include "quell/limits.hpp"
 #include "quell/shaper/impulses.hpp"
 
 namespace quell::launch {
@@ -18,7 +19,10 @@ namespace quell::launch {
 namespace {
 
 constexpr std::size_t kMinSamples = 100;
-constexpr int kClippedRun = 8;              // samples held at the extreme: a sensor on its rail
+constexpr int kClippedRun = 8;  // samples held at the extreme (and 20 ms at least): a sensor on its rail
+constexpr double kClippedTime_s = 0.02;
+// The residual window's range, run.residual_window_s's.
+constexpr double kMinWindow_s = 0.2, kMaxWindow_s = 10;
 constexpr double kClipDistance_m_s2 = 1.0;  // ... that far at least from the axis's mean
 
 // The campaign asks for a trial no recording answers yet: that trial's shaper is the answer.
@@ -50,8 +54,13 @@ LaunchFlags flags_from(const nlohmann::json& j) {
 }
 
 nlohmann::json flags_json(const LaunchFlags& f) {
-  nlohmann::json j = {{"config", f.config_file.empty() ? "" : std::filesystem::absolute(f.config_file).string()},
-                      {"trajectory", f.trajectory},
+  // Paths absolute: a later call from another folder resolves the same files.
+  const auto absolute = [](const std::string& p) {
+    return p.empty() ? p : std::filesystem::absolute(p).lexically_normal().string();
+  };
+  const bool table3 = f.trajectory.empty() || f.trajectory == "1" || f.trajectory == "2";
+  nlohmann::json j = {{"config", absolute(f.config_file)},
+                      {"trajectory", table3 ? f.trajectory : absolute(f.trajectory)},
                       {"set", f.sets}};
   if (f.payload) j["payload"] = *f.payload;
   if (f.seed) j["seed"] = *f.seed;
@@ -138,6 +147,12 @@ bool same_impulses(const shaper::ImpulseSequence& a, const shaper::ImpulseSequen
   return true;
 }
 
+shaper::ShaperFile unshaped() {
+  shaper::ShaperFile f;
+  for (auto& a : f.axes) a = {{1.0, 0.0}};
+  return f;
+}
+
 // The shapers of a stored run, as they were applied.
 shaper::ShaperFile shapers_of_record(const RunRecord& r) {
   shaper::ShaperFile f;
@@ -179,6 +194,7 @@ Recording read_recording(const std::string& path) {
                       std::to_string(kMinSamples) + " at least");
   }
   r.dt_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  r.t0_s = t.front();
   for (std::size_t n = 1; n < t.size(); ++n) {
     const double step = t[n] - t[n - 1];
     if (!(std::abs(step - r.dt_s) <= 0.01 * r.dt_s)) {
@@ -203,18 +219,18 @@ Recording read_recording(const std::string& path) {
     }
     // A rail is far from where the axis dwells; a quiet axis held at its mean is no clipping.
     if (std::abs(extreme - std::abs(mean)) < kClipDistance_m_s2) continue;
+    const int rail = std::max(kClippedRun, static_cast<int>(std::ceil(kClippedTime_s / r.dt_s)));
     int held = 0;
     for (std::size_t n = 0; n < r.samples.size(); ++n) {
-      held = std::abs(r.samples[n][axis]) == extreme && (held == 0 || r.samples[n][axis] == r.samples[n - 1][axis])
-                 ? held + 1
-                 : 0;
-      if (held >= kClippedRun && extreme > 0) {
+      const bool at_extreme = std::abs(r.samples[n][axis]) == extreme;
+      held = !at_extreme ? 0 : held > 0 && r.samples[n][axis] == r.samples[n - 1][axis] ? held + 1 : 1;
+      if (held >= rail && extreme > 0) {
         char b[160];
         std::snprintf(b, sizeof b, ": the sensor is clipped: %s held at %.6g m/s² for %d samples",
                       axis == 0   ? "ax"
                       : axis == 1 ? "ay"
                                   : "az",
-                      r.samples[n][axis], kClippedRun);
+                      r.samples[n][axis], rail);
         throw ConfigError(row_of(path, n + 2) + b);
       }
     }
@@ -223,7 +239,9 @@ Recording read_recording(const std::string& path) {
 }
 
 OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, const std::string& default_config) {
-  Recording rec = read_recording(req.recording);
+  const bool again = req.recording.empty();  // the state's answer, again: no recording
+  Recording rec;
+  if (!again) rec = read_recording(req.recording);
   std::optional<shaper::ShaperFile> applied;
   if (req.applied) applied = shaper::read_shaper_file(*req.applied);
 
@@ -234,19 +252,25 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     throw ConfigError(e.what());
   }
   StateConfig state;
+  if (again && !stored) throw ConfigError(state_dir + " holds no learning state: its first recording makes one");
   if (!stored) {
     if (req.mode != "list" && req.mode != "mlist")
       throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
-    if (req.trials < 1 || req.trials > 1000) throw ConfigError("--trials must be in [1, 1000]");
+    if (req.trials && (*req.trials < limits::kMinTrials || *req.trials > limits::kMaxTrials)) {
+      throw ConfigError("--trials must be in [" + std::to_string(limits::kMinTrials) + ", " +
+                        std::to_string(limits::kMaxTrials) + "]");
+    }
+    if (!(req.window_s >= kMinWindow_s && req.window_s <= kMaxWindow_s))
+      throw ConfigError("--window must be in [0.2, 10] s (run.residual_window_s's range)");
     state.mode = req.mode;
-    state.trials = req.trials;
+    state.trials = req.trials.value_or(10);
     if (req.motion_end_s) {
-      state.motion_end_s = *req.motion_end_s;
+      state.motion_end_s = *req.motion_end_s - rec.t0_s;  // from the first sample
       state.window_s = req.window_s;
       state.dt_s = rec.dt_s;
       state.tick_count = static_cast<uint32_t>(rec.samples.size());
       const double duration = rec.dt_s * static_cast<double>(rec.samples.size() - 1);
-      if (!(*req.motion_end_s > 0) || *req.motion_end_s + req.window_s > duration + 1e-9) {
+      if (!(*state.motion_end_s > 0) || *state.motion_end_s + req.window_s > duration + 1e-9) {
         char b[200];
         std::snprintf(b, sizeof b,
                       ": the residual window (%.4g s from the motion's end at %.4g s) does not fit the %.4g s recorded",
@@ -255,6 +279,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
       }
     } else {
       state.launch = flags_json(req.launch);
+      if (!req.trials) state.trials = resolve_launch(req.launch, default_config).list_trials;
     }
     if (applied) {
       for (int i = 0; i < 3; ++i) {
@@ -269,8 +294,6 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     } catch (const std::exception& e) {
       throw ConfigError(state_dir + ": " + e.what());
     }
-    if (stored->finished)
-      throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
   }
 
   // Every recording so far and this one, in order; the campaign's trials are answered by them.
@@ -280,17 +303,19 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   }
   Campaign campaign = campaign_of(state, default_config);
   const double dt = campaign.config().dt_s;
-  if (std::abs(rec.dt_s - dt) > 1e-6 * dt) {
+  if (!again && std::abs(rec.dt_s - dt) > 1e-6 * dt) {
     char b[160];
     std::snprintf(b, sizeof b, ": sampled every %.6g s, the state every %.6g s", rec.dt_s, dt);
     throw ConfigError(req.recording + b);
   }
-  if (rec.samples.size() < campaign.tick_count()) {
+  if (!again && rec.samples.size() < campaign.tick_count()) {
     throw ConfigError(req.recording + ": " + std::to_string(rec.samples.size()) +
                       " samples, the state's recordings have " + std::to_string(campaign.tick_count()));
   }
-  rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
-  recordings.push_back(rec.samples);
+  if (!again) rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
+  if (!again && stored && stored->finished)
+    throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
+  if (!again) recordings.push_back(rec.samples);
   const std::size_t fresh = recordings.size() - 1;
 
   std::vector<RunRecord> seen;
@@ -301,15 +326,14 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
         [&](const quell_Trial& trial) {
           if (asked == recordings.size()) throw NeedRecording{trial};
           // Each recording was made with the shaper its trial carries.
-          const shaper::ShaperFile made = asked == fresh
-                                              ? applied.value_or(shaper::ShaperFile{
-                                                    {shaper::ImpulseSequence{{1.0, 0.0}}, {{1.0, 0.0}}, {{1.0, 0.0}}}})
-                                              : shapers_of_record(stored->runs[asked]);
+          const shaper::ShaperFile made =
+              !again && asked == fresh ? applied.value_or(unshaped()) : shapers_of_record(stored->runs[asked]);
           for (int i = 0; i < 3; ++i) {
             if (!same_impulses(made.axes[i], impulses_of(trial.shaper[i]))) {
-              throw ConfigError((asked == fresh ? "--applied" : "the state's recording " + std::to_string(asked)) +
-                                ": " + motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
-                                (asked == fresh ? " (apply next-shaper.toml as it is)" : ""));
+              throw ConfigError(
+                  (!again && asked == fresh ? "--applied" : "the state's recording " + std::to_string(asked)) + ": " +
+                  motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
+                  (!again && asked == fresh ? " (apply next-shaper.toml as it is)" : ""));
             }
           }
           return recordings[asked++];
@@ -319,19 +343,25 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     next = n.trial;
   }
   if (asked < recordings.size()) {
-    throw ConfigError(req.recording + ": the learning finished with the recording before: nothing more to record");
+    throw ConfigError(req.recording + ": the learning finished with the recording before: nothing more to record (" +
+                      "--again gives its final shaper)");
   }
 
-  // Accepted: stored, then answered.
-  LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
-    const std::string description = describe(state);
-    Sha256 sha;
-    sha.update(description);
-    return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
-  }();
-  RunRecord last = seen.at(fresh);
-  last.samples = rec.samples;
-  db.append(last, true);
+  // Accepted: stored (--again stores nothing), then answered.
+  if (!(stored && stored->finished)) {
+    LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
+      const std::string description = describe(state);
+      Sha256 sha;
+      sha.update(description);
+      return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
+    }();
+    if (!again) {
+      RunRecord last = seen.at(fresh);
+      last.samples = rec.samples;
+      db.append(last, true);
+    }
+    if (!next) db.finish();
+  }
   OfflineStep out;
   out.recordings = static_cast<uint32_t>(recordings.size());
   out.last = seen.at(fresh);
@@ -343,9 +373,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(next->shaper[i]);
     out.shaper.mode = state.mode;
   } else {
-    db.finish();
-    std::vector<RunRecord> all = seen;
-    out.shaper = best_shaper(all).value();
+    out.shaper = best_shaper(seen).value();
   }
   return out;
 }

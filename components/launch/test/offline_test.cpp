@@ -98,6 +98,24 @@ TEST(Offline, TheFirstRecordingMustBeUnshapedAndHoldTheWindow) {
   req.mode = "zv";
   EXPECT_THROW((void)learn_step(state, req, QUELL_DEFAULT_CONFIG), ConfigError);
   EXPECT_FALSE(std::filesystem::exists(state + "/learning.db"));
+  req.mode = "mlist";
+  req.window_s = 0.1;
+  EXPECT_THROW((void)learn_step(state, req, QUELL_DEFAULT_CONFIG), ConfigError);
+  req.window_s = 1.5;
+  shaper::ShaperFile zv = unshaped();
+  zv.axes[0] = shaper::two_impulse(0.55, 0.12);
+  const std::string applied = state + "-zv.toml";
+  std::ofstream(applied) << shaper::shaper_file_text(zv);
+  req.applied = applied;
+  try {
+    (void)learn_step(state, req, QUELL_DEFAULT_CONFIG);
+    ADD_FAILURE() << "a shaped first recording accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the first recording is the unshaped baseline: --applied shapes theta1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(state + "/learning.db"));
 }
 
 }  // namespace

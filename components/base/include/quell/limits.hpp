@@ -3,6 +3,8 @@
 // (quell/lockstep/validate.hpp) adds the ranges of the streams' samples.
 #pragma once
 
+#include <cstdint>
+
 namespace quell::limits {
 inline constexpr double kMaxPayload_kg = 200.0;                           // run.payload_kg, --payload, a Trial's
 inline constexpr double kMinDt_s = 1e-4, kMaxDt_s = 0.01;                 // run.dt_s, a Trial's
@@ -10,5 +12,6 @@ inline constexpr int kMaxPoints = 8;                                      // a t
 inline constexpr double kMinSegment_s = 0.01, kMaxSegment_s = 60.0;       // a segment's duration
 inline constexpr double kMinRampFraction = 0.01, kMaxRampFraction = 0.5;  // t_a / D of a segment
 inline constexpr double kMaxImpulseTime_s = 10.0;                         // a shaper's last impulse
+inline constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;               // run.trials, --trials: a learner's budget
 inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
 }  // namespace quell::limits

@@ -21,6 +21,7 @@ namespace quell::launch {
 struct Recording {
   std::vector<Vector3> samples;  // [m/s²], ax ay az per sample
   double dt_s = 0;
+  double t0_s = 0;  // the first sample's t: --motion-end is in the recording's own time
 };
 inline constexpr double kMinRecordingRate_Hz = 200;
 
@@ -32,11 +33,13 @@ inline constexpr double kMinRecordingRate_Hz = 200;
 Recording read_recording(const std::string& path);
 
 struct OfflineRequest {
-  std::string recording;               // the CSV
+  std::string recording;               // the CSV; empty: the state's answer again (nothing stored)
   std::optional<std::string> applied;  // the shaper.toml it was recorded with (none: unshaped)
   // The state's configuration, given with the first recording only (the state keeps it):
   std::string mode = "mlist";  // list or mlist
-  int64_t trials = 10;         // the budget, the final trial included
+  // The budget, the final trial included: given, or the launch's (run.trials) for Quell's
+  // robot, 10 for a machine of the user's.
+  std::optional<int64_t> trials;
   // A machine of the user's: when its commanded motion ended in the recording [s], and the
   // residual window after it [s]; the sensor's axes are the machine's.
   std::optional<double> motion_end_s;
