@@ -28,6 +28,26 @@ file(RELATIVE_PATH QUELL_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig
 configure_file(${PROJECT_SOURCE_DIR}/cmake/quell.pc.in ${PROJECT_BINARY_DIR}/quell.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/quell.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# The commands (quell-launch, quell-learn, the report as quell-report) and the nodes quell-launch
+# starts, all in bin; the launch's files in share/quell, where quell/launch/resources.hpp finds
+# them from bin. The installed default.toml writes out/ in the working directory, not beside itself.
+install(TARGETS quell-launch quell-learn quell-plant quell-servo quell-shaper quell-accel quell-learner
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/report DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME quell-report)
+file(READ ${PROJECT_SOURCE_DIR}/deploy/default.toml quell_default_toml)
+string(REGEX REPLACE "\nout = \"[^\"]*\"" "\nout = \"\"" quell_installed_toml "${quell_default_toml}")
+if(quell_installed_toml STREQUAL quell_default_toml)
+  message(FATAL_ERROR "deploy/default.toml: no line 'out = \"...\"' to replace for the installed copy")
+endif()
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/installed/default.toml CONTENT "${quell_installed_toml}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/deploy/default.toml)
+install(FILES ${PROJECT_BINARY_DIR}/installed/default.toml
+              ${PROJECT_SOURCE_DIR}/deploy/plant.toml ${PROJECT_SOURCE_DIR}/deploy/servo.toml
+              ${PROJECT_SOURCE_DIR}/deploy/accel.toml ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml
+              ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-multihost.xml ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-security.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/quell)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/security/make-credentials DESTINATION ${CMAKE_INSTALL_DATADIR}/quell/security)
+
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
@@ -39,5 +59,7 @@ set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev, libnlopt-dev, libfftw3-dev, libtomlplusplus-dev, libssl-dev, libcli11-dev")
+# The report's plots (quell-report; --no-plots launches without it), --secure's credentials (openssl).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-scipy, openssl")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 include(CPack)

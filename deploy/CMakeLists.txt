@@ -6,13 +6,9 @@ target_link_libraries(quell_direct PUBLIC quell_trial_shaper quell_servo quell_a
 # The launcher: runs a launch in one process or as five supervised processes.
 add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp
                             launcher/netns.cpp launcher/folder_lock.cpp)
+# The nodes' files in the build tree (installed: beside quell-launch; quell/launch/resources.hpp).
 target_compile_definitions(quell-launch PRIVATE
-  QUELL_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/default.toml"
   QUELL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report"
-  QUELL_MULTIHOST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-multihost.xml"
-  QUELL_LOOPBACK_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml"
-  QUELL_SECURITY_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-security.xml"
-  QUELL_MAKE_CREDENTIALS="${CMAKE_CURRENT_SOURCE_DIR}/security/make-credentials"
   QUELL_PLANT_BIN="$<TARGET_FILE:quell-plant>"
   QUELL_SERVO_BIN="$<TARGET_FILE:quell-servo>"
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"
@@ -24,5 +20,4 @@ add_dependencies(quell-launch quell-plant quell-servo quell-shaper quell-accel q
 
 # quell-learn: the learner on recordings made outside Quell (components/launch/src/offline.cpp).
 add_executable(quell-learn launcher/learn.cpp launcher/folder_lock.cpp)
-target_compile_definitions(quell-learn PRIVATE QUELL_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/default.toml")
 target_link_libraries(quell-learn PRIVATE quell_launch quell_dds CLI11::CLI11 quell_warnings)

@@ -4,9 +4,13 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
-                         src/offline.cpp
-                         src/progress.cpp)
+                         src/offline.cpp src/progress.cpp src/resources.cpp)
 target_include_directories(quell_launch PUBLIC include)
+# resources.cpp: the build tree's layout, and the installed one's (share/quell seen from bin).
+include(GNUInstallDirs)
+file(RELATIVE_PATH QUELL_DATA_FROM_BIN "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_DATADIR}/quell")
+target_compile_definitions(quell_launch PRIVATE QUELL_BUILD_ROOT="${PROJECT_BINARY_DIR}"
+                           QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy" QUELL_INSTALL_DATA_FROM_BIN="${QUELL_DATA_FROM_BIN}")
 target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics quell_base quell_analysis quell_impulses
                                           quell_motion quell_servo quell_robot quell_plant quell_accel CLI11::CLI11
                                           nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_version quell_warnings)
@@ -18,5 +22,4 @@ target_compile_definitions(quell_launch_test PRIVATE QUELL_DEFAULT_CONFIG="${PRO
 gtest_discover_tests(quell_launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 add_executable(quell-learner node/learner_node.cpp)
-target_compile_definitions(quell-learner PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 target_link_libraries(quell-learner PRIVATE quell_launch quell_dds quell_warnings)

@@ -3,7 +3,7 @@
 # Trial, which it reads as the IDL's type; and the node.
 add_library(quell_impulses src/impulses.cpp src/shaped_reference.cpp src/shaper_file.cpp)
 target_include_directories(quell_impulses PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(quell_impulses PUBLIC quell_motion PRIVATE quell_warnings)
+target_link_libraries(quell_impulses PUBLIC quell_motion quell_base PRIVATE quell_warnings)
 quell_assert_no_middleware(quell_impulses)
 
 add_library(quell_trial_shaper node/trial_shaper.cpp)

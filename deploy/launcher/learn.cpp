@@ -13,6 +13,7 @@
 #include "quell/cli.hpp"
 #include "quell/config.hpp"
 #include "quell/launch/offline.hpp"
+#include "quell/launch/resources.hpp"
 #include "quell/node.hpp"
 
 namespace {
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
   try {
     // One call at a time on a state: a second is refused, naming the first's pid.
     const quell::launcher::FolderLock lock(state);
-    const auto step = quell::launch::learn_step(state, req, QUELL_DEFAULT_CONFIG);
+    const auto step = quell::launch::learn_step(state, req, quell::launch::deploy_file("default.toml"));
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
     // Whole or not at all (an answer lost after the state took the recording: --again

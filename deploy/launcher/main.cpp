@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -17,6 +18,7 @@
 #include "quell/dds/waitset.hpp"
 #include "quell/launch/launch_config.hpp"
 #include "quell/launch/launch_run.hpp"
+#include "quell/launch/resources.hpp"
 #include "quell/node.hpp"
 #include "report.hpp"
 
@@ -59,18 +61,24 @@ int main(int argc, char** argv) {
   quell::launch::LaunchFlags flags;
   quell::launch::add_launch_flags(app, flags);
   if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;
+  std::string default_config;
+  try {
+    default_config = quell::launch::deploy_file("default.toml");
+  } catch (const std::exception& e) {
+    std::cerr << "quell-launch: " << e.what() << "\n";
+    return quell::kExitFailure;
+  }
   quell::launch::LaunchConfig config;
   std::optional<quell::launcher::FolderLock> folder_lock;
   try {
     if (flags.print_config) {  // resolved and printed; no folder made, locked or touched
-      std::fputs(quell::launch::config_text(quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG)).c_str(),
-                 stdout);
+      std::fputs(quell::launch::config_text(quell::launch::resolve_launch(flags, default_config)).c_str(), stdout);
       return quell::kExitOk;
     }
     // Before anything in the folder is read or removed: --resume names it, else the
     // configuration does.
     if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume)) folder_lock.emplace(flags.resume);
-    config = quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    config = quell::launch::resolve_launch(flags, default_config);
     if (!folder_lock) folder_lock.emplace(config.out_dir);
     quell::launch::check_output_folder(config, flags.overwrite);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
@@ -85,11 +93,28 @@ int main(int argc, char** argv) {
   std::printf(" -> %s\n", config.out_dir.c_str());
   std::fflush(stdout);
   const int code = run(config, flags, argv[0]);
-  if (code != quell::kExitOk || !config.plots) return code;
+  if (code != quell::kExitOk) return code;
+  // A signal after the last run (before the report, or during it) still ends the launch with
+  // 130, every result written.
+  const auto stopped = [&](const char* what) {
+    std::cerr << "quell-launch: " << strsignal(quell::dds::ShutdownGuard::requested()) << ": every run is complete in "
+              << config.out_dir << what << "\n";
+    return quell::kExitStopped;
+  };
+  if (quell::dds::ShutdownGuard::requested() != 0)
+    return stopped(config.plots ? "; the report was not drawn (deploy/report DIR draws it)" : "");
+  if (!config.plots) return quell::kExitOk;
   // The results are complete before the report is drawn: a report that fails loses none of them.
-  if (const int drawn = quell::launcher::draw_report(config.out_dir); drawn != 0) {
-    std::cerr << "quell-launch: the report could not be drawn (deploy/report exit " << drawn << "); the results in "
-              << config.out_dir << " are complete: redraw with deploy/report " << config.out_dir << "\n";
+  const int drawn = quell::launcher::draw_report(config.out_dir);
+  if (drawn == quell::launcher::kReportStopped) return stopped("; the report was stopped (deploy/report DIR draws it)");
+  if (drawn != 0) {
+    std::string script = "deploy/report";
+    try {
+      script = quell::launcher::report_script();
+    } catch (const std::exception&) {  // draw_report named what is missing
+    }
+    std::cerr << "quell-launch: the report could not be drawn (" << script << " exit " << drawn << "); the results in "
+              << config.out_dir << " are complete: redraw with " << script << " " << config.out_dir << "\n";
     return quell::kExitFailure;
   }
   return quell::kExitOk;

@@ -22,6 +22,7 @@
 #include "netns.hpp"
 #include "quell/dds/waitset.hpp"
 #include "quell/launch/learning_db.hpp"
+#include "quell/launch/resources.hpp"
 #include "quell/node.hpp"
 #include "spawn.hpp"
 
@@ -123,7 +124,8 @@ void stop_all(std::vector<Component>& components, std::chrono::milliseconds grac
 
 // Runs deploy/security/make-credentials into `dir` for `domain`: "" or why it failed.
 std::string make_credentials(const std::string& dir, uint32_t domain, const std::string& log) {
-  Component maker("make-credentials", {QUELL_MAKE_CREDENTIALS, "--force", dir, std::to_string(domain)}, log);
+  Component maker("make-credentials",
+                  {launch::deploy_file("security/make-credentials"), "--force", dir, std::to_string(domain)}, log);
   try {
     spawn(maker);
   } catch (const std::exception& e) {
@@ -197,19 +199,19 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
     return out;
   };
   std::vector<Component> components{
-      {"plant", with({QUELL_PLANT_BIN}, file_flags({{"--config", config.plant_config}})),
+      {"plant", with({launch::command_file(QUELL_PLANT_BIN)}, file_flags({{"--config", config.plant_config}})),
        (logs / "plant.log").string()},
       {"servo",
-       with({QUELL_SERVO_BIN},
+       with({launch::command_file(QUELL_SERVO_BIN)},
             file_flags({{"--plant-config", config.plant_config}, {"--config", config.servo_config}})),
        (logs / "servo.log").string()},
       {"shaper",
-       with({QUELL_SHAPER_BIN},
+       with({launch::command_file(QUELL_SHAPER_BIN)},
             file_flags({{"--plant-config", config.plant_config}, {"--servo-config", config.servo_config}})),
        (logs / "shaper.log").string()},
-      {"accel", with({QUELL_ACCEL_BIN}, file_flags({{"--config", config.accel_config}})),
+      {"accel", with({launch::command_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
        (logs / "accel.log").string()},
-      {"learner", with({QUELL_LEARNER_BIN}, learner_flags), ""},
+      {"learner", with({launch::command_file(QUELL_LEARNER_BIN)}, learner_flags), ""},
   };
   // --deployment netns: the plant on host a, servo and shaper on b, accelerometer and learner
   // on c, over deploy/cyclonedds-multihost.xml. The namespaces go when `network` does, after
@@ -226,7 +228,7 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
       std::cerr << "quell-launch: " << e.what() << "\n";
       return kExitFailure;
     }
-    setenv("CYCLONEDDS_URI", "file://" QUELL_MULTIHOST_CONFIG, 1);
+    setenv("CYCLONEDDS_URI", ("file://" + launch::deploy_file("cyclonedds-multihost.xml")).c_str(), 1);
     setenv("QUELL_DDS_INTERFACE", NetnsTopology::kInterface, 1);
     const std::map<std::string, int> host_of{{"plant", 0}, {"servo", 1}, {"shaper", 1}, {"accel", 2}, {"learner", 2}};
     for (auto& c : components) {
@@ -246,9 +248,10 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
       return kExitFailure;
     }
     const char* network_uri = std::getenv("CYCLONEDDS_URI");
-    const std::string base =
-        network_uri != nullptr && *network_uri != '\0' ? network_uri : "file://" QUELL_LOOPBACK_CONFIG;
-    setenv("CYCLONEDDS_URI", (base + ",file://" QUELL_SECURITY_CONFIG).c_str(), 1);
+    const std::string base = network_uri != nullptr && *network_uri != '\0'
+                                 ? std::string(network_uri)
+                                 : "file://" + launch::deploy_file("cyclonedds-loopback.xml");
+    setenv("CYCLONEDDS_URI", (base + ",file://" + launch::deploy_file("cyclonedds-security.xml")).c_str(), 1);
     setenv("QUELL_SECURITY_DIR", credentials.c_str(), 1);
     for (auto& c : components) c.env.push_back("QUELL_DDS_IDENTITY=" + c.name);
     std::printf("quell: DDS Security on: credentials of this launch in %s (keys 0600)\n", credentials.c_str());

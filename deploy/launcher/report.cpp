@@ -3,19 +3,33 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <signal.h>
+
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <iostream>
+#include <thread>
 #include <vector>
 
+#include "quell/dds/waitset.hpp"
+#include "quell/launch/resources.hpp"
 #include "spawn.hpp"
 
 extern char** environ;
 
 namespace quell::launcher {
 
+std::string report_script() { return launch::command_file(QUELL_REPORT_SCRIPT, "quell-report"); }
+
 int draw_report(const std::string& out_dir) {
-  std::string script = QUELL_REPORT_SCRIPT;
+  std::string script;
+  try {
+    script = report_script();
+  } catch (const std::exception& e) {
+    std::cerr << "quell-launch: " << e.what() << "\n";
+    return 1;
+  }
   std::vector<char*> args{script.data(), const_cast<char*>(out_dir.c_str()), nullptr};
   pid_t pid = 0;
   const UnblockedSignals attr;
@@ -24,13 +38,25 @@ int draw_report(const std::string& out_dir) {
     std::cerr << "quell-launch: cannot start " << script << ": " << std::strerror(rc) << "\n";
     return 1;
   }
+  // Polled, not blocked in: a SIGINT or SIGTERM to the launcher (its signal thread) stops the
+  // report too, and the launcher then ends with 130.
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
+  bool forwarded = false;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) {
       std::cerr << "quell-launch: lost " << script << ": " << std::strerror(errno) << "\n";
       return 1;
     }
+    if (const int signal_number = dds::ShutdownGuard::requested(); signal_number != 0 && !forwarded) {
+      kill(pid, signal_number);
+      forwarded = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  // (A Ctrl-C reaches the report itself too: it may end before the launcher passes it on.)
+  if (forwarded || dds::ShutdownGuard::requested() != 0) return kReportStopped;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   std::cerr << "quell-launch: " << script << " ended by signal " << WTERMSIG(status) << "\n";
   return 1;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "process.hpp"
 #include "skip.hpp"
@@ -294,6 +295,32 @@ TEST_F(Launch, SigtermStopsASingleProcessLaunchWith130AndResumeFinishesIt) {
   for (std::size_t k = 0; k < whole.summary["runs"].size(); ++k) {
     EXPECT_EQ(stopped_and_resumed["runs"][k]["accel_sha256"], whole.summary["runs"][k]["accel_sha256"]) << "run " << k;
   }
+}
+
+// A signal after the last run, while the report is drawn, stops the report too and still ends
+// the launch with 130, every result written.
+TEST_F(Launch, SigtermWhileTheReportIsDrawnStopsItWith130AndKeepsEveryRun) {
+  const std::string out = dir + "/out-report-stopped";
+  Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--deployment", "single", "--mode", "none,ist",
+                  "--plots"},
+                 {}, dir + "/report-stopped.log");
+  ASSERT_TRUE(launcher.wait_for_log("mode          M", 120s)) << launcher.log();
+  std::vector<pid_t> report;
+  for (int n = 0; n < 3000 && report.empty() && launcher.running(); ++n) {
+    report = children_of(launcher.pid());
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_EQ(report.size(), 1u) << "no report process under the launcher: " << launcher.log();
+  launcher.signal(SIGTERM);
+  const auto code = launcher.wait_for(60s);
+  ASSERT_TRUE(code.has_value()) << "the launcher did not end";
+  EXPECT_EQ(*code, 130) << launcher.log();
+  EXPECT_NE(launcher.log().find("every run is complete in " + out + "; the report was stopped"), std::string::npos)
+      << launcher.log();
+  EXPECT_FALSE(std::filesystem::exists("/proc/" + std::to_string(report[0]))) << "the report outlived the launcher";
+  const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  EXPECT_EQ(summary["runs"].size(), 2u);
+  EXPECT_TRUE(std::filesystem::exists(out + "/shaper.toml"));
 }
 
 // --deployment netns: three network namespaces on a bridge, one component group in each;

@@ -13,6 +13,7 @@
 #include "quell/launch/launch_config.hpp"
 #include "quell/launch/launch_run.hpp"
 #include "quell/launch/progress.hpp"
+#include "quell/launch/resources.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
@@ -71,7 +72,8 @@ int main(int argc, char** argv) {
   app.add_option("--fingerprint", expected_fingerprint,
                  "the launch's fingerprint as the launcher resolved it: refuse to run any other");
   return quell::run_node("learner", app, argc, argv, [&] {
-    quell::launch::LaunchConfig config = quell::launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    quell::launch::LaunchConfig config =
+        quell::launch::resolve_launch(flags, quell::launch::deploy_file("default.toml"));
     if (!expected_fingerprint.empty() && expected_fingerprint != config.fingerprint) {
       throw quell::ConfigError("the learner resolved its flags to another launch than the launcher's (fingerprint " +
                                config.fingerprint.substr(0, 16) + ", expected " + expected_fingerprint.substr(0, 16) +

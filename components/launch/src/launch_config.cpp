@@ -88,7 +88,9 @@ LaunchConfig load_launch_config(const std::string& path, const std::vector<std::
   c.plant_config = plant.empty() ? "" : relative(plant);
   c.servo_config = servo.empty() ? "" : relative(servo);
   c.accel_config = accel.empty() ? "" : relative(accel);
-  c.out_dir = relative(c.out_dir);
+  // Empty: out/ in the working directory (the installed default.toml's: its own folder is the
+  // system's, not the user's).
+  c.out_dir = c.out_dir.empty() ? (std::filesystem::current_path() / "out").string() : relative(c.out_dir);
   c.shaper_file = shaper.empty() ? "" : relative(shaper);
   return c;
 }
