@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
     std::cerr << "quell-learn: --recording FILE (or --again) is required\n";
     return quell::kExitBadInput;
   }
+  for (const char* flag :
+       {"--mode", "--trials", "--motion-end", "--window", "--config", "--trajectory", "--payload", "--set"})
+    if (app.count(flag) > 0) req.given.emplace_back(flag);
   req.recording = recording;
   if (!applied.empty()) req.applied = applied;
   if (app.count("--motion-end") > 0) req.motion_end_s = motion_end;

@@ -31,8 +31,11 @@ def run_case(args, case):
     t, kg, seed = case
     out = os.path.join(args.out, f"t{t}-{kg}kg-s{seed}")
     cmd = [args.launcher, "--deployment", "single", "--trajectory", str(t), "--payload", str(kg), "--seed", str(seed),
-           "--mode", ",".join(["none"] + FIXED + ["list", "mlist"]), "--out", out, "--no-plots"]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+           "--mode", ",".join(["none"] + FIXED + ["list", "mlist"]), "--out", out, "--no-plots", "--overwrite"]
+    # --overwrite: the table's folders are its own, replaced at every run of it.
+    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"mlist_table: {' '.join(cmd)}: exit {done.returncode}\n{done.stderr}")
     with open(os.path.join(out, "summary.json")) as f:
         return case, json.load(f)
 

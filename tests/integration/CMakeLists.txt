@@ -13,11 +13,12 @@ add_executable(launch_test launch_test.cpp)
 target_link_libraries(launch_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
 target_compile_definitions(launch_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_LEARN_BIN="$<TARGET_FILE:quell-learn>"
   QUELL_NODE_BINS="$<TARGET_FILE:quell-plant>,$<TARGET_FILE:quell-servo>,$<TARGET_FILE:quell-shaper>,$<TARGET_FILE:quell-accel>,$<TARGET_FILE:quell-learner>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py"
   $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
-add_dependencies(launch_test quell-launch)
+add_dependencies(launch_test quell-launch quell-learn)
 gtest_discover_tests(launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 600)
 
 # LIST end to end: learning, learning.db, resume.

@@ -301,9 +301,9 @@ TEST_F(Launch, SigtermStopsASingleProcessLaunchWith130AndResumeFinishesIt) {
 // the launch with 130, every result written.
 TEST_F(Launch, SigtermWhileTheReportIsDrawnStopsItWith130AndKeepsEveryRun) {
   const std::string out = dir + "/out-report-stopped";
-  Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--deployment", "single", "--mode", "none,ist",
-                  "--plots"},
-                 {}, dir + "/report-stopped.log");
+  Child launcher(
+      {QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--deployment", "single", "--mode", "none,ist", "--plots"},
+      {}, dir + "/report-stopped.log");
   ASSERT_TRUE(launcher.wait_for_log("mode          M", 120s)) << launcher.log();
   std::vector<pid_t> report;
   for (int n = 0; n < 3000 && report.empty() && launcher.running(); ++n) {
@@ -374,10 +374,10 @@ TEST_F(Launch, ThreeNetworkNamespacesGiveTheLoopbackDigests) {
 
 // Every command says its version and the commit it is built from, as summary.json does.
 TEST_F(Launch, EveryCommandSaysItsVersionAndCommit) {
-  std::vector<std::string> commands{QUELL_LAUNCH_BIN, std::string(QUELL_DEPLOY_DIR) + "/report"};
+  std::vector<std::string> commands{QUELL_LAUNCH_BIN, QUELL_LEARN_BIN, std::string(QUELL_DEPLOY_DIR) + "/report"};
   std::stringstream nodes(QUELL_NODE_BINS);
   for (std::string bin; std::getline(nodes, bin, ',');) commands.push_back(bin);
-  ASSERT_EQ(commands.size(), 7u);
+  ASSERT_EQ(commands.size(), 8u);
   std::string first_line;
   for (const auto& bin : commands) {
     const std::string name = std::filesystem::path(bin).filename().string();
@@ -404,6 +404,12 @@ TEST_F(Launch, AFinishedLaunchIsReplacedOnlyWithOverwrite) {
   const auto first = launch({"--deployment", "single", "--mode", "none,zv"});
   ASSERT_EQ(first.exit_code, 0) << first.log;
   std::ofstream(first.out + "/notes.txt") << "mine";
+  // What a launch with plots and processes leaves beside its runs, planted (this one ran without).
+  std::ofstream(first.out + "/report.md") << "# report";
+  std::ofstream(first.out + "/fig-compare.png") << "png";
+  std::filesystem::create_directories(first.out + "/logs");
+  std::ofstream(first.out + "/logs/plant.log") << "log";
+  ASSERT_NE(bytes_of(first.out + "/shaper.toml").find("mode = \"zv\""), std::string::npos);
   const auto summary_before = first.summary.dump();
   std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config", config(), "--out", first.out,
                                 "--deployment",   "single",   "--mode", "none"};
@@ -434,13 +440,18 @@ TEST_F(Launch, AFinishedLaunchIsReplacedOnlyWithOverwrite) {
   EXPECT_EQ(now["config"]["payload_kg"], 50.0);
   EXPECT_FALSE(std::filesystem::exists(first.out + "/runs/001-zv.csv")) << "the replaced launch's runs are gone";
   EXPECT_FALSE(std::filesystem::exists(first.out + "/report.md")) << "and its report";
+  EXPECT_FALSE(std::filesystem::exists(first.out + "/fig-compare.png")) << "and its plots";
+  EXPECT_FALSE(std::filesystem::exists(first.out + "/logs")) << "and its logs";
+  EXPECT_FALSE(std::filesystem::exists(first.out + "/shaper.toml"))
+      << "the replaced launch's shaper.toml is gone (a baseline alone recommends none)";
   EXPECT_TRUE(std::filesystem::exists(first.out + "/notes.txt")) << "the user's own file stays";
 }
 
-// The sample figures README.md shows are drawn from the runs deploy/sample/digests.txt names:
-// when the default launch no longer gives them, deploy/sample/regenerate must run (a sample is
-// never stale).
-TEST_F(Launch, TheSampleFiguresAreTheCurrentCodes) {
+// The sample figures README.md shows are drawn by deploy/sample/regenerate from a default launch
+// whose runs' digests it writes to deploy/sample/digests.txt: when the default launch no longer
+// gives those digests, the figures are stale and regenerate must run. (The figures themselves
+// are not compared: matplotlib's pixels vary between versions; the runs they plot do not.)
+TEST_F(Launch, TheSampleFiguresRunsAreTheDefaultLaunchsRuns) {
   const std::string out = dir + "/out-sample";
   Child child({QUELL_LAUNCH_BIN, "--config", std::string(QUELL_DEPLOY_DIR) + "/default.toml", "--deployment", "single",
                "--out", out, "--no-plots"},

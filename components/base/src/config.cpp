@@ -264,8 +264,15 @@ void ConfigReader::set(std::string_view assignment) {
     table = next->as_table();
     if (table == nullptr) throw ConfigError(origin + ": " + std::string(parts[i]) + " is a value, not a table");
   }
-  if (const toml::node* old = table->get(parts.back()); old != nullptr && old->is_table())
+  const toml::node* old = table->get(parts.back());
+  if (old != nullptr && old->is_table())
     throw ConfigError(origin + ": " + std::string(key) + " is a table, not a value");
+  // A key the file holds as text takes the value as text: run.trajectory=2 is the trajectory
+  // "2", not the integer 2 (which the reader would refuse as the wrong type).
+  if (old != nullptr && old->is_string() && !parsed.get("v")->is_string() &&
+      value.find('\'') == std::string_view::npos && value.find('\n') == std::string_view::npos) {
+    parsed = toml::parse("v = '" + std::string(value) + "'", origin);
+  }
   table->insert_or_assign(parts.back(), std::move(*parsed.get("v")));
 }
 

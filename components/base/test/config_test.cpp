@@ -113,21 +113,24 @@ TEST(Config, ArraysAndRowsAreCheckedElementByElement) {
 // --set KEY=VALUE: a key set as if the file held it, checked as the file's keys are, and named
 // by its assignment when refused.
 TEST(Config, ASetKeyIsReadAsTheFilesAndNamedByItsAssignment) {
-  ConfigReader r("[run]\npayload_kg = 120\nmode = \"all\"\n", "launch.toml");
+  ConfigReader r("[run]\npayload_kg = 120\nmode = \"all\"\ntrajectory = \"1\"\n", "launch.toml");
   r.set("run.payload_kg=60");
+  r.set("run.trajectory=2");      // TOML's integer, but the file's key is text
   r.set(" run.mode = none,zv ");  // not TOML: text
   r.set("run.label=\"a b\"");
   r.set("list.fixed=[1, 3]");  // a table made for it
   double kg = 0;
-  std::string mode, label;
+  std::string mode, label, trajectory;
   std::vector<double> fixed;
   r.number("run.payload_kg", kg, 0, 200, "kg");
+  r.text("run.trajectory", trajectory, 64);
   r.text("run.mode", mode, 64);
   r.text("run.label", label, 64);
   r.numbers("list.fixed", fixed, 0, 3, 1, 3, "");
   r.reject_unknown_keys();
   EXPECT_EQ(kg, 60);
   EXPECT_EQ(mode, "none,zv");
+  EXPECT_EQ(trajectory, "2");
   EXPECT_EQ(label, "a b");
   EXPECT_EQ(fixed, (std::vector<double>{1, 3}));
 

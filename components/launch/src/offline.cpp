@@ -1,5 +1,6 @@
 #include "quell/launch/offline.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -162,6 +163,46 @@ shaper::ShaperFile shapers_of_record(const RunRecord& r) {
   return f;
 }
 
+// quell-learn's flags that choose Quell's robot's launch.
+constexpr const char* kLaunchFlags[] = {"--config", "--trajectory", "--payload", "--set"};
+
+std::string number_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+bool was_given(const OfflineRequest& req, const char* flag) {
+  return std::find(req.given.begin(), req.given.end(), flag) != req.given.end();
+}
+
+// A later call keeps the state's configuration: a flag given again must say the same, else it
+// is refused (it would be ignored).
+void check_same_configuration(const OfflineRequest& req, const StateConfig& state, double t0_s,
+                              const std::string& state_dir) {
+  const auto refuse = [&](const std::string& flag, const std::string& stored) {
+    throw ConfigError(flag + ": " + state_dir + " was made with " + stored +
+                      " (a state keeps its first recording's configuration)");
+  };
+  const auto given = [&](const char* flag) { return was_given(req, flag); };
+  if (given("--mode") && req.mode != state.mode) refuse("--mode " + req.mode, "--mode " + state.mode);
+  if (req.trials && *req.trials != state.trials)
+    refuse("--trials " + std::to_string(*req.trials), "--trials " + std::to_string(state.trials));
+  if (state.motion_end_s) {
+    if (given("--window") && std::abs(req.window_s - state.window_s) > 1e-12)
+      refuse("--window", "--window " + number_text(state.window_s));
+    if (req.motion_end_s && std::abs(*req.motion_end_s - t0_s - *state.motion_end_s) > 1e-9)
+      refuse("--motion-end", "the motion's end " + number_text(*state.motion_end_s) + " s after its first sample");
+    for (const char* flag : kLaunchFlags)
+      if (given(flag)) refuse(flag, "--motion-end (a machine of the user's, not Quell's robot)");
+  } else {
+    if (req.motion_end_s || given("--window")) refuse(req.motion_end_s ? "--motion-end" : "--window", "Quell's robot");
+    for (const char* flag : kLaunchFlags) {
+      if (given(flag) && flags_json(req.launch) != state.launch) refuse(flag, "the launch " + state.launch.dump());
+    }
+  }
+}
+
 }  // namespace
 
 Recording read_recording(const std::string& path) {
@@ -262,6 +303,14 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     }
     if (!(req.window_s >= kMinWindow_s && req.window_s <= kMaxWindow_s))
       throw ConfigError("--window must be in [0.2, 10] s (run.residual_window_s's range)");
+    // A flag that would be ignored is refused.
+    for (const char* flag : kLaunchFlags) {
+      if (req.motion_end_s && was_given(req, flag))
+        throw ConfigError(std::string(flag) +
+                          ": a machine of the user's (--motion-end) runs no launch of Quell's robot");
+    }
+    if (!req.motion_end_s && was_given(req, "--window"))
+      throw ConfigError("--window: Quell's robot's window is its launch's run.residual_window_s (--set it)");
     state.mode = req.mode;
     state.trials = req.trials.value_or(10);
     if (req.motion_end_s) {
@@ -294,6 +343,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     } catch (const std::exception& e) {
       throw ConfigError(state_dir + ": " + e.what());
     }
+    check_same_configuration(req, state, again ? 0.0 : rec.t0_s, state_dir);
   }
 
   // Every recording so far and this one, in order; the campaign's trials are answered by them.

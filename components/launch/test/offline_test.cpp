@@ -118,5 +118,51 @@ TEST(Offline, TheFirstRecordingMustBeUnshapedAndHoldTheWindow) {
   EXPECT_FALSE(std::filesystem::exists(state + "/learning.db"));
 }
 
+// The state keeps its first recording's configuration: a later call may repeat a flag only as
+// the state holds it (else the flag would be ignored), and a flag the machine does not use is
+// refused on the first.
+TEST(Offline, ALaterCallRepeatsTheConfigurationOrIsRefused) {
+  const std::string state = test::test_dir() + "/state-later";
+  OfflineRequest first;
+  first.mode = "mlist";
+  first.trials = 3;
+  first.motion_end_s = kMotionEnd;
+  first.recording = record(state + "-0.csv", 500, unshaped());
+  first.given = {"--payload"};
+  const auto error_of = [&](const OfflineRequest& req) {
+    try {
+      (void)learn_step(state, req, QUELL_DEFAULT_CONFIG);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(error_of(first), "--payload: a machine of the user's (--motion-end) runs no launch of Quell's robot");
+  EXPECT_FALSE(std::filesystem::exists(state + "/learning.db"));
+  first.given = {"--mode", "--trials", "--motion-end"};
+  const auto step = learn_step(state, first, QUELL_DEFAULT_CONFIG);
+  const std::string applied = state + "-applied.toml";
+  std::ofstream(applied) << shaper::shaper_file_text(step.shaper);
+
+  OfflineRequest later;
+  later.recording = record(state + "-1.csv", 500, step.shaper);
+  later.applied = applied;
+  later.mode = "list";
+  later.given = {"--mode"};
+  EXPECT_EQ(error_of(later), "--mode list: " + state +
+                                 " was made with --mode mlist (a state keeps its first recording's configuration)");
+  later.mode = "mlist";
+  later.trials = 5;
+  later.given = {"--mode", "--trials"};
+  EXPECT_NE(error_of(later).find("--trials 5: " + state + " was made with --trials 3"), std::string::npos);
+  later.trials.reset();
+  later.window_s = 1.0;
+  later.given = {"--window"};
+  EXPECT_NE(error_of(later).find("--window: " + state + " was made with --window 1.5"), std::string::npos);
+  later.window_s = 1.5;
+  later.given = {"--mode", "--window"};  // as the state holds them: accepted
+  EXPECT_EQ(error_of(later), "(accepted)");
+}
+
 }  // namespace
 }  // namespace quell::launch

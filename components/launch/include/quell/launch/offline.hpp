@@ -47,6 +47,9 @@ struct OfflineRequest {
   // Else Quell's robot, as the launch these flags resolve to runs it (its trajectory, robot and
   // window): the way to replay a simulated launch's CSVs.
   LaunchFlags launch;
+  // The configuration flags given on the command line (e.g. "--mode"): a later recording's call
+  // may repeat them only as the state holds them.
+  std::vector<std::string> given;
 };
 
 struct OfflineStep {
