@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "poses.hpp"
 #include "quell/plant/integrator.hpp"
 #include "quell/units.hpp"
 #include "vibration.hpp"
@@ -18,23 +19,17 @@
 namespace quell::analysis {
 namespace {
 
+using test::deg;
+
 using plant::Integrator;
 using robot::RobotModel;
 using robot::RobotParams;
 using robot::State;
 using robot::Vector3;
 
-Vector3 deg(double a, double b, double c) { return {a * kDeg, b * kDeg, c * kDeg}; }
-
-const std::vector<Vector3>& configurations() {
-  static const std::vector<Vector3> qs{deg(0, 90, 0), deg(0, 57, 36), deg(58.6, 26, 0), deg(-45, 132, 14),
-                                       deg(10, 70, -20)};
-  return qs;
-}
-
 TEST(Modes, TheModelsAnalyticJacobianMatchesCentralDifferences) {
   const RobotModel model(RobotParams::defaults());
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     State x = model.equilibrium(q);
     x[0] += 0.05;  // off equilibrium, on the soft part of the swing spring
     x[4] += 2e-4;

@@ -91,7 +91,9 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
   for (int k = 0; k < a.impulse_count; ++k) {
     const std::string impulse = "[" + std::to_string(k) + "]";
     // Amplitudes may be negative (specified-negative shapers), never beyond ±2 with a sum of 1.
-    if (auto r = in_range(a.amplitude[k], -2, 2, at + ".amplitude" + impulse, "")) return r;
+    if (auto r = in_range(a.amplitude[k], -limits::kMaxImpulseAmplitude, limits::kMaxImpulseAmplitude,
+                          at + ".amplitude" + impulse, ""))
+      return r;
     if (auto r = in_range(a.time_s[k], 0, limits::kMaxImpulseTime_s, at + ".time_s" + impulse, "s")) return r;
     if (k == 0 && a.time_s[0] != 0) return at + ".time_s[0] = " + number(a.time_s[0]) + ": the first impulse is at 0";
     if (k > 0 && a.time_s[k] < a.time_s[k - 1]) {
@@ -103,7 +105,7 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
     }
     sum += a.amplitude[k];
   }
-  if (std::abs(sum - 1) > 1e-9)
+  if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
     return at + ": amplitudes sum to " + number(sum) + ", not 1 (the move would end elsewhere)";
   if (auto r = first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
                         in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", "")))

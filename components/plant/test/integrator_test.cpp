@@ -14,6 +14,8 @@
 namespace quell::plant {
 namespace {
 
+using test::deg;
+
 // The swing's closed-form frequency, which these tests hold the simulation against.
 using robot::swing_frequency_motor_held;
 using test::zero_crossing_frequency;

@@ -12,11 +12,7 @@
 namespace quell::robot {
 namespace {
 
-const std::vector<Vector3>& configurations() {
-  static const std::vector<Vector3> qs{deg(0, 90, 0), deg(0, 57, 36), deg(58.6, 26, 0), deg(-45, 132, 14),
-                                       deg(10, 70, -20)};
-  return qs;
-}
+using test::deg;
 
 TEST(RobotModel, SwingInertiaAtTrajectoryOnesFinalPose) {
   const RobotModel model(RobotParams::defaults());
@@ -56,7 +52,7 @@ TEST(RobotModel, SwingInertiaEqualsTheLinksSummedAsPointMasses) {
     return J;
   };
   const RobotModel model(p);
-  for (const auto& q : configurations())
+  for (const auto& q : test::test_poses())
     EXPECT_NEAR(summed(q), model.inertia(q)(0, 0), 1e-6 * summed(q)) << q.transpose();
   EXPECT_NEAR(summed(deg(0, 57, 36)), 962.0, 2.0);
 }
@@ -75,7 +71,7 @@ TEST(RobotParams, WithPayloadChangesThePayloadAndNothingElse) {
 
 TEST(RobotModel, InertiaIsSymmetricPositiveDefiniteAndItsDerivativeMatches) {
   const RobotModel model(RobotParams::defaults());
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     const Matrix3 M = model.inertia(q);
     EXPECT_TRUE(M.isApprox(M.transpose()));
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix3>(M).eigenvalues().minCoeff(), 0.0);
@@ -92,7 +88,7 @@ TEST(RobotModel, InertiaIsSymmetricPositiveDefiniteAndItsDerivativeMatches) {
 
 TEST(RobotModel, SecondInertiaDerivativesMatchFiniteDifferences) {
   const RobotModel model(RobotParams::defaults());
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     for (int k = 0; k < 3; ++k) {
       for (int l = 0; l < 3; ++l) {
         const double h = 1e-6;
@@ -109,7 +105,7 @@ TEST(RobotModel, SecondInertiaDerivativesMatchFiniteDifferences) {
 
 TEST(RobotModel, GravityIsTheGradientOfThePotential) {
   const RobotModel model(RobotParams::defaults());
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     for (int k = 0; k < 3; ++k) {
       const double h = 1e-6;
       Vector3 qp = q, qm = q;
@@ -126,7 +122,7 @@ TEST(RobotModel, PowerBalanceWithoutDampingOrTorque) {
   RobotParams p = RobotParams::defaults();
   for (auto& d : p.drives) d.motor_viscous_Nms = d.link_viscous_Nms = d.spring_damping_Nms = 0;
   const RobotModel model(p);
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     State x = model.equilibrium(q);
     x.segment<3>(9) << 0.7, -0.4, 0.9;
     x.segment<3>(6) << 80.0, -50.0, 140.0;
@@ -143,7 +139,7 @@ TEST(RobotModel, PowerBalanceWithoutDampingOrTorque) {
 TEST(RobotModel, JacobianAndItsRateMatchFiniteDifferences) {
   const RobotModel model(RobotParams::defaults());
   const Vector3 qd(0.3, -0.8, 0.5);
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     const Kinematics k = model.kinematics(q, qd);
     const double h = 1e-6;
     for (int j = 0; j < 3; ++j) {
@@ -179,7 +175,7 @@ TEST(RobotModel, TipPositionFollowsTheParallelogram) {
 
 TEST(RobotModel, TheEquilibriumIsAtRest) {
   const RobotModel model(RobotParams::defaults());
-  for (const auto& q : configurations()) {
+  for (const auto& q : test::test_poses()) {
     const State x = model.equilibrium(q);
     const Vector3 tau = model.holding_torque(x);
     State f;

@@ -1,6 +1,9 @@
 #include "quell/shaper/shaped_reference.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "quell/limits.hpp"
 
 namespace quell::shaper {
 
@@ -14,7 +17,7 @@ ShapedReference::ShapedReference(const motion::Trajectory& trajectory, std::arra
       sum += impulse.amplitude;
       end_time_ = std::max(end_time_, trajectory.duration() + impulse.time_s);
     }
-    if (std::abs(sum - 1) > 1e-9)
+    if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
       throw std::invalid_argument("impulse amplitudes must sum to 1, got " + std::to_string(sum));
   }
 }

@@ -27,7 +27,7 @@ ShaperFile read(ConfigReader& r) {
     if (!r.has(a_key) || !r.has(t_key))
       throw ConfigError(r.name() + ": [" + axis + "] needs amplitude and time_s (one impulse 1 at 0: unshaped)");
     std::vector<double> a, t;
-    r.numbers(a_key, a, 1, max, -2, 2, "");
+    r.numbers(a_key, a, 1, max, -limits::kMaxImpulseAmplitude, limits::kMaxImpulseAmplitude, "");
     r.numbers(t_key, t, 1, max, 0, limits::kMaxImpulseTime_s, "s");
     if (a.size() != t.size()) {
       throw ConfigError(r.name() + ": " + a_key + " has " + std::to_string(a.size()) + " entries and " + t_key + " " +
@@ -42,8 +42,7 @@ ShaperFile read(ConfigReader& r) {
       sum += a[k];
       f.axes[i].push_back({a[k], t[k]});
     }
-    // The same tolerance as a Trial's shaper on the topic.
-    if (std::abs(sum - 1) > 1e-9) {
+    if (std::abs(sum - 1) > limits::kImpulseSumTolerance) {
       throw ConfigError(r.name() + ": " + a_key + " sums to " + std::to_string(sum) +
                         ", not 1 (the move would end elsewhere)");
     }

@@ -14,4 +14,6 @@ inline constexpr double kMinRampFraction = 0.01, kMaxRampFraction = 0.5;  // t_a
 inline constexpr double kMaxImpulseTime_s = 10.0;                         // a shaper's last impulse
 inline constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;               // run.trials, --trials: a learner's budget
 inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
+inline constexpr double kMaxImpulseAmplitude = 2.0;   // |amplitude| of one impulse (negative ones allowed)
+inline constexpr double kImpulseSumTolerance = 1e-9;  // |sum of amplitudes - 1|: the move ends where commanded
 }  // namespace quell::limits
