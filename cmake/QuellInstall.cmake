@@ -58,8 +58,11 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev, libnlopt-dev, libfftw3-dev, libtomlplusplus-dev, libssl-dev, libcli11-dev")
-# The report's plots (quell-report; --no-plots launches without it), --secure's credentials (openssl).
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-scipy, openssl")
+# The libraries' consumers compile against these headers; the report every launch draws (unless
+# --no-plots) needs Debian's matplotlib and scipy.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libeigen3-dev, libnlopt-dev, libfftw3-dev, libtomlplusplus-dev, libssl-dev, libcli11-dev, python3-matplotlib, python3-scipy")
+# --secure's credentials (deploy/security/make-credentials).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "openssl")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 include(CPack)

@@ -12,14 +12,14 @@
 
 namespace quell::launcher {
 
-FolderLock::FolderLock(const std::string& dir) {
+FolderLock::FolderLock(const std::string& dir, const std::string& flag, const std::string& user) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw ConfigError("--out " + dir + ": cannot create the folder: " + error.message());
+  if (error) throw ConfigError(flag + " " + dir + ": cannot create the folder: " + error.message());
   const std::string path = (std::filesystem::path(dir) / kFileName).string();
   // Close-on-exec: the components must not inherit the lock and hold it past the launcher.
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw ConfigError("--out " + dir + ": cannot write into the folder: " + std::strerror(errno));
+  if (fd_ < 0) throw ConfigError(flag + " " + dir + ": cannot write into the folder: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int why = errno;
     char holder[32] = {};
@@ -27,11 +27,12 @@ FolderLock::FolderLock(const std::string& dir) {
     ::close(fd_);
     fd_ = -1;
     if (why == EWOULDBLOCK) {
-      throw ConfigError("--out " + dir + " is in use by another launch (pid " +
+      throw ConfigError(flag + " " + dir + " is in use by another " + user + " (pid " +
                         (n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("unknown")) +
-                        "): wait for it to end, or choose another --out; nothing was changed");
+                        "): wait for it to end" + (flag == "--out" ? ", or choose another --out" : "") +
+                        "; nothing was changed");
     }
-    throw ConfigError("--out " + dir + ": cannot lock " + path + ": " + std::strerror(why));
+    throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": " + std::strerror(why));
   }
   const std::string pid = std::to_string(::getpid());
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {

@@ -1,5 +1,5 @@
-// One launch per output folder: two launches writing runs and learning.db into one folder
-// would interleave their trials (SQLite serialises each transaction, not a whole launch).
+// One launch per output folder, one quell-learn call per state: two writing runs and learning.db
+// into one folder would interleave them (SQLite serialises each transaction, not a whole launch).
 #pragma once
 
 #include <string>
@@ -10,8 +10,9 @@ namespace quell::launcher {
 // life; the kernel drops it when the process ends however it ends, so nothing stale remains.
 class FolderLock {
  public:
-  // Creates DIR if needed. Throws ConfigError naming the holder's pid when DIR is in use.
-  explicit FolderLock(const std::string& dir);
+  // Creates DIR if needed. Throws ConfigError naming the holder's pid when DIR is in use;
+  // FLAG names the folder in messages ("--out", "--state"), USER what holds it ("launch").
+  explicit FolderLock(const std::string& dir, const std::string& flag = "--out", const std::string& user = "launch");
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
   ~FolderLock();

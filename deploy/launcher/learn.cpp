@@ -43,14 +43,16 @@ int main(int argc, char** argv) {
   bool again = false;
   auto* rec_option = app.add_option("--recording", recording,
                                     "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled, 200 Hz or more");
-  app.add_flag("--again", again, "the state's answer again, recording nothing (one lost, or never read)")
-      ->excludes(rec_option);
+  auto* again_flag =
+      app.add_flag("--again", again, "the state's answer again, recording nothing (one lost, or never read)")
+          ->excludes(rec_option);
   app.add_option("--applied", applied,
                  "the shaper.toml the recording was made with (the one proposed; none: unshaped)");
   app.add_option("--mode", req.mode, "first recording: list or mlist (default)");
   app.add_option_function<int64_t>(
          "--trials", [&](const int64_t& n) { req.trials = n; },
-         "first recording: the budget, the final trial included, 1-1000 (10)")
+         "first recording: the budget, the final trial included, 1-1000 (the launch's run.trials; 10 for a machine of "
+         "yours)")
       ->transform(quell::decimal<int64_t>());
   app.add_option("--motion-end", motion_end,
                  "first recording: when the commanded motion ended [s] (a machine of yours)")
@@ -65,20 +67,33 @@ int main(int argc, char** argv) {
       ->transform(quell::decimal_number());
   app.add_option("--set", req.launch.sets, "without --motion-end: KEY=VALUE of the launch file")
       ->allow_extra_args(false);
+  // --again answers from the state alone: a flag it would ignore is refused.
+  again_flag->excludes("--applied");
+  for (const char* flag : quell::launch::kConfigurationFlags) again_flag->excludes(flag);
   if (const auto code = quell::parse_command_line("quell-learn", app, argc, argv)) return *code;
   if (recording.empty() && !again) {
     std::cerr << "quell-learn: --recording FILE (or --again) is required\n";
     return quell::kExitBadInput;
   }
-  for (const char* flag :
-       {"--mode", "--trials", "--motion-end", "--window", "--config", "--trajectory", "--payload", "--set"})
+  for (const char* flag : quell::launch::kConfigurationFlags)
     if (app.count(flag) > 0) req.given.emplace_back(flag);
   req.recording = recording;
   if (!applied.empty()) req.applied = applied;
   if (app.count("--motion-end") > 0) req.motion_end_s = motion_end;
+  // A refused call leaves no folder it made (only its lock file would be in it).
+  const bool made_here = !std::filesystem::exists(state);
+  const auto forget_folder = [&] {
+    std::error_code error;
+    if (!made_here) return;
+    for (const auto& entry : std::filesystem::directory_iterator(state, error)) {
+      if (entry.path().filename() != quell::launcher::FolderLock::kFileName) return;
+    }
+    std::filesystem::remove_all(state, error);
+  };
   try {
+    if (again && made_here) throw quell::ConfigError(state + " holds no learning state: its first recording makes one");
     // One call at a time on a state: a second is refused, naming the first's pid.
-    const quell::launcher::FolderLock lock(state);
+    const quell::launcher::FolderLock lock(state, "--state", "quell-learn call");
     const auto step = quell::launch::learn_step(state, req, quell::launch::deploy_file("default.toml"));
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
@@ -115,6 +130,7 @@ int main(int argc, char** argv) {
     std::cout << out.dump(2) << "\n";
     return quell::kExitOk;
   } catch (const std::invalid_argument& e) {
+    forget_folder();
     std::cerr << "quell-learn: " << e.what() << " (the state is as it was)\n";
     return quell::kExitBadInput;
   } catch (const std::exception& e) {

@@ -94,27 +94,29 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   const int code = run(config, flags, argv[0]);
   if (code != quell::kExitOk) return code;
+  // The report's command as this install names it (deploy/report, quell-report).
+  std::string report = "deploy/report";
+  try {
+    report = quell::launcher::report_script();
+  } catch (const std::exception&) {  // draw_report names what is missing
+  }
   // A signal after the last run (before the report, or during it) still ends the launch with
   // 130, every result written.
-  const auto stopped = [&](const char* what) {
+  const auto stopped = [&](const std::string& what) {
     std::cerr << "quell-launch: " << strsignal(quell::dds::ShutdownGuard::requested()) << ": every run is complete in "
               << config.out_dir << what << "\n";
     return quell::kExitStopped;
   };
+  const std::string redraw = " (" + report + " " + config.out_dir + " draws it)";
   if (quell::dds::ShutdownGuard::requested() != 0)
-    return stopped(config.plots ? "; the report was not drawn (deploy/report DIR draws it)" : "");
+    return stopped(config.plots ? "; the report was not drawn" + redraw : std::string());
   if (!config.plots) return quell::kExitOk;
   // The results are complete before the report is drawn: a report that fails loses none of them.
   const int drawn = quell::launcher::draw_report(config.out_dir);
-  if (drawn == quell::launcher::kReportStopped) return stopped("; the report was stopped (deploy/report DIR draws it)");
+  if (drawn == quell::launcher::kReportStopped) return stopped("; the report was stopped" + redraw);
   if (drawn != 0) {
-    std::string script = "deploy/report";
-    try {
-      script = quell::launcher::report_script();
-    } catch (const std::exception&) {  // draw_report named what is missing
-    }
-    std::cerr << "quell-launch: the report could not be drawn (" << script << " exit " << drawn << "); the results in "
-              << config.out_dir << " are complete: redraw with " << script << " " << config.out_dir << "\n";
+    std::cerr << "quell-launch: the report could not be drawn (" << report << " exit " << drawn << "); the results in "
+              << config.out_dir << " are complete: redraw with " << report << " " << config.out_dir << "\n";
     return quell::kExitFailure;
   }
   return quell::kExitOk;

@@ -56,6 +56,7 @@ int draw_report(const std::string& out_dir) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   // (A Ctrl-C reaches the report itself too: it may end before the launcher passes it on.)
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;  // drawn, whatever came after
   if (forwarded || dds::ShutdownGuard::requested() != 0) return kReportStopped;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   std::cerr << "quell-launch: " << script << " ended by signal " << WTERMSIG(status) << "\n";

@@ -3,11 +3,15 @@
 // the state as it was.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "process.hpp"
 
@@ -179,6 +183,46 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   EXPECT_EQ(again.json["next"], taken.json["next"]);
   EXPECT_EQ(again.json["recordings"], 2);
   EXPECT_EQ(bytes_of(db), after);
+
+  // A configuration flag repeated as the state holds it is taken; with another value, or one
+  // --again would ignore, it is refused.
+  const auto next_csv = csv_of(out, summary["runs"][2]);
+  const std::string next_shaper = taken.json["file"];
+  const auto other =
+      learn({"--state", state, "--recording", next_csv, "--applied", next_shaper, "--payload", "70"}, "other-payload");
+  EXPECT_EQ(other.code, 2) << other.log;
+  EXPECT_NE(other.log.find("--payload 70.0: " + state + " was made with --payload 60.0"), std::string::npos)
+      << other.log;
+  const auto ignored = learn({"--state", state, "--again", "--applied", next_shaper}, "again-applied");
+  EXPECT_EQ(ignored.code, 2) << ignored.log;
+  EXPECT_EQ(bytes_of(db), after);
+
+  // One call at a time: a state another call holds is refused, naming its pid.
+  // -o: the lock is flock(1)'s own, not its sleep's, so that ending flock(1) frees it.
+  Child holder({"/usr/bin/flock", "-o", state + "/.quell-launch.lock", "sleep", "30"}, {}, dir + "/holder.log");
+  bool held = false;
+  for (int n = 0; n < 500 && !held; ++n) {  // until flock(1) holds it
+    held = ::system(("flock -n " + state + "/.quell-launch.lock true").c_str()) != 0;
+    if (!held) std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(held) << "flock(1) did not take the lock";
+  const auto busy = learn({"--state", state, "--again"}, "busy");
+  EXPECT_EQ(busy.code, 2) << busy.log;
+  EXPECT_NE(busy.log.find("--state " + state + " is in use by another quell-learn call"), std::string::npos)
+      << busy.log;
+  holder.signal(SIGTERM);
+  (void)holder.wait_for(10s);
+  const auto same = learn(
+      {"--state", state, "--recording", next_csv, "--applied", next_shaper, "--payload", "60", "--trajectory", "1"},
+      "same-flags");
+  EXPECT_EQ(same.code, 0) << same.log;
+
+  // A refused first call, or --again on no state, leaves no folder behind.
+  const auto nothing = learn({"--state", dir + "/never", "--again"}, "never");
+  EXPECT_EQ(nothing.code, 2) << nothing.log;
+  const auto refused = learn({"--state", dir + "/never", "--recording", dir + "/missing.csv"}, "never-first");
+  EXPECT_EQ(refused.code, 2) << refused.log;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/never"));
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ LaunchConfig load_launch_config(const std::string& path, const std::vector<std::
   r.text("run.deployment", c.campaign.deployment, 16);
   r.integer("run.trials", c.list_trials, kMinTrials, kMaxTrials);
   r.number("run.dt_s", c.campaign.dt_s, limits::kMinDt_s, limits::kMaxDt_s, "s");
-  r.number("run.residual_window_s", c.campaign.residual_window_s, 0.2, 10, "s");
+  r.number("run.residual_window_s", c.campaign.residual_window_s, limits::kMinWindow_s, limits::kMaxWindow_s, "s");
   r.text("run.out", c.out_dir, 4096);
   r.text("run.external", c.external_list, 256);
   std::string shaper;

@@ -22,8 +22,6 @@ namespace {
 constexpr std::size_t kMinSamples = 100;
 constexpr int kClippedRun = 8;  // samples held at the extreme (and 20 ms at least): a sensor on its rail
 constexpr double kClippedTime_s = 0.02;
-// The residual window's range, run.residual_window_s's.
-constexpr double kMinWindow_s = 0.2, kMaxWindow_s = 10;
 constexpr double kClipDistance_m_s2 = 1.0;  // ... that far at least from the axis's mean
 
 // The campaign asks for a trial no recording answers yet: that trial's shaper is the answer.
@@ -36,7 +34,7 @@ std::string row_of(const std::string& path, std::size_t line) { return path + ":
 // The state's configuration as learning.db's flags keep it.
 struct StateConfig {
   std::string mode;
-  int64_t trials = 10;
+  int64_t trials = kMachineTrials;
   std::optional<double> motion_end_s;  // a machine of the user's
   double window_s = 1.5, dt_s = 0;
   uint32_t tick_count = 0;
@@ -163,9 +161,6 @@ shaper::ShaperFile shapers_of_record(const RunRecord& r) {
   return f;
 }
 
-// quell-learn's flags that choose Quell's robot's launch.
-constexpr const char* kLaunchFlags[] = {"--config", "--trajectory", "--payload", "--set"};
-
 std::string number_text(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -197,8 +192,14 @@ void check_same_configuration(const OfflineRequest& req, const StateConfig& stat
       if (given(flag)) refuse(flag, "--motion-end (a machine of the user's, not Quell's robot)");
   } else {
     if (req.motion_end_s || given("--window")) refuse(req.motion_end_s ? "--motion-end" : "--window", "Quell's robot");
-    for (const char* flag : kLaunchFlags) {
-      if (given(flag) && flags_json(req.launch) != state.launch) refuse(flag, "the launch " + state.launch.dump());
+    // Each given flag against its own part of the stored launch (a flag not given is the state's).
+    const nlohmann::json asked = flags_json(req.launch);
+    const std::pair<const char*, const char*> parts[] = {
+        {"--config", "config"}, {"--trajectory", "trajectory"}, {"--payload", "payload"}, {"--set", "set"}};
+    for (const auto& [flag, key] : parts) {
+      const auto part = [&](const nlohmann::json& j) { return j.contains(key) ? j.at(key) : nlohmann::json(nullptr); };
+      if (given(flag) && part(asked) != part(state.launch))
+        refuse(std::string(flag) + " " + part(asked).dump(), std::string(flag) + " " + part(state.launch).dump());
     }
   }
 }
@@ -293,7 +294,8 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     throw ConfigError(e.what());
   }
   StateConfig state;
-  if (again && !stored) throw ConfigError(state_dir + " holds no learning state: its first recording makes one");
+  if (again && (!stored || stored->runs.empty()))
+    throw ConfigError(state_dir + " holds no recording yet: its first recording (--recording) makes the state");
   if (!stored) {
     if (req.mode != "list" && req.mode != "mlist")
       throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
@@ -301,8 +303,10 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
       throw ConfigError("--trials must be in [" + std::to_string(limits::kMinTrials) + ", " +
                         std::to_string(limits::kMaxTrials) + "]");
     }
-    if (!(req.window_s >= kMinWindow_s && req.window_s <= kMaxWindow_s))
-      throw ConfigError("--window must be in [0.2, 10] s (run.residual_window_s's range)");
+    if (!(req.window_s >= limits::kMinWindow_s && req.window_s <= limits::kMaxWindow_s)) {
+      throw ConfigError("--window must be in [" + number_text(limits::kMinWindow_s) + ", " +
+                        number_text(limits::kMaxWindow_s) + "] s (run.residual_window_s's range)");
+    }
     // A flag that would be ignored is refused.
     for (const char* flag : kLaunchFlags) {
       if (req.motion_end_s && was_given(req, flag))
@@ -312,7 +316,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     if (!req.motion_end_s && was_given(req, "--window"))
       throw ConfigError("--window: Quell's robot's window is its launch's run.residual_window_s (--set it)");
     state.mode = req.mode;
-    state.trials = req.trials.value_or(10);
+    state.trials = req.trials.value_or(kMachineTrials);
     if (req.motion_end_s) {
       state.motion_end_s = *req.motion_end_s - rec.t0_s;  // from the first sample
       state.window_s = req.window_s;

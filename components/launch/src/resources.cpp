@@ -20,9 +20,13 @@ fs::path executable_dir() {
   return exe.parent_path();
 }
 
+// A path that cannot be resolved (a build tree another user's folder hides) is inside nothing.
 bool inside(const fs::path& path, const fs::path& dir) {
   std::error_code error;
-  const fs::path p = fs::weakly_canonical(path, error), d = fs::weakly_canonical(dir, error);
+  const fs::path p = fs::weakly_canonical(path, error);
+  if (error || p.empty()) return false;
+  const fs::path d = fs::weakly_canonical(dir, error);
+  if (error || d.empty()) return false;
   const auto [end, _] = std::mismatch(d.begin(), d.end(), p.begin(), p.end());
   return end == d.end();
 }
@@ -30,8 +34,12 @@ bool inside(const fs::path& path, const fs::path& dir) {
 std::string existing(const fs::path& path, const char* what) {
   std::error_code error;
   if (!fs::exists(path, error)) {
-    throw std::runtime_error(std::string(what) + " " + path.string() + " is missing" +
-                             (installed() ? " (an incomplete install?)" : ""));
+    throw std::runtime_error(
+        std::string(what) + " " + path.string() + " is missing (" +
+        (installed() ? "this command runs as installed, its files in ../share/quell: an incomplete "
+                       "install, or a build tree moved from " QUELL_BUILD_ROOT "?"
+                     : "this command runs from the build tree " QUELL_BUILD_ROOT ", its files in " QUELL_DEPLOY_DIR) +
+        ")");
   }
   return path.string();
 }

@@ -58,13 +58,13 @@ struct LaunchFlags {
   std::optional<double> payload;  // each empty when not given
   std::optional<int64_t> seed, trials;
   bool secure = false;
-  std::string resume;    // DIR of an interrupted launch: continue it (only --deployment may change)
-  std::string external;  // --external: comma list (run.external)
-  std::string shaper;    // --shaper FILE (run.shaper): run that shaper.toml as mode given
+  std::string resume;             // DIR of an interrupted launch: continue it (only --deployment may change)
+  std::string external;           // --external: comma list (run.external)
+  std::string shaper;             // --shaper FILE (run.shaper): run that shaper.toml as mode given
   std::vector<std::string> sets;  // --set KEY=VALUE: a key of the launch file (the flags still win)
   bool print_config = false;      // --print-config: print the resolved launch, run nothing
   bool overwrite = false;         // --overwrite: replace a finished launch in the output folder
-  int plots = 0;         // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
+  int plots = 0;                  // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);
 // Loads the file (flags.config_file, or `default_config`), applies the flags, finalises.
