@@ -196,8 +196,9 @@ void check_same_configuration(const OfflineRequest& req, const StateConfig& stat
     const nlohmann::json asked = flags_json(req.launch);
     const std::pair<const char*, const char*> parts[] = {
         {"--config", "config"}, {"--trajectory", "trajectory"}, {"--payload", "payload"}, {"--set", "set"}};
-    for (const auto& [flag, key] : parts) {
-      const auto part = [&](const nlohmann::json& j) { return j.contains(key) ? j.at(key) : nlohmann::json(nullptr); };
+    for (const auto& [flag, key_name] : parts) {
+      const char* key = key_name;  // clang 14 cannot capture a structured binding in a lambda
+      const auto part = [key](const nlohmann::json& j) { return j.contains(key) ? j.at(key) : nlohmann::json(nullptr); };
       if (given(flag) && part(asked) != part(state.launch))
         refuse(std::string(flag) + " " + part(asked).dump(), std::string(flag) + " " + part(state.launch).dump());
     }
