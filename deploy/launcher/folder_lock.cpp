@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,36 +13,78 @@
 
 namespace quell::launcher {
 
-FolderLock::FolderLock(const std::string& dir, const std::string& flag, const std::string& user) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error) throw ConfigError(flag + " " + dir + ": cannot create the folder: " + error.message());
+namespace {
+
+// Whether FD is still the file at PATH: a holder that removed its lock file (a refused call
+// cleaning up) leaves a later opener holding a lock on a file nobody else can find.
+bool is_file_at(int fd, const std::string& path) {
+  struct stat held {};
+  struct stat named {};
+  return ::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+         held.st_ino == named.st_ino;
+}
+
+}  // namespace
+
+FolderLock::FolderLock(const std::string& dir, const std::string& flag, const std::string& holder) : dir_(dir) {
   const std::string path = (std::filesystem::path(dir) / kFileName).string();
-  // Close-on-exec: the components must not inherit the lock and hold it past the launcher.
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw ConfigError(flag + " " + dir + ": cannot write into the folder: " + std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int why = errno;
-    char holder[32] = {};
-    const auto n = ::pread(fd_, holder, sizeof holder - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    if (why == EWOULDBLOCK) {
-      throw ConfigError(flag + " " + dir + " is in use by another " + user + " (pid " +
-                        (n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : std::string("unknown")) +
-                        "): wait for it to end" + (flag == "--out" ? ", or choose another --out" : "") +
-                        "; nothing was changed");
+  for (int attempt = 0; attempt < 8 && fd_ < 0; ++attempt) {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw ConfigError(flag + " " + dir + ": cannot create the folder: " + error.message());
+    // Close-on-exec: the components must not inherit the lock and hold it past the launcher.
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw ConfigError(flag + " " + dir + ": cannot write into the folder: " + std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int why = errno;
+      char text[64] = {};
+      const auto n = ::pread(fd, text, sizeof text - 1, 0);
+      ::close(fd);
+      if (why == EWOULDBLOCK) {
+        const std::string who = n > 0 ? " (" + std::string(text, static_cast<std::size_t>(n)) + ")" : std::string();
+        throw ConfigError(flag + " " + dir + " is in use" + who + ": wait for it to end" +
+                          (flag == "--out" ? ", or choose another --out" : "") + "; nothing was changed");
+      }
+      throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": " + std::strerror(why));
     }
-    throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": " + std::strerror(why));
+    if (is_file_at(fd, path)) {
+      fd_ = fd;
+    } else {
+      ::close(fd);  // removed while we waited for it: lock the one now there
+    }
   }
-  const std::string pid = std::to_string(::getpid());
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    // The lock holds without the pid; only the message of a second launch is poorer.
+  if (fd_ < 0) throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": it is removed again and again");
+  const std::string who = "pid " + std::to_string(::getpid()) + ", " + holder;
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, who.data(), who.size(), 0) != static_cast<ssize_t>(who.size())) {
+    // The lock holds without the text; only a second caller's message is poorer.
   }
 }
 
-FolderLock::~FolderLock() {
-  if (fd_ >= 0) ::close(fd_);
+void FolderLock::release() {
+  if (fd_ < 0) return;
+  // Emptied first: a later holder that writes nothing (flock(1)) is not named by this one's pid.
+  if (::ftruncate(fd_, 0) != 0) {
+  }
+  ::close(fd_);
+  fd_ = -1;
 }
+
+void FolderLock::remove_made_folders(const std::string& top) {
+  const auto folder_path = [](const std::string& p) {
+    std::error_code ignored;
+    auto path = std::filesystem::absolute(p, ignored).lexically_normal();
+    return path.has_filename() ? path : path.parent_path();  // "a/b/" is a/b
+  };
+  std::error_code error;
+  std::filesystem::remove(std::filesystem::path(dir_) / kFileName, error);
+  // Non-recursive: a folder that holds anything (another caller's lock file) stays.
+  const auto outermost = folder_path(top);
+  for (auto folder = folder_path(dir_);; folder = folder.parent_path()) {
+    if (!std::filesystem::remove(folder, error) || folder == outermost || folder == folder.parent_path()) break;
+  }
+  release();
+}
+
+FolderLock::~FolderLock() { release(); }
 
 }  // namespace quell::launcher

@@ -8,15 +8,24 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "folder_lock.hpp"
 #include "quell/cli.hpp"
 #include "quell/config.hpp"
 #include "quell/launch/offline.hpp"
 #include "quell/launch/resources.hpp"
+#include "quell/limits.hpp"
 #include "quell/node.hpp"
 
 namespace {
+
+std::string default_text(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
 
 nlohmann::json shaper_json(const quell::shaper::ShaperFile& f) {
   nlohmann::json axes = nlohmann::json::object();
@@ -51,13 +60,15 @@ int main(int argc, char** argv) {
   app.add_option("--mode", req.mode, "first recording: list or mlist (default)");
   app.add_option_function<int64_t>(
          "--trials", [&](const int64_t& n) { req.trials = n; },
-         "first recording: the budget, the final trial included, 1-1000 (the launch's run.trials; 10 for a machine of "
-         "yours)")
+         "first recording: the budget, the final trial included, " + std::to_string(quell::limits::kMinTrials) + "-" +
+             std::to_string(quell::limits::kMaxTrials) + " (the launch's run.trials; " +
+             std::to_string(quell::launch::kMachineTrials) + " for a machine of yours)")
       ->transform(quell::decimal<int64_t>());
   app.add_option("--motion-end", motion_end,
                  "first recording: when the commanded motion ended [s] (a machine of yours)")
       ->transform(quell::decimal_number());
-  app.add_option("--window", req.window_s, "first recording: the residual window after it [s] (1.5)")
+  app.add_option("--window", req.window_s,
+                 "first recording: the residual window after it [s] (" + default_text(req.window_s) + ")")
       ->transform(quell::decimal_number());
   app.add_option("--config", req.launch.config_file, "without --motion-end: Quell's robot as this launch file runs it");
   app.add_option("--trajectory", req.launch.trajectory, "without --motion-end: the launch's trajectory");
@@ -69,31 +80,44 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   // --again answers from the state alone: a flag it would ignore is refused.
   again_flag->excludes("--applied");
-  for (const char* flag : quell::launch::kConfigurationFlags) again_flag->excludes(flag);
+  for (const char* flag : quell::launch::kStateFlags) again_flag->excludes(flag);
+  for (const auto& launch_flag : quell::launch::kLaunchFlags) again_flag->excludes(launch_flag.flag);
   if (const auto code = quell::parse_command_line("quell-learn", app, argc, argv)) return *code;
+  if (state.empty()) {
+    std::cerr << "quell-learn: --state: the state's folder is required, not an empty name\n";
+    return quell::kExitBadInput;
+  }
   if (recording.empty() && !again) {
     std::cerr << "quell-learn: --recording FILE (or --again) is required\n";
     return quell::kExitBadInput;
   }
-  for (const char* flag : quell::launch::kConfigurationFlags)
+  for (const char* flag : quell::launch::kStateFlags)
     if (app.count(flag) > 0) req.given.emplace_back(flag);
+  for (const auto& launch_flag : quell::launch::kLaunchFlags)
+    if (app.count(launch_flag.flag) > 0) req.given.emplace_back(launch_flag.flag);
   req.recording = recording;
   if (!applied.empty()) req.applied = applied;
   if (app.count("--motion-end") > 0) req.motion_end_s = motion_end;
-  // A refused call leaves no folder it made (only its lock file would be in it).
-  const bool made_here = !std::filesystem::exists(state);
-  const auto forget_folder = [&] {
+  // A refused call leaves no folder it made: the outermost of the state's folders missing now.
+  std::string top_missing;
+  {
     std::error_code error;
-    if (!made_here) return;
-    for (const auto& entry : std::filesystem::directory_iterator(state, error)) {
-      if (entry.path().filename() != quell::launcher::FolderLock::kFileName) return;
+    auto folder = std::filesystem::path(state);
+    if (!folder.has_filename()) folder = folder.parent_path();  // "a/b/" is a/b
+    for (; !folder.empty() && !std::filesystem::exists(folder, error) && !error; folder = folder.parent_path())
+      top_missing = folder.string();
+    if (error) {
+      std::cerr << "quell-learn: --state " << state << ": " << error.message() << " (nothing was changed)\n";
+      return quell::kExitBadInput;
     }
-    std::filesystem::remove_all(state, error);
+  }
+  std::optional<quell::launcher::FolderLock> lock;
+  const auto forget_folder = [&] {
+    if (lock && !top_missing.empty()) lock->remove_made_folders(top_missing);
   };
   try {
-    if (again && made_here) throw quell::ConfigError(state + " holds no learning state: its first recording makes one");
-    // One call at a time on a state: a second is refused, naming the first's pid.
-    const quell::launcher::FolderLock lock(state, "--state", "quell-learn call");
+    // One call at a time on a state: a second is refused, naming the first.
+    lock.emplace(state, "--state", "quell-learn");
     const auto step = quell::launch::learn_step(state, req, quell::launch::deploy_file("default.toml"));
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();

@@ -77,9 +77,10 @@ int main(int argc, char** argv) {
     }
     // Before anything in the folder is read or removed: --resume names it, else the
     // configuration does.
-    if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume)) folder_lock.emplace(flags.resume);
+    if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume))
+      folder_lock.emplace(flags.resume, "--resume", "quell-launch");
     config = quell::launch::resolve_launch(flags, default_config);
-    if (!folder_lock) folder_lock.emplace(config.out_dir);
+    if (!folder_lock) folder_lock.emplace(config.out_dir, "--out", "quell-launch");
     quell::launch::check_output_folder(config, flags.overwrite);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
     std::cerr << "quell-launch: " << e.what() << "\n";
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
   // The results are complete before the report is drawn: a report that fails loses none of them.
   const int drawn = quell::launcher::draw_report(config.out_dir);
   if (drawn == quell::launcher::kReportStopped) return stopped("; the report was stopped" + redraw);
+  if (drawn == 0 && quell::dds::ShutdownGuard::requested() != 0) return stopped(", and its report drawn");
   if (drawn != 0) {
     std::cerr << "quell-launch: the report could not be drawn (" << report << " exit " << drawn << "); the results in "
               << config.out_dir << " are complete: redraw with " << report << " " << config.out_dir << "\n";

@@ -3,15 +3,15 @@
 // the state as it was.
 #include <gtest/gtest.h>
 
-#include <signal.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "process.hpp"
 
@@ -191,38 +191,57 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   const auto other =
       learn({"--state", state, "--recording", next_csv, "--applied", next_shaper, "--payload", "70"}, "other-payload");
   EXPECT_EQ(other.code, 2) << other.log;
-  EXPECT_NE(other.log.find("--payload 70.0: " + state + " was made with --payload 60.0"), std::string::npos)
-      << other.log;
+  EXPECT_NE(other.log.find("--payload 70: " + state + " was made with --payload 60"), std::string::npos) << other.log;
+  const auto unset =
+      learn({"--state", state, "--recording", next_csv, "--applied", next_shaper, "--set", "run.seed=2"}, "other-set");
+  EXPECT_EQ(unset.code, 2) << unset.log;
+  EXPECT_NE(unset.log.find("--set run.seed=2: " + state + " was made with no --set (the launch file's)"),
+            std::string::npos)
+      << unset.log;
   const auto ignored = learn({"--state", state, "--again", "--applied", next_shaper}, "again-applied");
   EXPECT_EQ(ignored.code, 2) << ignored.log;
+  EXPECT_NE(ignored.log.find("--applied"), std::string::npos) << ignored.log;
   EXPECT_EQ(bytes_of(db), after);
 
-  // One call at a time: a state another call holds is refused, naming its pid.
-  // -o: the lock is flock(1)'s own, not its sleep's, so that ending flock(1) frees it.
-  Child holder({"/usr/bin/flock", "-o", state + "/.quell-launch.lock", "sleep", "30"}, {}, dir + "/holder.log");
-  bool held = false;
-  for (int n = 0; n < 500 && !held; ++n) {  // until flock(1) holds it
-    held = ::system(("flock -n " + state + "/.quell-launch.lock true").c_str()) != 0;
-    if (!held) std::this_thread::sleep_for(10ms);
+  // One call at a time: a state another process holds is refused, naming the holder its lock
+  // file names (none: a holder that wrote nothing, as flock(1)).
+  {
+    const std::string lock_file = state + "/.quell-launch.lock";
+    const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0) << "the lock file is held by a stale call";
+    ASSERT_EQ(::ftruncate(fd, 0), 0);
+    const auto anonymous = learn({"--state", state, "--again"}, "busy-anonymous");
+    EXPECT_EQ(anonymous.code, 2) << anonymous.log;
+    EXPECT_NE(anonymous.log.find("--state " + state + " is in use: wait for it to end; nothing was changed"),
+              std::string::npos)
+        << anonymous.log;
+    const std::string who = "pid 4242, a test";
+    ASSERT_EQ(::pwrite(fd, who.data(), who.size(), 0), static_cast<ssize_t>(who.size()));
+    const auto busy = learn({"--state", state, "--again"}, "busy");
+    EXPECT_EQ(busy.code, 2) << busy.log;
+    EXPECT_NE(busy.log.find("--state " + state + " is in use (pid 4242, a test)"), std::string::npos) << busy.log;
+    ::close(fd);
   }
-  ASSERT_TRUE(held) << "flock(1) did not take the lock";
-  const auto busy = learn({"--state", state, "--again"}, "busy");
-  EXPECT_EQ(busy.code, 2) << busy.log;
-  EXPECT_NE(busy.log.find("--state " + state + " is in use by another quell-learn call"), std::string::npos)
-      << busy.log;
-  holder.signal(SIGTERM);
-  (void)holder.wait_for(10s);
+  EXPECT_EQ(bytes_of(db), after);
   const auto same = learn(
       {"--state", state, "--recording", next_csv, "--applied", next_shaper, "--payload", "60", "--trajectory", "1"},
       "same-flags");
   EXPECT_EQ(same.code, 0) << same.log;
 
-  // A refused first call, or --again on no state, leaves no folder behind.
+  // A refused first call, or --again on no state, leaves no folder behind, however deep; a
+  // folder that was there stays.
   const auto nothing = learn({"--state", dir + "/never", "--again"}, "never");
   EXPECT_EQ(nothing.code, 2) << nothing.log;
-  const auto refused = learn({"--state", dir + "/never", "--recording", dir + "/missing.csv"}, "never-first");
+  EXPECT_NE(nothing.log.find("holds no recording yet"), std::string::npos) << nothing.log;
+  const auto refused = learn({"--state", dir + "/never/a/b/", "--recording", dir + "/missing.csv"}, "never-first");
   EXPECT_EQ(refused.code, 2) << refused.log;
   EXPECT_FALSE(std::filesystem::exists(dir + "/never"));
+  std::filesystem::create_directories(dir + "/kept");
+  const auto kept = learn({"--state", dir + "/kept/s", "--recording", dir + "/missing.csv"}, "kept-first");
+  EXPECT_EQ(kept.code, 2) << kept.log;
+  EXPECT_TRUE(std::filesystem::is_directory(dir + "/kept"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/kept/s"));
 }
 
 }  // namespace

@@ -287,7 +287,7 @@ TEST_F(List, AFolderInUseByAnotherLaunchIsRefused) {
   EXPECT_EQ(first.wait_for(300s), 0) << first.log();
   for (const auto* r : {&second, &resumed}) {
     EXPECT_EQ(r->exit_code, 2) << r->log;
-    EXPECT_NE(r->log.find(out + " is in use by another launch (pid " + std::to_string(first.pid()) + ")"),
+    EXPECT_NE(r->log.find(out + " is in use (pid " + std::to_string(first.pid()) + ", quell-launch)"),
               std::string::npos)
         << r->log;
   }

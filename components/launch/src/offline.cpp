@@ -167,6 +167,19 @@ std::string number_text(double v) {
   return b;
 }
 
+// A launch flag's stored part as the command line gives it ("--set a=1 --set b=2"), or that it
+// was not given.
+std::string flag_text(const std::string& flag, const nlohmann::json& part) {
+  if (part.is_null() || (part.is_string() && part.get<std::string>().empty()) || (part.is_array() && part.empty()))
+    return "no " + flag + " (the launch file's)";
+  if (part.is_string()) return flag + " " + part.get<std::string>();
+  if (part.is_number()) return flag + " " + number_text(part.get<double>());
+  std::string text;
+  for (const auto& item : part)
+    text += (text.empty() ? "" : " ") + flag + " " + (item.is_string() ? item.get<std::string>() : item.dump());
+  return text;
+}
+
 bool was_given(const OfflineRequest& req, const char* flag) {
   return std::find(req.given.begin(), req.given.end(), flag) != req.given.end();
 }
@@ -188,19 +201,20 @@ void check_same_configuration(const OfflineRequest& req, const StateConfig& stat
       refuse("--window", "--window " + number_text(state.window_s));
     if (req.motion_end_s && std::abs(*req.motion_end_s - t0_s - *state.motion_end_s) > 1e-9)
       refuse("--motion-end", "the motion's end " + number_text(*state.motion_end_s) + " s after its first sample");
-    for (const char* flag : kLaunchFlags)
-      if (given(flag)) refuse(flag, "--motion-end (a machine of the user's, not Quell's robot)");
+    for (const auto& launch_flag : kLaunchFlags)
+      if (given(launch_flag.flag))
+        refuse(launch_flag.flag, "--motion-end (a machine of the user's, not Quell's robot)");
   } else {
     if (req.motion_end_s || given("--window")) refuse(req.motion_end_s ? "--motion-end" : "--window", "Quell's robot");
     // Each given flag against its own part of the stored launch (a flag not given is the state's).
     const nlohmann::json asked = flags_json(req.launch);
-    const std::pair<const char*, const char*> parts[] = {
-        {"--config", "config"}, {"--trajectory", "trajectory"}, {"--payload", "payload"}, {"--set", "set"}};
-    for (const auto& [flag, key_name] : parts) {
-      const char* key = key_name;  // clang 14 cannot capture a structured binding in a lambda
-      const auto part = [key](const nlohmann::json& j) { return j.contains(key) ? j.at(key) : nlohmann::json(nullptr); };
-      if (given(flag) && part(asked) != part(state.launch))
-        refuse(std::string(flag) + " " + part(asked).dump(), std::string(flag) + " " + part(state.launch).dump());
+    for (const auto& launch_flag : kLaunchFlags) {
+      const char* key = launch_flag.key;
+      const auto part = [key](const nlohmann::json& j) {
+        return j.contains(key) ? j.at(key) : nlohmann::json(nullptr);
+      };
+      if (given(launch_flag.flag) && part(asked) != part(state.launch))
+        refuse(flag_text(launch_flag.flag, part(asked)), flag_text(launch_flag.flag, part(state.launch)));
     }
   }
 }
@@ -309,9 +323,9 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
                         number_text(limits::kMaxWindow_s) + "] s (run.residual_window_s's range)");
     }
     // A flag that would be ignored is refused.
-    for (const char* flag : kLaunchFlags) {
-      if (req.motion_end_s && was_given(req, flag))
-        throw ConfigError(std::string(flag) +
+    for (const auto& launch_flag : kLaunchFlags) {
+      if (req.motion_end_s && was_given(req, launch_flag.flag))
+        throw ConfigError(std::string(launch_flag.flag) +
                           ": a machine of the user's (--motion-end) runs no launch of Quell's robot");
     }
     if (!req.motion_end_s && was_given(req, "--window"))

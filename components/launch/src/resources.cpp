@@ -31,15 +31,16 @@ bool inside(const fs::path& path, const fs::path& dir) {
   return end == d.end();
 }
 
-std::string existing(const fs::path& path, const char* what) {
+// WHERE: the folder an installed command looks in, as the install lays it out.
+std::string existing(const fs::path& path, const char* what, const char* where) {
   std::error_code error;
   if (!fs::exists(path, error)) {
-    throw std::runtime_error(
-        std::string(what) + " " + path.string() + " is missing (" +
-        (installed() ? "this command runs as installed, its files in ../share/quell: an incomplete "
-                       "install, or a build tree moved from " QUELL_BUILD_ROOT "?"
-                     : "this command runs from the build tree " QUELL_BUILD_ROOT ", its files in " QUELL_DEPLOY_DIR) +
-        ")");
+    throw std::runtime_error(std::string(what) + " " + path.string() + " is missing (" +
+                             (installed() ? "this command runs as installed, " + std::string(where) +
+                                                ": an incomplete install, or a build tree moved from " QUELL_BUILD_ROOT
+                                                "?"
+                                          : std::string("this command runs from the build tree " QUELL_BUILD_ROOT)) +
+                             ")");
   }
   return path.string();
 }
@@ -58,12 +59,14 @@ bool installed() {
 
 std::string deploy_file(const std::string& name) {
   const fs::path dir = installed() ? executable_dir() / QUELL_INSTALL_DATA_FROM_BIN : fs::path(QUELL_DEPLOY_DIR);
-  return existing((dir / name).lexically_normal(), "the launch's file");
+  return existing((dir / name).lexically_normal(), "the launch's file",
+                  "its files in " QUELL_INSTALL_DATA_FROM_BIN " from its own folder");
 }
 
 std::string command_file(const std::string& build_path, const std::string& installed_name) {
   const fs::path name = installed_name.empty() ? fs::path(build_path).filename() : fs::path(installed_name);
-  return existing(installed() ? executable_dir() / name : fs::path(build_path), "the command");
+  return existing(installed() ? executable_dir() / name : fs::path(build_path), "the command",
+                  "its commands beside it");
 }
 
 }  // namespace quell::launch

@@ -32,11 +32,15 @@ inline constexpr double kMinRecordingRate_Hz = 200;
 // axis held at its record's extreme, 1 m/s² or more from its mean, for 8 samples or more).
 Recording read_recording(const std::string& path);
 
-// quell-learn's flags that configure a state (its first recording's call), and those of them
-// that choose the launch of Quell's robot.
-inline constexpr const char* kConfigurationFlags[] = {"--mode",   "--trials",     "--motion-end", "--window",
-                                                      "--config", "--trajectory", "--payload",    "--set"};
-inline constexpr const char* kLaunchFlags[] = {"--config", "--trajectory", "--payload", "--set"};
+// quell-learn's flags that configure a state (its first recording's call): the state's own,
+// and those that choose the launch of Quell's robot, each with its key in the stored launch.
+inline constexpr const char* kStateFlags[] = {"--mode", "--trials", "--motion-end", "--window"};
+struct LaunchFlagKey {
+  const char* flag;
+  const char* key;
+};
+inline constexpr LaunchFlagKey kLaunchFlags[] = {
+    {"--config", "config"}, {"--trajectory", "trajectory"}, {"--payload", "payload"}, {"--set", "set"}};
 // The trial budget of a machine of the user's when --trials is not given.
 inline constexpr int64_t kMachineTrials = 10;
 
