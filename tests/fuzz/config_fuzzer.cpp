@@ -1,4 +1,4 @@
-// libFuzzer target: any text as a configuration or trajectory file. Every loader must either
+// libFuzzer target: any text as a configuration, trajectory or shaper file. Every loader must either
 // return a value or refuse with ConfigError (std::invalid_argument) naming the problem:
 // anything else (another exception, a crash, a sanitizer report) is a finding.
 #include <unistd.h>
@@ -12,6 +12,7 @@
 #include "quell/config.hpp"
 #include "quell/motion/trajectory.hpp"
 #include "quell/plant/config.hpp"
+#include "quell/shaper/shaper_file.hpp"
 
 namespace {
 
@@ -40,6 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   }
   loads_or_refuses([&] { (void)quell::plant::load_plant_config(path); });
   loads_or_refuses([&] { (void)quell::accel::load_accel_config(path); });
+  loads_or_refuses([&] { (void)quell::shaper::read_shaper_file(path); });
   loads_or_refuses([&] {
     auto limits = quell::motion::JointLimits::defaults();
     (void)quell::motion::load_trajectory_file(path, limits);

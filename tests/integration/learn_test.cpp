@@ -120,6 +120,22 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   ASSERT_EQ(first.code, 0) << first.log;
   const std::string proposed = first.json["file"];
   const std::string db = state + "/learning.db";
+  {  // The same recording as a spreadsheet writes it: a byte order mark, ", ", CRLF, a blank end.
+    std::ifstream plain(base_csv);
+    std::ofstream styled(dir + "/styled.csv", std::ios::binary);
+    styled << "\xEF\xBB\xBFt, ax, ay, az\r\n";
+    std::string line;
+    for (std::getline(plain, line); std::getline(plain, line);) {
+      for (std::size_t at = line.find(','); at != std::string::npos; at = line.find(',', at + 2)) line.insert(at + 1, " ");
+      styled << line << "\r\n";
+    }
+    styled << "\r\n";
+  }
+  const auto styled = learn({"--state", dir + "/styled-state", "--recording", dir + "/styled.csv", "--config", config(),
+                             "--trajectory", "1", "--payload", "60"},
+                            "styled");
+  ASSERT_EQ(styled.code, 0) << styled.log;
+  EXPECT_EQ(styled.json["next"], first.json["next"]);
   const std::string before = bytes_of(db);
 
   // Bad recordings, made from the trial's real one.
@@ -135,6 +151,8 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   std::vector<std::string> header = rows, shortened(rows.begin(), rows.begin() + 50), nan = rows, slow{rows[0]},
                            gap = rows, clipped = rows;
   header[0] = "time,x,y,z";
+  std::vector<std::string> units = rows;  // az in mm/s² from row 401 on
+  units[400] = units[400].substr(0, units[400].rfind(',')) + ",9810";
   nan[700] = "0.699000,nan,0,9.8";
   for (std::size_t k = 1; k < rows.size(); k += 10) {  // every tenth sample: 100 Hz
     slow.push_back(rows[k]);
@@ -154,6 +172,7 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
       {write("slow", slow), "quell-learn needs 200 Hz at least"},
       {write("gap", gap), ":901: t steps by"},
       {write("clipped", clipped), "the sensor is clipped: ax held at 200"},
+      {write("units", units), ":401: az = 9810 m/s² is beyond ±2000 m/s²"},
       {dir + "/missing.csv", "cannot read the recording"},
       {write("half", half), "sampled every 0.002 s, the state every 0.001 s"},
       {write("cut", cut), "1499 samples, the state's recordings have"},

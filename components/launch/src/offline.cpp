@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <string_view>
+#include <vector>
 
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
@@ -30,6 +32,23 @@ struct NeedRecording {
 };
 
 std::string row_of(const std::string& path, std::size_t line) { return path + ":" + std::to_string(line); }
+
+constexpr const char* kAxisColumns[] = {"ax", "ay", "az"};
+
+// A CSV line's comma-separated fields, each without the spaces and tabs around it.
+std::vector<std::string_view> csv_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  for (;;) {
+    const auto comma = line.find(',');
+    std::string_view field = line.substr(0, comma);
+    const auto first = field.find_first_not_of(" \t");
+    field = first == std::string_view::npos ? std::string_view()
+                                            : field.substr(first, field.find_last_not_of(" \t") - first + 1);
+    fields.push_back(field);
+    if (comma == std::string_view::npos) return fields;
+    line.remove_prefix(comma + 1);
+  }
+}
 
 // The state's configuration as learning.db's flags keep it.
 struct StateConfig {
@@ -227,21 +246,30 @@ Recording read_recording(const std::string& path) {
   std::string line;
   if (!std::getline(in, line)) throw ConfigError(path + ": empty: a recording is a header t,ax,ay,az and its rows");
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "t,ax,ay,az") throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a spreadsheet's UTF-8 byte order mark
+  const auto header = csv_fields(line);
+  if (header != std::vector<std::string_view>{"t", "ax", "ay", "az"})
+    throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
   std::vector<double> t;
   Recording r;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto fields = csv_fields(line);
     double v[4];
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    for (int c = 0; c < 4; ++c) {
-      const auto [next, ec] = std::from_chars(p, end, v[c]);
-      if (ec != std::errc() || (c < 3 && (next == end || *next != ',')) || (c == 3 && next != end))
+    for (std::size_t c = 0; c < 4; ++c) {
+      std::string_view field = c < fields.size() ? fields[c] : std::string_view();
+      // from_chars takes no '+': a recorder's explicit sign is skipped.
+      if (field.size() > 1 && field[0] == '+' && field[1] != '-') field.remove_prefix(1);
+      const auto [next, ec] = std::from_chars(field.data(), field.data() + field.size(), v[c]);
+      if (fields.size() != 4 || field.empty() || ec != std::errc() || next != field.data() + field.size())
         throw ConfigError(row_of(path, number) + ": a row is four numbers t,ax,ay,az, got '" + line + "'");
       if (!std::isfinite(v[c])) throw ConfigError(row_of(path, number) + ": a value that is not finite");
-      p = next + 1;
+      if (c > 0 && std::abs(v[c]) > limits::kMaxAcceleration_m_s2) {
+        throw ConfigError(row_of(path, number) + ": " + kAxisColumns[c - 1] + " = " + number_text(v[c]) +
+                          " m/s² is beyond ±" + number_text(limits::kMaxAcceleration_m_s2) +
+                          " m/s² (about 200 g, any accelerometer's range): is the recording in m/s²?");
+      }
     }
     t.push_back(v[0]);
     r.samples.emplace_back(v[1], v[2], v[3]);
@@ -283,10 +311,7 @@ Recording read_recording(const std::string& path) {
       held = !at_extreme ? 0 : held > 0 && r.samples[n][axis] == r.samples[n - 1][axis] ? held + 1 : 1;
       if (held >= rail && extreme > 0) {
         char b[160];
-        std::snprintf(b, sizeof b, ": the sensor is clipped: %s held at %.6g m/s² for %d samples",
-                      axis == 0   ? "ax"
-                      : axis == 1 ? "ay"
-                                  : "az",
+        std::snprintf(b, sizeof b, ": the sensor is clipped: %s held at %.6g m/s² for %d samples", kAxisColumns[axis],
                       r.samples[n][axis], rail);
         throw ConfigError(row_of(path, n + 2) + b);
       }
@@ -341,8 +366,9 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
       if (!(*state.motion_end_s > 0) || *state.motion_end_s + req.window_s > duration + 1e-9) {
         char b[200];
         std::snprintf(b, sizeof b,
-                      ": the residual window (%.4g s from the motion's end at %.4g s) does not fit the %.4g s recorded",
-                      req.window_s, *req.motion_end_s, duration);
+                      ": the residual window (%.4g s from the motion's end at %.4g s) does not fit the recording, "
+                      "t from %.4g s to %.4g s",
+                      req.window_s, *req.motion_end_s, rec.t0_s, rec.t0_s + duration);
         throw ConfigError(req.recording + b);
       }
     } else {

@@ -91,7 +91,7 @@ TEST(Offline, TheFirstRecordingMustBeUnshapedAndHoldTheWindow) {
     (void)learn_step(state, req, QUELL_DEFAULT_CONFIG);
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("does not fit the 3 s recorded"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not fit the recording, t from 0 s to 3 s"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(state + "/learning.db")) << "nothing made";
   req.motion_end_s = kMotionEnd;

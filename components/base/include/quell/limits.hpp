@@ -15,6 +15,7 @@ inline constexpr double kMaxImpulseTime_s = 10.0;                         // a s
 inline constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;               // run.trials, --trials: a learner's budget
 inline constexpr double kMinWindow_s = 0.2, kMaxWindow_s = 10.0;          // run.residual_window_s, quell-learn --window
 inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
-inline constexpr double kMaxImpulseAmplitude = 2.0;   // |amplitude| of one impulse (negative ones allowed)
-inline constexpr double kImpulseSumTolerance = 1e-9;  // |sum of amplitudes - 1|: the move ends where commanded
+inline constexpr double kMaxImpulseAmplitude = 2.0;      // |amplitude| of one impulse (negative ones allowed)
+inline constexpr double kImpulseSumTolerance = 1e-9;     // |sum of amplitudes - 1|: the move ends where commanded
+inline constexpr double kMaxAcceleration_m_s2 = 2000.0;  // ~200 g, any accelerometer's range: a topic's, a recording's
 }  // namespace quell::limits

@@ -23,9 +23,8 @@ inline constexpr double kMaxLinkRate_rad_s = 1e3;
 inline constexpr double kMaxMotorAngle_rad = 1e5;   // link angle times a gear ratio (< 1000)
 inline constexpr double kMaxMotorRate_rad_s = 1e4;  // ~100 krpm
 inline constexpr double kMaxAngularAccel_rad_s2 = 1e7;
-inline constexpr double kMaxTorque_Nm = 1e4;             // motor side (Quell's servo limits at 150)
-inline constexpr double kMaxPosition_m = 100.0;          // tip position, world frame
-inline constexpr double kMaxAcceleration_m_s2 = 2000.0;  // ~200 g: beyond any accelerometer's range
+inline constexpr double kMaxTorque_Nm = 1e4;     // motor side (Quell's servo limits at 150)
+inline constexpr double kMaxPosition_m = 100.0;  // tip position, world frame
 inline constexpr double kMaxTrialDuration_s = kMaxTime_s;
 inline constexpr double kMaxFrequency_Hz = 1000.0;
 }  // namespace limits

@@ -25,11 +25,13 @@ struct Recording {
 };
 inline constexpr double kMinRecordingRate_Hz = 200;
 
-// Reads a CSV of `t,ax,ay,az` (s, m/s²; a header line, then one row per sample). Refused with a
-// ConfigError naming the file and row: another header, a row that is not four numbers, a value
-// that is not finite, times that do not increase evenly (a gap, a jitter above 1 % of the
-// period), a rate below kMinRecordingRate_Hz, fewer than 100 samples, and a clipped sensor (an
-// axis held at its record's extreme, 1 m/s² or more from its mean, for 8 samples or more).
+// Reads a CSV of `t,ax,ay,az` (s, m/s²; a header line, then one row per sample; spaces around a
+// field, CRLF, a UTF-8 byte order mark and blank lines taken). Refused with a ConfigError naming
+// the file and row: another header, a row that is not four numbers, a value that is not finite,
+// an acceleration beyond limits::kMaxAcceleration_m_s2, times that do not increase evenly (a
+// gap, a jitter above 1 % of the period), a rate below kMinRecordingRate_Hz, fewer than 100
+// samples, and a clipped sensor (an axis held at its record's extreme, 1 m/s² or more from its
+// mean, for 8 samples and 20 ms at least).
 Recording read_recording(const std::string& path);
 
 // quell-learn's flags that configure a state (its first recording's call): the state's own,
