@@ -4,7 +4,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 add_library(quell_launch src/campaign.cpp src/learning_db.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
-                         src/offline.cpp src/progress.cpp src/resources.cpp)
+                         src/offline.cpp src/progress.cpp src/recording.cpp src/resources.cpp)
 target_include_directories(quell_launch PUBLIC include)
 # resources.cpp: the build tree's layout, and the installed one's (share/quell seen from bin).
 include(GNUInstallDirs)

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -29,11 +30,15 @@ bool is_file_at(int fd, const std::string& path) {
 FolderLock::FolderLock(const std::string& dir, const std::string& flag, const std::string& holder) : dir_(dir) {
   const std::string path = (std::filesystem::path(dir) / kFileName).string();
   for (int attempt = 0; attempt < 8 && fd_ < 0; ++attempt) {
+    // A folder that vanishes between these steps (a refused call removing what it made) is
+    // made again.
     std::error_code error;
     std::filesystem::create_directories(dir, error);
+    if (error == std::errc::no_such_file_or_directory) continue;
     if (error) throw ConfigError(flag + " " + dir + ": cannot create the folder: " + error.message());
     // Close-on-exec: the components must not inherit the lock and hold it past the launcher.
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == ENOENT) continue;
     if (fd < 0) throw ConfigError(flag + " " + dir + ": cannot write into the folder: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int why = errno;
@@ -54,6 +59,8 @@ FolderLock::FolderLock(const std::string& dir, const std::string& flag, const st
     }
   }
   if (fd_ < 0) throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": it is removed again and again");
+  // A holder killed by a signal leaves its text: a later holder that writes none (flock(1)) is
+  // then named by it. Quell's own holders always write theirs.
   const std::string who = "pid " + std::to_string(::getpid()) + ", " + holder;
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, who.data(), who.size(), 0) != static_cast<ssize_t>(who.size())) {
     // The lock holds without the text; only a second caller's message is poorer.
@@ -62,7 +69,7 @@ FolderLock::FolderLock(const std::string& dir, const std::string& flag, const st
 
 void FolderLock::release() {
   if (fd_ < 0) return;
-  // Emptied first: a later holder that writes nothing (flock(1)) is not named by this one's pid.
+  // Emptied first: a later holder that writes nothing is not named by this one's pid.
   if (::ftruncate(fd_, 0) != 0) {
   }
   ::close(fd_);
@@ -79,8 +86,12 @@ void FolderLock::remove_made_folders(const std::string& top) {
   std::filesystem::remove(std::filesystem::path(dir_) / kFileName, error);
   // Non-recursive: a folder that holds anything (another caller's lock file) stays.
   const auto outermost = folder_path(top);
-  for (auto folder = folder_path(dir_);; folder = folder.parent_path()) {
-    if (!std::filesystem::remove(folder, error) || folder == outermost || folder == folder.parent_path()) break;
+  const auto under_outermost = [&](const std::filesystem::path& folder) {
+    const auto [end, _] = std::mismatch(outermost.begin(), outermost.end(), folder.begin(), folder.end());
+    return end == outermost.end();
+  };
+  for (auto folder = folder_path(dir_); under_outermost(folder); folder = folder.parent_path()) {
+    if (!std::filesystem::remove(folder, error) || folder == outermost) break;
   }
   release();
 }

@@ -3,6 +3,7 @@
 // state is left as it was), 1 a failure.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,6 +103,12 @@ int main(int argc, char** argv) {
   std::string top_missing;
   {
     std::error_code error;
+    // "new/../s" would make new/ beside s/: the folder itself is meant.
+    const auto& parts = std::filesystem::path(state);
+    if (std::find(parts.begin(), parts.end(), "..") != parts.end()) {
+      const auto resolved = std::filesystem::weakly_canonical(state, error);
+      if (!error) state = resolved.string();
+    }
     auto folder = std::filesystem::path(state);
     if (!folder.has_filename()) folder = folder.parent_path();  // "a/b/" is a/b
     for (; !folder.empty() && !std::filesystem::exists(folder, error) && !error; folder = folder.parent_path())
@@ -116,9 +123,12 @@ int main(int argc, char** argv) {
     if (lock && !top_missing.empty()) lock->remove_made_folders(top_missing);
   };
   try {
+    // Before any folder is made: a missing state for --again, the install's launch file.
+    if (again && !top_missing.empty()) throw quell::ConfigError(quell::launch::no_recording_yet(state));
+    const std::string default_config = quell::launch::deploy_file("default.toml");
     // One call at a time on a state: a second is refused, naming the first.
     lock.emplace(state, "--state", "quell-learn");
-    const auto step = quell::launch::learn_step(state, req, quell::launch::deploy_file("default.toml"));
+    const auto step = quell::launch::learn_step(state, req, default_config);
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
     // Whole or not at all (an answer lost after the state took the recording: --again

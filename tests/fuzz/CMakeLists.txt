@@ -8,7 +8,7 @@ set(quell_fuzzed_sources
   components/base/src/config.cpp components/dds/src/validate.cpp components/dds/src/tick_sequence.cpp
   components/plant/src/config.cpp components/robot/src/params.cpp components/accel/src/config.cpp
   components/motion/src/trajectory.cpp components/motion/src/trajectory_file.cpp components/shaper/src/shaper_file.cpp
-  components/launch/src/offline.cpp)
+  components/launch/src/recording.cpp)
 foreach(source ${quell_fuzzed_sources})
   get_filename_component(directory ${PROJECT_SOURCE_DIR}/${source} DIRECTORY)
   get_filename_component(directory ${directory} DIRECTORY)  # the component's folder

@@ -1,13 +1,11 @@
 // libFuzzer target: any text as a configuration, trajectory or shaper file. Every loader must either
 // return a value or refuse with ConfigError (std::invalid_argument) naming the problem:
 // anything else (another exception, a crash, a sanitizer report) is a finding.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
-#include <fstream>
 #include <string>
 
+#include "memfd_input.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/config.hpp"
 #include "quell/motion/trajectory.hpp"
@@ -15,12 +13,6 @@
 #include "quell/shaper/shaper_file.hpp"
 
 namespace {
-
-// The loaders read files: the input goes to one in /dev/shm (memory, private to this process).
-const std::string& input_path() {
-  static const std::string path = "/dev/shm/quell-config-fuzz-" + std::to_string(::getpid()) + ".toml";
-  return path;
-}
 
 template <class Load>
 void loads_or_refuses(Load&& load) {
@@ -34,11 +26,7 @@ void loads_or_refuses(Load&& load) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
-  const std::string& path = input_path();
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  const std::string& path = quell::fuzz::input_file(data, size);
   loads_or_refuses([&] { (void)quell::plant::load_plant_config(path); });
   loads_or_refuses([&] { (void)quell::accel::load_accel_config(path); });
   loads_or_refuses([&] { (void)quell::shaper::read_shaper_file(path); });

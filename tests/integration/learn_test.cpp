@@ -256,6 +256,10 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   const auto refused = learn({"--state", dir + "/never/a/b/", "--recording", dir + "/missing.csv"}, "never-first");
   EXPECT_EQ(refused.code, 2) << refused.log;
   EXPECT_FALSE(std::filesystem::exists(dir + "/never"));
+  const auto dotted = learn({"--state", dir + "/new/../made", "--recording", dir + "/missing.csv"}, "dotted-first");
+  EXPECT_EQ(dotted.code, 2) << dotted.log;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/new"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/made"));
   std::filesystem::create_directories(dir + "/kept");
   const auto kept = learn({"--state", dir + "/kept/s", "--recording", dir + "/missing.csv"}, "kept-first");
   EXPECT_EQ(kept.code, 2) << kept.log;

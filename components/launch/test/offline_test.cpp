@@ -10,6 +10,9 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "process.hpp"
 #include "quell/config.hpp"
@@ -82,6 +85,80 @@ TEST(Offline, AMachineOfTheUsersIsLearnedAtTwoHundredAndAThousandHertz) {
   }
 }
 
+// A recording written as loggers and spreadsheets write it is read as the plain one; each
+// malformed line is refused naming its row.
+TEST(Offline, ARecordingIsReadAsLoggersWriteItAndAMalformedRowIsRefusedByRow) {
+  const std::string dir = test::test_dir();
+  const auto write = [&](const std::string& name, const std::string& header, const std::string& row_2,
+                         const std::string& separator, const std::string& end) {
+    const std::string path = dir + "/" + name + ".csv";
+    std::ofstream out(path, std::ios::binary);
+    out << header << end;
+    for (int k = 0; k < 200; ++k) {
+      char row[96];
+      std::snprintf(row, sizeof row, "%.3f%s%.4f%s0%s9.81", k * 0.005, separator.c_str(), std::sin(k * 0.3),
+                    separator.c_str(), separator.c_str());
+      out << (k == 1 && !row_2.empty() ? row_2 : std::string(row)) << end;
+      if (k == 50) out << " \t" << end;  // a blank line inside
+    }
+    return path;
+  };
+  const auto plain = read_recording(write("plain", "t,ax,ay,az", "", ",", "\n"));
+  ASSERT_EQ(plain.samples.size(), 200U);
+  EXPECT_NEAR(plain.dt_s, 0.005, 1e-12);
+  for (const auto& [name, header, row_2, separator, end] :
+       std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>>{
+           {"bom-crlf", "\xEF\xBB\xBFt,ax,ay,az", "", ",", "\r\n"},
+           {"spaced", " t , ax , ay , az ", "", " , ", "\n"},
+           {"tabs", "t,\tax,\tay,\taz", "", ",\t", "\n"},
+           {"plus", "t,ax,ay,az", "+0.005,+0.2955,+0,+9.81", ",", "\n"}}) {
+    const auto r = read_recording(write(name, header, row_2, separator, end));
+    ASSERT_EQ(r.samples.size(), plain.samples.size()) << name;
+    for (std::size_t k = 0; k < r.samples.size(); ++k) EXPECT_EQ(r.samples[k], plain.samples[k]) << name << " " << k;
+  }
+  const std::pair<std::string, std::string> refused[] = {
+      {"+ 1,0,0,9.81", ":3: a row is four numbers"},     {"+,0,0,9.81", ":3: a row is four numbers"},
+      {"1e,0,0,9.81", ":3: a row is four numbers"},      {",,,", ":3: a row is four numbers"},
+      {"0.005,0,0,9.81,", ":3: a row is four numbers"},  {"0.005, ,0,9.81", ":3: a row is four numbers"},
+      {"0.005,+-1,0,9.81", ":3: a row is four numbers"}, {"0.005,0,0,9810", ":3: az = 9810 m/s² is beyond ±2000"}};
+  for (const auto& [row, expected] : refused) {
+    try {
+      read_recording(write("bad", "t,ax,ay,az", row, ",", "\n"));
+      ADD_FAILURE() << row << " was taken";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << row << ": " << e.what();
+    }
+  }
+  EXPECT_THROW(read_recording(write("upper", "T,AX,AY,AZ", "", ",", "\n")), ConfigError);
+  // No time span, or a rate no sensor has: t is not in seconds.
+  {
+    std::ofstream out(dir + "/still.csv");
+    out << "t,ax,ay,az\n";
+    for (int k = 0; k < 200; ++k) out << "0,1,0,9.81\n";
+  }
+  EXPECT_THROW(
+      {
+        try {
+          read_recording(dir + "/still.csv");
+        } catch (const ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find("t must increase"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      ConfigError);
+  {
+    std::ofstream out(dir + "/nanoseconds.csv");
+    out << "t,ax,ay,az\n";
+    for (int k = 0; k < 200; ++k) out << k * 1e-12 << "," << (k % 7 == 0 ? 5 : 0) << ",0,9.81\n";
+  }
+  try {
+    read_recording(dir + "/nanoseconds.csv");
+    ADD_FAILURE() << "a 1 THz recording was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is t in seconds?"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Offline, TheFirstRecordingMustBeUnshapedAndHoldTheWindow) {
   const std::string state = test::test_dir() + "/state-first";
   OfflineRequest req;
@@ -91,7 +168,8 @@ TEST(Offline, TheFirstRecordingMustBeUnshapedAndHoldTheWindow) {
     (void)learn_step(state, req, QUELL_DEFAULT_CONFIG);
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("does not fit the recording, t from 0 s to 3 s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not fit the recording, t from 0 s to 3 s"), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(state + "/learning.db")) << "nothing made";
   req.motion_end_s = kMotionEnd;

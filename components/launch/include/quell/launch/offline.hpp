@@ -9,6 +9,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "quell/launch/campaign.hpp"
@@ -23,15 +24,15 @@ struct Recording {
   double dt_s = 0;
   double t0_s = 0;  // the first sample's t: --motion-end is in the recording's own time
 };
-inline constexpr double kMinRecordingRate_Hz = 200;
+inline constexpr double kMinRecordingRate_Hz = 200, kMaxRecordingRate_Hz = 1e6;
 
 // Reads a CSV of `t,ax,ay,az` (s, m/s²; a header line, then one row per sample; spaces around a
-// field, CRLF, a UTF-8 byte order mark and blank lines taken). Refused with a ConfigError naming
-// the file and row: another header, a row that is not four numbers, a value that is not finite,
-// an acceleration beyond limits::kMaxAcceleration_m_s2, times that do not increase evenly (a
-// gap, a jitter above 1 % of the period), a rate below kMinRecordingRate_Hz, fewer than 100
-// samples, and a clipped sensor (an axis held at its record's extreme, 1 m/s² or more from its
-// mean, for 8 samples and 20 ms at least).
+// field, CRLF, a UTF-8 byte order mark, a '+' sign and blank lines taken). Refused with a
+// ConfigError naming the file and row: another header, a row that is not four numbers, a value
+// that is not finite, an acceleration beyond limits::kMaxAcceleration_m_s2, times that do not
+// increase evenly (a gap, a jitter above 1 % of the period), a rate outside kMinRecordingRate_Hz
+// to kMaxRecordingRate_Hz, fewer than 100 samples, and a clipped sensor (an axis held at its
+// record's extreme, 1 m/s² or more from its mean, for 8 samples and 20 ms at least).
 Recording read_recording(const std::string& path);
 
 // quell-learn's flags that configure a state (its first recording's call): the state's own,
@@ -43,6 +44,15 @@ struct LaunchFlagKey {
 };
 inline constexpr LaunchFlagKey kLaunchFlags[] = {
     {"--config", "config"}, {"--trajectory", "trajectory"}, {"--payload", "payload"}, {"--set", "set"}};
+// The stored key of a flag of kLaunchFlags (a flag not in it does not compile).
+consteval const char* launch_flag_key(std::string_view flag) {
+  for (const auto& f : kLaunchFlags) {
+    if (flag == f.flag) return f.key;
+  }
+  throw "not a launch flag of quell-learn";
+}
+// The refusal of a state that holds no recording yet (--again on it).
+std::string no_recording_yet(const std::string& state_dir);
 // The trial budget of a machine of the user's when --trials is not given.
 inline constexpr int64_t kMachineTrials = 10;
 
