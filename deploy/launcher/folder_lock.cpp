@@ -29,16 +29,23 @@ bool is_file_at(int fd, const std::string& path) {
 
 FolderLock::FolderLock(const std::string& dir, const std::string& flag, const std::string& holder) : dir_(dir) {
   const std::string path = (std::filesystem::path(dir) / kFileName).string();
+  std::string vanished = "it is removed again and again";  // why the last attempt failed
   for (int attempt = 0; attempt < 8 && fd_ < 0; ++attempt) {
     // A folder that vanishes between these steps (a refused call removing what it made) is
     // made again.
     std::error_code error;
     std::filesystem::create_directories(dir, error);
-    if (error == std::errc::no_such_file_or_directory) continue;
+    if (error == std::errc::no_such_file_or_directory) {
+      vanished = error.message();
+      continue;
+    }
     if (error) throw ConfigError(flag + " " + dir + ": cannot create the folder: " + error.message());
     // Close-on-exec: the components must not inherit the lock and hold it past the launcher.
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0 && errno == ENOENT) continue;
+    if (fd < 0 && errno == ENOENT) {
+      vanished = std::strerror(errno);
+      continue;
+    }
     if (fd < 0) throw ConfigError(flag + " " + dir + ": cannot write into the folder: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int why = errno;
@@ -55,10 +62,11 @@ FolderLock::FolderLock(const std::string& dir, const std::string& flag, const st
     if (is_file_at(fd, path)) {
       fd_ = fd;
     } else {
+      vanished = "it is removed again and again";
       ::close(fd);  // removed while we waited for it: lock the one now there
     }
   }
-  if (fd_ < 0) throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": it is removed again and again");
+  if (fd_ < 0) throw ConfigError(flag + " " + dir + ": cannot lock " + path + ": " + vanished);
   // A holder killed by a signal leaves its text: a later holder that writes none (flock(1)) is
   // then named by it. Quell's own holders always write theirs.
   const std::string who = "pid " + std::to_string(::getpid()) + ", " + holder;

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
       ->required();
   bool again = false;
   auto* rec_option = app.add_option("--recording", recording,
-                                    "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled, 200 Hz or more");
+                                    "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled at 200 Hz to 1 MHz");
   auto* again_flag =
       app.add_flag("--again", again, "the state's answer again, recording nothing (one lost, or never read)")
           ->excludes(rec_option);
@@ -107,7 +107,12 @@ int main(int argc, char** argv) {
     const auto& parts = std::filesystem::path(state);
     if (std::find(parts.begin(), parts.end(), "..") != parts.end()) {
       const auto resolved = std::filesystem::weakly_canonical(state, error);
-      if (!error) state = resolved.string();
+      if (error) {
+        error.clear();
+        state = std::filesystem::absolute(state, error).lexically_normal().string();
+      } else {
+        state = resolved.string();
+      }
     }
     auto folder = std::filesystem::path(state);
     if (!folder.has_filename()) folder = folder.parent_path();  // "a/b/" is a/b

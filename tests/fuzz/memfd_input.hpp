@@ -16,7 +16,9 @@ namespace quell::fuzz {
 inline const std::string& input_file(const uint8_t* data, std::size_t size) {
   static const int fd = ::memfd_create("quell-fuzz-input", 0);
   static const std::string path = "/proc/self/fd/" + std::to_string(fd);
-  if (fd < 0 || ::ftruncate(fd, 0) != 0 || (size > 0 && ::pwrite(fd, data, size, 0) != static_cast<ssize_t>(size)))
+  // Without /proc every input would be "cannot read": a fuzzer exploring nothing.
+  static const bool readable = fd >= 0 && ::access(path.c_str(), R_OK) == 0;
+  if (!readable || ::ftruncate(fd, 0) != 0 || (size > 0 && ::pwrite(fd, data, size, 0) != static_cast<ssize_t>(size)))
     std::abort();  // the harness, not the code under test
   return path;
 }

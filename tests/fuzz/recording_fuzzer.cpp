@@ -17,7 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   const std::string& path = quell::fuzz::input_file(data, size);
   try {
     const auto r = quell::launch::read_recording(path);
-    if (!(r.dt_s > 0) || !(1 / r.dt_s >= quell::launch::kMinRecordingRate_Hz - 1e-9) || !std::isfinite(r.t0_s) ||
+    // (Even sampling, which a Recording does not show, is the unit tests'.)
+    const double rate_Hz = 1 / r.dt_s;
+    if (!(r.dt_s > 0) || !(rate_Hz >= quell::launch::kMinRecordingRate_Hz - 1e-9) ||
+        !(rate_Hz <= quell::launch::kMaxRecordingRate_Hz * (1 + 1e-9)) || !std::isfinite(r.t0_s) ||
         r.samples.size() < 100)
       std::abort();
     for (const auto& s : r.samples) {

@@ -52,6 +52,7 @@ Recording read_recording(const std::string& path) {
   if (header != std::vector<std::string_view>{"t", "ax", "ay", "az"})
     throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
   std::vector<double> t;
+  std::vector<std::size_t> rows;
   Recording r;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -76,6 +77,7 @@ Recording read_recording(const std::string& path) {
       }
     }
     t.push_back(v[0]);
+    rows.push_back(number);  // blank lines skipped: sample n's line in the file
     r.samples.emplace_back(v[1], v[2], v[3]);
   }
   if (r.samples.size() < kMinSamples) {
@@ -84,7 +86,11 @@ Recording read_recording(const std::string& path) {
   }
   r.dt_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   r.t0_s = t.front();
-  if (!(r.dt_s > 0)) throw ConfigError(path + ": t must increase from one row to the next");
+  if (!(r.dt_s > 0)) {
+    std::size_t n = 1;
+    while (n + 1 < t.size() && t[n] > t[n - 1]) ++n;
+    throw ConfigError(row_of(path, rows[n]) + ": t must increase from one row to the next");
+  }
   for (std::size_t n = 1; n < t.size(); ++n) {
     const double step = t[n] - t[n - 1];
     if (!(std::abs(step - r.dt_s) <= 0.01 * r.dt_s)) {
@@ -92,7 +98,7 @@ Recording read_recording(const std::string& path) {
       std::snprintf(b, sizeof b,
                     ": t steps by %.6g s where the mean period is %.6g s (a gap or jitter: resample evenly)", step,
                     r.dt_s);
-      throw ConfigError(row_of(path, n + 2) + b);
+      throw ConfigError(row_of(path, rows[n]) + b);
     }
   }
   const double rate_Hz = 1 / r.dt_s;
@@ -123,7 +129,7 @@ Recording read_recording(const std::string& path) {
         char b[160];
         std::snprintf(b, sizeof b, ": the sensor is clipped: %s held at %.6g m/s² for %d samples", kAxisColumns[axis],
                       r.samples[n][axis], rail);
-        throw ConfigError(row_of(path, n + 2) + b);
+        throw ConfigError(row_of(path, rows[n]) + b);
       }
     }
   }

@@ -130,6 +130,20 @@ TEST(Offline, ARecordingIsReadAsLoggersWriteItAndAMalformedRowIsRefusedByRow) {
     }
   }
   EXPECT_THROW(read_recording(write("upper", "T,AX,AY,AZ", "", ",", "\n")), ConfigError);
+  {  // A row is named by its line in the file, blank lines counted.
+    std::ofstream out(dir + "/blank-then-jitter.csv");
+    out << "t,ax,ay,az\n";
+    for (int k = 0; k < 120; ++k) {
+      out << (k == 60 ? 0.3025 : k * 0.005) << ",0,0,9.81\n";
+      if (k == 10) out << "\n";
+    }
+  }
+  try {
+    read_recording(dir + "/blank-then-jitter.csv");
+    ADD_FAILURE() << "a jittered recording was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("blank-then-jitter.csv:63: t steps by"), std::string::npos) << e.what();
+  }
   // No time span, or a rate no sensor has: t is not in seconds.
   {
     std::ofstream out(dir + "/still.csv");
