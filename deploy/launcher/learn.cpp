@@ -10,7 +10,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "folder_lock.hpp"
 #include "quell/cli.hpp"
@@ -21,12 +20,6 @@
 #include "quell/node.hpp"
 
 namespace {
-
-std::string default_text(double v) {
-  std::ostringstream text;
-  text << v;
-  return text.str();
-}
 
 nlohmann::json shaper_json(const quell::shaper::ShaperFile& f) {
   nlohmann::json axes = nlohmann::json::object();
@@ -69,7 +62,7 @@ int main(int argc, char** argv) {
                  "first recording: when the commanded motion ended [s] (a machine of yours)")
       ->transform(quell::decimal_number());
   app.add_option("--window", req.window_s,
-                 "first recording: the residual window after it [s] (" + default_text(req.window_s) + ")")
+                 "first recording: the residual window after it [s] (" + quell::number_text(req.window_s) + ")")
       ->transform(quell::decimal_number());
   app.add_option("--config", req.launch.config_file, "without --motion-end: Quell's robot as this launch file runs it");
   app.add_option("--trajectory", req.launch.trajectory, "without --motion-end: the launch's trajectory");

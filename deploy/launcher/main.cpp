@@ -114,9 +114,12 @@ int main(int argc, char** argv) {
   if (!config.plots) return quell::kExitOk;
   // The results are complete before the report is drawn: a report that fails loses none of them.
   const int drawn = quell::launcher::draw_report(config.out_dir);
-  if (drawn == quell::launcher::kReportStopped) return stopped("; the report was stopped" + redraw);
-  if (quell::dds::ShutdownGuard::requested() != 0)
-    return stopped(drawn == 0 ? ", and its report drawn" : "; the report was not drawn" + redraw);
+  if (quell::dds::ShutdownGuard::requested() != 0) {
+    if (drawn == 0) return stopped(", and its report drawn");
+    return stopped(
+        (drawn == quell::launcher::kReportStopped ? "; the report was stopped" : "; the report was not drawn") +
+        redraw);
+  }
   if (drawn != 0) {
     std::cerr << "quell-launch: the report could not be drawn (" << report << " exit " << drawn << "); the results in "
               << config.out_dir << " are complete: redraw with " << report << " " << config.out_dir << "\n";

@@ -19,29 +19,12 @@ std::string where(const std::string& name, const toml::node& node) {
   return name + ":" + std::to_string(source.begin.line);
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 bool bare_key(std::string_view s) {
   if (s.empty()) return false;
   for (const char c : s) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
   }
   return true;
-}
-
-std::string number_text(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-// "[min, max] unit": the allowed range, as every message states it.
-std::string closed_range(double min, double max, std::string_view unit) {
-  return "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
 }
 
 void collect_leaves(const toml::table& table, const std::string& prefix,
@@ -57,6 +40,22 @@ void collect_leaves(const toml::table& table, const std::string& prefix,
 }
 
 }  // namespace
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+std::string closed_range(double min, double max, std::string_view unit) {
+  return "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+}
 
 ConfigReader::ConfigReader(const std::string& path) : name_(path) {
   try {

@@ -2,21 +2,16 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <string_view>
+
+#include "quell/config.hpp"
 
 namespace quell::lockstep {
 
 static_assert(quell_MAX_POINTS == limits::kMaxPoints, "the IDL's MAX_POINTS and quell/limits.hpp differ");
 
 namespace {
-
-std::string number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
-}
 
 bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
@@ -25,9 +20,8 @@ bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo
 std::optional<std::string> in_range(double v, double lo, double hi, std::string_view field, const char* unit) {
   if (within(v, lo, hi)) return std::nullopt;
   const std::string name(field);
-  if (!std::isfinite(v)) return name + " = " + number(v) + " is not finite";
-  return name + " = " + number(v) + " is outside [" + number(lo) + ", " + number(hi) + "]" +
-         (*unit != '\0' ? std::string(" ") + unit : std::string());
+  if (!std::isfinite(v)) return name + " = " + number_text(v) + " is not finite";
+  return name + " = " + number_text(v) + " is outside " + closed_range(lo, hi, unit);
 }
 
 template <std::size_t N>
@@ -95,18 +89,20 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
                           at + ".amplitude" + impulse, ""))
       return r;
     if (auto r = in_range(a.time_s[k], 0, limits::kMaxImpulseTime_s, at + ".time_s" + impulse, "s")) return r;
-    if (k == 0 && a.time_s[0] != 0) return at + ".time_s[0] = " + number(a.time_s[0]) + ": the first impulse is at 0";
+    if (k == 0 && a.time_s[0] != 0)
+      return at + ".time_s[0] = " + number_text(a.time_s[0]) + ": the first impulse is at 0";
     if (k > 0 && a.time_s[k] < a.time_s[k - 1]) {
-      return at + ".time_s" + impulse + " = " + number(a.time_s[k]) + " is before the impulse ahead of it";
+      return at + ".time_s" + impulse + " = " + number_text(a.time_s[k]) + " is before the impulse ahead of it";
     }
     // MLIST's FIR is non-negative by its definition (components/learner/include/quell/learner/mlist.hpp).
     if (type == quell_SHAPER_MLIST && a.amplitude[k] < 0) {
-      return at + ".amplitude" + impulse + " = " + number(a.amplitude[k]) + ": an MLIST shaper has no negative impulse";
+      return at + ".amplitude" + impulse + " = " + number_text(a.amplitude[k]) +
+             ": an MLIST shaper has no negative impulse";
     }
     sum += a.amplitude[k];
   }
   if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
-    return at + ": amplitudes sum to " + number(sum) + ", not 1 (the move would end elsewhere)";
+    return at + ": amplitudes sum to " + number_text(sum) + ", not 1 (the move would end elsewhere)";
   if (auto r = first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
                         in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", "")))
     return r;
@@ -116,7 +112,7 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
   if (two_impulse) {
     if (auto r = in_range(a.amplitude[0], 0.5, 1, at + ".amplitude[0] (A1)", "")) return r;
     if (a.impulse_count == 2 && !(a.time_s[1] > 0))
-      return at + ".time_s[1] (T2) = " + number(a.time_s[1]) + " must be > 0";
+      return at + ".time_s[1] (T2) = " + number_text(a.time_s[1]) + " must be > 0";
   }
   return std::nullopt;
 }
@@ -158,8 +154,8 @@ std::optional<std::string> invalid_reason(const quell_Trial& s) {
     return r;
   const double duration = static_cast<double>(s.tick_count) * s.dt_s;
   if (s.tick_count == 0 || duration > limits::kMaxTrialDuration_s) {
-    return "tick_count = " + std::to_string(s.tick_count) + " at dt_s " + number(s.dt_s) + " is outside (0, " +
-           number(limits::kMaxTrialDuration_s) + "] s of trial";
+    return "tick_count = " + std::to_string(s.tick_count) + " at dt_s " + number_text(s.dt_s) + " is outside (0, " +
+           number_text(limits::kMaxTrialDuration_s) + "] s of trial";
   }
   // One point holds a pose (hold_trial); the shaper needs two, and says so itself.
   if (s.point_count < 1 || s.point_count > quell_MAX_POINTS) {

@@ -154,12 +154,6 @@ shaper::ShaperFile shapers_of_record(const RunRecord& r) {
   return f;
 }
 
-std::string number_text(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 // A launch flag's stored part as the command line gives it ("--set a=1 --set b=2"), or that it
 // was not given.
 std::string flag_text(const std::string& flag, const nlohmann::json& part) {
@@ -237,12 +231,12 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
     if (req.mode != "list" && req.mode != "mlist")
       throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
     if (req.trials && (*req.trials < limits::kMinTrials || *req.trials > limits::kMaxTrials)) {
-      throw ConfigError("--trials must be in [" + std::to_string(limits::kMinTrials) + ", " +
-                        std::to_string(limits::kMaxTrials) + "]");
+      throw ConfigError("--trials must be in " + closed_range(static_cast<double>(limits::kMinTrials),
+                                                              static_cast<double>(limits::kMaxTrials), ""));
     }
     if (!(req.window_s >= limits::kMinWindow_s && req.window_s <= limits::kMaxWindow_s)) {
-      throw ConfigError("--window must be in [" + number_text(limits::kMinWindow_s) + ", " +
-                        number_text(limits::kMaxWindow_s) + "] s (run.residual_window_s's range)");
+      throw ConfigError("--window must be in " + closed_range(limits::kMinWindow_s, limits::kMaxWindow_s, "s") +
+                        " (run.residual_window_s's range)");
     }
     // A flag that would be ignored is refused.
     for (const auto& launch_flag : kLaunchFlags) {
@@ -295,19 +289,21 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   }
   Campaign campaign = campaign_of(state, default_config);
   const double dt = campaign.config().dt_s;
-  if (!again && std::abs(rec.dt_s - dt) > 1e-6 * dt) {
-    char b[160];
-    std::snprintf(b, sizeof b, ": sampled every %.6g s, the state every %.6g s", rec.dt_s, dt);
-    throw ConfigError(req.recording + b);
+  if (!again) {
+    if (std::abs(rec.dt_s - dt) > 1e-6 * dt) {
+      char b[160];
+      std::snprintf(b, sizeof b, ": sampled every %.6g s, the state every %.6g s", rec.dt_s, dt);
+      throw ConfigError(req.recording + b);
+    }
+    if (rec.samples.size() < campaign.tick_count()) {
+      throw ConfigError(req.recording + ": " + std::to_string(rec.samples.size()) +
+                        " samples, the state's recordings have " + std::to_string(campaign.tick_count()));
+    }
+    rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
+    if (stored && stored->finished)
+      throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
+    recordings.push_back(rec.samples);
   }
-  if (!again && rec.samples.size() < campaign.tick_count()) {
-    throw ConfigError(req.recording + ": " + std::to_string(rec.samples.size()) +
-                      " samples, the state's recordings have " + std::to_string(campaign.tick_count()));
-  }
-  if (!again) rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
-  if (!again && stored && stored->finished)
-    throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
-  if (!again) recordings.push_back(rec.samples);
   const std::size_t fresh = recordings.size() - 1;
 
   std::vector<RunRecord> seen;
@@ -318,14 +314,14 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
         [&](const quell_Trial& trial) {
           if (asked == recordings.size()) throw NeedRecording{trial};
           // Each recording was made with the shaper its trial carries.
+          const bool this_one = !again && asked == fresh;  // the recording of this call
           const shaper::ShaperFile made =
-              !again && asked == fresh ? applied.value_or(unshaped()) : shapers_of_record(stored->runs[asked]);
+              this_one ? applied.value_or(unshaped()) : shapers_of_record(stored->runs[asked]);
           for (int i = 0; i < 3; ++i) {
             if (!same_impulses(made.axes[i], impulses_of(trial.shaper[i]))) {
-              throw ConfigError(
-                  (!again && asked == fresh ? "--applied" : "the state's recording " + std::to_string(asked)) + ": " +
-                  motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
-                  (!again && asked == fresh ? " (apply next-shaper.toml as it is)" : ""));
+              throw ConfigError((this_one ? "--applied" : "the state's recording " + std::to_string(asked)) + ": " +
+                                motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
+                                (this_one ? " (apply next-shaper.toml as it is)" : ""));
             }
           }
           return recordings[asked++];

@@ -29,11 +29,7 @@ std::vector<std::string_view> csv_fields(std::string_view line) {
   std::vector<std::string_view> fields;
   for (;;) {
     const auto comma = line.find(',');
-    std::string_view field = line.substr(0, comma);
-    const auto first = field.find_first_not_of(" \t");
-    field = first == std::string_view::npos ? std::string_view()
-                                            : field.substr(first, field.find_last_not_of(" \t") - first + 1);
-    fields.push_back(field);
+    fields.push_back(trim(line.substr(0, comma)));
     if (comma == std::string_view::npos) return fields;
     line.remove_prefix(comma + 1);
   }

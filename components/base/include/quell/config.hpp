@@ -26,6 +26,12 @@ class ConfigError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The text of messages about values, one style everywhere: a number in six significant digits,
+// "[min, max] unit" for an allowed range, a field without the spaces and tabs around it.
+std::string number_text(double v);
+std::string closed_range(double min, double max, std::string_view unit);
+std::string_view trim(std::string_view s);
+
 class ConfigReader {
  public:
   // Parses `path`; a missing file or a syntax error is a ConfigError.
