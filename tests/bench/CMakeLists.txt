@@ -35,3 +35,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(quell_trial_server trial_server.cpp)
 target_compile_definitions(quell_trial_server PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 target_link_libraries(quell_trial_server PRIVATE quell_direct quell_launch CLI11::CLI11 nlohmann_json::nlohmann_json quell_warnings)
+
+# The random-move benchmark's moves (tests/bench/random_moves.py).
+add_executable(quell_random_move random_move.cpp)
+target_link_libraries(quell_random_move PRIVATE quell_motion CLI11::CLI11 nlohmann_json::nlohmann_json quell_warnings)

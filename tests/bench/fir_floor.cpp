@@ -55,7 +55,7 @@ struct Search {
                              : launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}});
     }
     // One index, so one noise realisation: M depends on the shaper alone.
-    const quell_Trial trial = campaign->make_trial(1000, "mlist", shapers);
+    const quell_Trial trial = campaign->make_trial(1000, "mlist", 1, shapers);
     const double M = campaign->measure_run(1000, "mlist", trial, execute(trial)).M;
     ++evaluations;
     if (M < best) {

@@ -101,8 +101,9 @@ int main(int argc, char** argv) {
         x.p[k + 1] = std::clamp(x.p[k + 1], 0.3 * half, 2.2 * half);
       }
       if (hold_swing_t2_ms > 0) x.p[1] = 1e-3 * hold_swing_t2_ms;
-      const quell_Trial trial = campaign.make_trial(
-          index, "list", {two_impulse(x.p[0], x.p[1]), two_impulse(x.p[2], x.p[3]), two_impulse(x.p[4], x.p[5])});
+      const quell_Trial trial =
+          campaign.make_trial(index, "list", index,
+                              {two_impulse(x.p[0], x.p[1]), two_impulse(x.p[2], x.p[3]), two_impulse(x.p[4], x.p[5])});
       x.M = campaign.measure_run(index++, "list", trial, execute(trial)).M;
       ++trials;
     };

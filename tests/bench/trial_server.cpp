@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     for (int number = 1; std::getline(std::cin, line); ++number) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       const Request req = parse_request(line, number);
-      const quell_Trial trial = campaign.make_trial(1000, "mlist", req.shapers);
+      const quell_Trial trial = campaign.make_trial(1000, "mlist", 1, req.shapers);
       const auto samples = execute(trial);
       const auto rec = campaign.measure_run(1000, "mlist", trial, samples);
       if (req.csv) {

@@ -98,3 +98,13 @@ target_compile_definitions(learn_test PRIVATE
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(learn_test quell-launch quell-learn)
 gtest_discover_tests(learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 600)
+
+# Random moves in both deployments with every mode; a mode's runs independent of the others.
+add_executable(moves_test moves_test.cpp)
+target_link_libraries(moves_test PRIVATE quell_test_support quell_motion nlohmann_json::nlohmann_json quell_warnings)
+target_compile_definitions(moves_test PRIVATE
+  QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
+  QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
+  $<$<BOOL:${QUELL_SANITIZE}>:QUELL_SANITIZED>)
+add_dependencies(moves_test quell-launch)
+gtest_discover_tests(moves_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 900)

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "quell/config.hpp"
+#include "quell/shaper/impulses.hpp"
 
 namespace quell::lockstep {
 
@@ -41,27 +42,34 @@ std::optional<std::string> first_of(const Checks&... checks) {
   return result;
 }
 
-// Impulses of each shaper type (0: any number, 1 to MAX_IMPULSES).
-int impulses_of_type(int32_t type) {
+// The one rule of an IDL shaper type's impulses (quell/shaper/impulses.hpp): each design's own
+// count (components/shaper/src/impulses.cpp; only MLIST's FIR and a user's shaper have any
+// number), MLIST's FIR non-negative by its definition, the paper's two-impulse form for ZV, IST,
+// TVIST and LIST (eq. 15, eq. 16, eq. 17, eq. 21).
+shaper::ImpulseRule rule_of_type(int32_t type) {
   switch (type) {
     case quell_SHAPER_ZV:
     case quell_SHAPER_IST:
     case quell_SHAPER_TVIST:
     case quell_SHAPER_LIST:
-      return 2;
+      return {.count = 2, .two_impulse = true};
     case quell_SHAPER_ZVD:
     case quell_SHAPER_MZV:
     case quell_SHAPER_EI:
-      return 3;
+      return {.count = 3};
     case quell_SHAPER_EI_2HUMP:
-      return 4;
+      return {.count = 4};
     case quell_SHAPER_EI_3HUMP:
-      return 5;
+      return {.count = 5};
+    case quell_SHAPER_MLIST:
+      return {.non_negative = true};
     default:
-      return 0;  // NONE (its impulses are not used), MLIST, GIVEN
+      return {};  // NONE (its impulses are not used), GIVEN
   }
 }
-std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
+}  // namespace
+
+std::optional<std::string> invalid_reason(const quell_AxisShaper& a, int axis) {
   const std::string at = "shaper[" + std::to_string(axis) + "]";
   // The enum's bytes as they came off the wire: a value outside the enum must not be loaded as
   // one (undefined behaviour, and UBSan's abort).
@@ -74,50 +82,17 @@ std::optional<std::string> axis_shaper(const quell_AxisShaper& a, int axis) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +
            std::to_string(quell_MAX_IMPULSES) + "]";
   }
-  // Each design's own number of impulses (components/shaper/src/impulses.cpp); only MLIST's FIR
-  // has as many as the topic holds.
-  const int designed = impulses_of_type(type);
-  if (designed > 0 && a.impulse_count != designed) {
+  const shaper::ImpulseRule rule = rule_of_type(type);
+  if (rule.count > 0 && a.impulse_count != rule.count) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + ": a shaper of type " + std::to_string(type) +
-           " has " + std::to_string(designed);
+           " has " + std::to_string(rule.count);
   }
-  double sum = 0;
-  for (int k = 0; k < a.impulse_count; ++k) {
-    const std::string impulse = "[" + std::to_string(k) + "]";
-    // Amplitudes may be negative (specified-negative shapers), never beyond ±2 with a sum of 1.
-    if (auto r = in_range(a.amplitude[k], -limits::kMaxImpulseAmplitude, limits::kMaxImpulseAmplitude,
-                          at + ".amplitude" + impulse, ""))
-      return r;
-    if (auto r = in_range(a.time_s[k], 0, limits::kMaxImpulseTime_s, at + ".time_s" + impulse, "s")) return r;
-    if (k == 0 && a.time_s[0] != 0)
-      return at + ".time_s[0] = " + number_text(a.time_s[0]) + ": the first impulse is at 0";
-    if (k > 0 && a.time_s[k] < a.time_s[k - 1]) {
-      return at + ".time_s" + impulse + " = " + number_text(a.time_s[k]) + " is before the impulse ahead of it";
-    }
-    // MLIST's FIR is non-negative by its definition (components/learner/include/quell/learner/mlist.hpp).
-    if (type == quell_SHAPER_MLIST && a.amplitude[k] < 0) {
-      return at + ".amplitude" + impulse + " = " + number_text(a.amplitude[k]) +
-             ": an MLIST shaper has no negative impulse";
-    }
-    sum += a.amplitude[k];
-  }
-  if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
-    return at + ": amplitudes sum to " + number_text(sum) + ", not 1 (the move would end elsewhere)";
-  if (auto r = first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
-                        in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", "")))
-    return r;
-  // The two-impulse shapers of the paper (eq. 15, eq. 16, eq. 17, eq. 21): A1 in [0.5, 1] and T2 > 0.
-  const bool two_impulse = a.type == quell_SHAPER_ZV || a.type == quell_SHAPER_IST || a.type == quell_SHAPER_TVIST ||
-                           a.type == quell_SHAPER_LIST;
-  if (two_impulse) {
-    if (auto r = in_range(a.amplitude[0], 0.5, 1, at + ".amplitude[0] (A1)", "")) return r;
-    if (a.impulse_count == 2 && !(a.time_s[1] > 0))
-      return at + ".time_s[1] (T2) = " + number_text(a.time_s[1]) + " must be > 0";
-  }
-  return std::nullopt;
+  shaper::ImpulseSequence seq;
+  for (int k = 0; k < a.impulse_count; ++k) seq.push_back({a.amplitude[k], a.time_s[k]});
+  if (auto r = shaper::invalid_reason(seq, at, rule)) return r;
+  return first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
+                  in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", ""));
 }
-
-}  // namespace
 
 std::optional<std::string> invalid_reason(const quell_JointTorque& s) {
   return all_within(s.motor_torque_Nm, limits::kMaxTorque_Nm, "motor_torque_Nm", "N·m");
@@ -173,7 +148,7 @@ std::optional<std::string> invalid_reason(const quell_Trial& s) {
       return r;
   }
   for (int axis = 0; axis < 3; ++axis) {
-    if (auto r = axis_shaper(s.shaper[axis], axis)) return r;
+    if (auto r = invalid_reason(s.shaper[axis], axis)) return r;
   }
   return first_of(
       in_range(s.residual_start_s, 0, duration, "residual_start_s", "s (the trial's length)"),

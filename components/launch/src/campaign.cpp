@@ -10,6 +10,7 @@
 #include "quell/learner/list_trials.hpp"
 #include "quell/limits.hpp"
 #include "quell/lockstep/session.hpp"
+#include "quell/lockstep/validate.hpp"
 #include "quell/robot/model.hpp"
 #include "quell/shaper/impulses.hpp"
 
@@ -81,14 +82,27 @@ Campaign::Campaign(CampaignConfig config, const MachineGeometry& machine)
   moving_ = machine.moving;
 }
 
-quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
+uint64_t run_seed(uint64_t seed, const std::string& mode, uint32_t number_in_mode) {
+  const uint64_t base = seed * 1000003ULL;
+  if (number_in_mode == 0) return base;  // the baseline: the seed alone
+  // FNV-1a of the mode's name (its name, not its place in a table, so that adding a mode
+  // changes no other's noise), then splitmix64's finaliser of it and the run's number.
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : mode) h = (h ^ c) * 0x100000001b3ULL;
+  uint64_t z = h + 0x9e3779b97f4a7c15ULL * number_in_mode;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return base ^ (z ^ (z >> 31));
+}
+
+quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode, uint32_t number_in_mode,
                                  const std::array<quell_AxisShaper, 3>& shapers) const {
   quell_Trial t{};
   t.robot = config_.robot;
   t.number = index;
   t.run_index = index;
   lockstep::copy_text(t.mode, mode);
-  t.seed = config_.seed * 1000003ULL + index;  // every run its own noise, all fixed by the seed
+  t.seed = run_seed(config_.seed, mode, number_in_mode);
   t.dt_s = config_.dt_s;
   t.tick_count = tick_count_;
   t.payload_kg = config_.payload_kg;
@@ -100,7 +114,15 @@ quell_Trial Campaign::make_trial(uint32_t index, const std::string& mode,
   for (std::size_t k = 0; k < config_.trajectory.durations_s.size(); ++k)
     t.durations_s[k] = config_.trajectory.durations_s[k];
   t.ramp_fraction = config_.trajectory.ramp_fraction;
-  for (int i = 0; i < 3; ++i) t.shaper[i] = shapers[i];
+  for (int i = 0; i < 3; ++i) {
+    // The topic's own check, in both deployments alike: a shaper the servo and the shaper node
+    // would refuse is a defect of whatever proposed it, never run in one chain and refused in the other.
+    if (auto reason = lockstep::invalid_reason(shapers[i], i)) {
+      throw std::logic_error("run " + std::to_string(index) + " (" + mode +
+                             "): the proposed shaper breaks the rule of a shaper: " + *reason);
+    }
+    t.shaper[i] = shapers[i];
+  }
   t.residual_start_s = window_.start_s;
   t.residual_window_s = window_.length_s;
   return t;
@@ -325,7 +347,7 @@ RunRecord Campaign::run_one(uint32_t index, const std::string& mode, const quell
 std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObserver& on_run,
                                      const std::vector<RunRecord>& history) {
   std::vector<RunRecord> runs;
-  const quell_Trial baseline = make_trial(0, "none", design_shapers("none"));
+  const quell_Trial baseline = make_trial(0, "none", 0, design_shapers("none"));
   runs.push_back(run_one(0, "none", baseline, execute, history));
   for (int i = 0; i < 3; ++i) {
     identified_[i].reset();
@@ -356,7 +378,7 @@ std::vector<RunRecord> Campaign::run(const TrialExecutor& execute, const RunObse
       run_mlist(index, runs, execute, on_run, history);
       continue;
     }
-    const quell_Trial trial = make_trial(index, mode, design_shapers(mode));
+    const quell_Trial trial = make_trial(index, mode, 1, design_shapers(mode));
     runs.push_back(run_one(index, mode, trial, execute, history));
     on_run(runs.back(), replays(index, history));
     release_samples(runs.back());
@@ -379,7 +401,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   ListTrials trials(identified_, elbow_upper_mode_, runs.front().M_axis,
                     ListTrialsConfig{config_.list_trials, config_.list_fixed_ist, config_.list_initial_a1,
                                      config_.list_initial_t2_s, config_.list});
-  while (!trials.done()) {
+  for (uint32_t number = 1; !trials.done(); ++number) {
     const ListPlan plan = trials.next();
     std::array<quell_AxisShaper, 3> shapers = held;
     std::array<UpdateRule, 3> rules{};
@@ -391,7 +413,7 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
       rules[i] = plan.axes[i]->rule;
       clipped[i] = plan.axes[i]->clipped;
     }
-    const quell_Trial trial = make_trial(index, "list", shapers);
+    const quell_Trial trial = make_trial(index, "list", number, shapers);
     RunRecord r = run_one(index, "list", trial, execute, history);
     r.rule = rules;
     r.clipped = clipped;
@@ -432,7 +454,7 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
     for (int i = 0; i < 3; ++i) {
       if (moving_[i]) shapers[i] = from_impulses(quell_SHAPER_MLIST, fir, 0, 0);
     }
-    const quell_Trial trial = make_trial(index, "mlist", shapers);
+    const quell_Trial trial = make_trial(index, "mlist", k, shapers);
     RunRecord r = run_one(index, "mlist", trial, execute, history);
     MlistRecord m;
     m.step = final ? MlistStep::kBest : learner.step();

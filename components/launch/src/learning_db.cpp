@@ -12,7 +12,9 @@ namespace quell::launch {
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"
-constexpr int kSchemaVersion = 3;           // 2: each run's record carries M_arm; 3: MLIST runs keep their samples
+constexpr int kSchemaVersion = 4;  // 2: each run's record carries M_arm; 3: MLIST runs keep their samples;
+                                   // 4: a run's noise from the seed, its mode and its number in the mode
+                                   // (run_seed): an unfinished launch of 3 would go on with other noise
 constexpr int kBusyTimeoutMs = 2000;
 
 // MLIST's learner reads every trial's signal again on a resume, but for its final one's.

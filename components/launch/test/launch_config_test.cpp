@@ -173,7 +173,7 @@ TEST(LaunchConfig, AGivenShaperRunsAsModeGiven) {
   EXPECT_NE(error_of(missing).find("no-such.toml"), std::string::npos) << error_of(missing);
   LaunchFlags broken = f;
   broken.shaper = write("broken.toml", "[theta1]\namplitude = [0.5]\ntime_s = [0]\n");
-  EXPECT_NE(error_of(broken).find("broken.toml: theta1.amplitude sums to"), std::string::npos) << error_of(broken);
+  EXPECT_NE(error_of(broken).find("broken.toml: theta1: amplitudes sum to"), std::string::npos) << error_of(broken);
   LaunchFlags alone;
   alone.mode = "none,given";
   EXPECT_EQ(error_of(alone), "--mode given runs the shaper of --shaper FILE (run.shaper), and none was given");

@@ -222,8 +222,11 @@ void MlistLearner::refit_response() {
 
 shaper::ImpulseSequence MlistLearner::impulses(const std::vector<double>& a) const {
   shaper::ImpulseSequence out;
+  // Tap 0 is always the first impulse, at 0, as every shaper's is (quell/shaper/impulses.hpp),
+  // even when it carries nothing: the FIR the model chose then starts with a delay, and it runs
+  // as chosen (docs/learning.md "The shaper").
   for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k] > 0) out.push_back({a[k], static_cast<double>(k * spacing_ticks_) * dt_});
+    if (k == 0 || a[k] > 0) out.push_back({a[k], static_cast<double>(k * spacing_ticks_) * dt_});
   }
   return out;
 }

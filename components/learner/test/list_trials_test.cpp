@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <random>
 
 #include "quell/learner/list_trials.hpp"
 #include "quell/shaper/impulses.hpp"
@@ -142,6 +144,40 @@ TEST(ListTrials, ADrownedAxisLearnsWithoutItsPhase) {
     return t.next().axes[0]->params.T2_s;
   };
   EXPECT_NE(loud(0.5), loud(-0.5));
+}
+
+// Every two-impulse shaper LIST proposes keeps the rule of the Trial topic's LIST shaper
+// (quell/shaper/impulses.hpp: A1 at 0 in [0.5, 1], 1 - A1 at T2 > 0), whatever the measures
+// say: seeded random modes and measured M, φ valid or not, over whole budgets.
+TEST(ListTrials, EveryProposalOnRandomMeasuresKeepsTheRuleOfAShaper) {
+  std::mt19937_64 rng(20261224);
+  auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const shaper::ImpulseRule rule{.count = 2, .two_impulse = true};
+  int proposals = 0;
+  for (int launch = 0; launch < 200; ++launch) {
+    std::array<std::optional<IdentifiedMode>, 3> modes;
+    for (auto& m : modes) {
+      if (rng() % 4 != 0) m = mode(uniform(1, 20), uniform(0.005, 0.3));
+    }
+    ListTrialsConfig config;
+    config.trials = 2 + static_cast<uint32_t>(rng() % 12);
+    ListTrials trials(modes, std::nullopt, Eigen::Vector3d(uniform(0.1, 2), uniform(0.1, 2), uniform(0.1, 2)), config);
+    while (!trials.done()) {
+      const ListPlan plan = trials.next();
+      for (int i = 0; i < 3; ++i) {
+        if (!plan.axes[i]) continue;
+        const auto& p = plan.axes[i]->params;
+        EXPECT_EQ(shaper::invalid_reason(shaper::two_impulse(p.A1, p.T2_s), "list", rule), std::nullopt)
+            << "launch " << launch << ", axis " << i;
+        ++proposals;
+      }
+      const Eigen::Vector3d M_axis(uniform(0, 3), uniform(0, 3), uniform(0, 3));
+      std::optional<Eigen::Vector3d> phi;
+      if (rng() % 2) phi = Eigen::Vector3d(uniform(-4, 4), uniform(-4, 4), uniform(-4, 4));
+      trials.observe({M_axis.sum(), M_axis, uniform(0, 3), phi, {rng() % 2 == 0, rng() % 2 == 0, rng() % 2 == 0}});
+    }
+  }
+  EXPECT_GE(proposals, 500);
 }
 
 }  // namespace

@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "quell/learner/mlist.hpp"
@@ -289,6 +291,68 @@ TEST(Mlist, ASilentBaselineLeavesTheCommandUnshaped) {
   EXPECT_EQ(learner.best_M(), 0);
   EXPECT_EQ(learner.best(), unshaped);
   EXPECT_EQ(learner.next(), unshaped);
+}
+
+// A FIR whose first taps carry nothing (a delay ahead of it, as the model sometimes chooses)
+// still starts with tap 0 at 0, empty: the rule's first impulse, and the FIR as chosen.
+TEST(Mlist, AFirWhoseFirstTapsAreEmptyStartsWithAnEmptyImpulseAtZero) {
+  const Signals baseline = run({{4.0, 0.05, 1.0, 1}}, {{1.0, 0.0}});
+  const MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
+  std::vector<double> a(learner.tap_count(), 0.0);
+  a[3] = 0.25, a[7] = 0.75;
+  const auto fir = learner.impulses(a);
+  ASSERT_EQ(fir.size(), 3u);
+  EXPECT_EQ(fir[0].amplitude, 0.0);
+  EXPECT_EQ(fir[0].time_s, 0.0);
+  EXPECT_DOUBLE_EQ(fir[1].time_s, 3 * learner.tap_spacing_s());
+  EXPECT_EQ(shaper::invalid_reason(fir, "mlist", {.non_negative = true}), std::nullopt);
+  // Dropping the empty tap is what the rule refuses.
+  EXPECT_EQ(shaper::invalid_reason({fir[1], fir[2]}, "mlist", {.non_negative = true}).value_or(""),
+            "mlist.time_s[0] = 0.015: the first impulse is at 0");
+}
+
+// Every shaper the learner proposes keeps the rule of a shaper the chain runs
+// (quell/shaper/impulses.hpp: the Trial topic's own check of an MLIST FIR), on seeded random
+// machines: one to three modes of 1.5-12 Hz, lightly to well damped, softening or not, with
+// noise. Lightly damped low modes ring past the window's end, where a pure delay ahead of the
+// FIR (its first taps empty) looks best to the delayed-copy model: it is never proposed.
+TEST(Mlist, EveryProposalOnRandomMachinesKeepsTheRuleOfAShaper) {
+  std::mt19937_64 rng(20261224);
+  auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const shaper::ImpulseRule rule{.non_negative = true};
+  int proposals = 0;
+  for (int machine = 0; machine < 40; ++machine) {
+    std::vector<Mode> modes;
+    const int count = 1 + static_cast<int>(rng() % 3);
+    double duration = uniform(0.1, 0.4);
+    if (machine < 4) {
+      // A mode rung by the move's end, too low for the FIR's duration to cancel, and barely
+      // damped: a delay would move its ringing past the window's end.
+      modes.push_back({1.4 + 0.2 * machine, 0.002, 1.0, 1 + machine % 2, 1});
+      duration = 0.15 + 0.05 * machine;
+    }
+    for (int m = 0; m < count && machine >= 4; ++m) {
+      Mode mode{uniform(1.5, 12), uniform(0.003, 0.1), uniform(0.2, 2), static_cast<int>(rng() % 3),
+                static_cast<int>(rng() % 2)};
+      // Softening by up to 20 % at the largest deflection these moves give a linear mode of this
+      // frequency and gain (120 gain/ω², measured over such modes): never a spring that gives way.
+      const double w2 = std::pow(2 * std::numbers::pi * mode.f_hz, 2), deflection = 120 * mode.gain / w2;
+      if (rng() % 3 == 0) mode.softening = uniform(0, 0.2) / (deflection * deflection);
+      modes.push_back(mode);
+    }
+    const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-3, 7);
+    MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+    const std::string name = "machine " + std::to_string(machine);
+    for (int k = 0; k < 5; ++k) {
+      const auto fir = learner.impulses(learner.next());
+      EXPECT_EQ(shaper::invalid_reason(fir, "mlist", rule), std::nullopt) << name << ", trial " << k + 1;
+      ++proposals;
+      if (k > 0 && learner.converged()) break;
+      learner.observe(run(modes, fir, 1e-3, 100 + static_cast<unsigned>(k)));
+    }
+    EXPECT_EQ(shaper::invalid_reason(learner.impulses(learner.best()), "mlist", rule), std::nullopt) << name;
+  }
+  EXPECT_GE(proposals, 80);
 }
 
 }  // namespace mlist_test

@@ -1,3 +1,4 @@
+#include <cstdio>
 #include <numbers>
 
 #include "quell/config.hpp"
@@ -42,6 +43,25 @@ TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits
     throw ConfigError(path + ": " + e.what());
   }
   return spec;
+}
+
+std::string trajectory_file_text(const TrajectorySpec& spec) {
+  auto number = [](double v, const char* format) {
+    char b[64];
+    std::snprintf(b, sizeof b, format, v);
+    return std::string(b);
+  };
+  std::string out = "name = \"" + spec.name + "\"\npoints_deg = [";
+  for (std::size_t k = 0; k < spec.points_rad.size(); ++k) {
+    out += k ? ", [" : "[";
+    for (int i = 0; i < 3; ++i) out += (i ? ", " : "") + number(spec.points_rad[k][i] / kDeg, "%.1f");
+    out += "]";
+  }
+  out += "]\ndurations_s = [";
+  for (std::size_t j = 0; j < spec.durations_s.size(); ++j)
+    out += (j ? ", " : "") + number(spec.durations_s[j], "%.2f");
+  out += "]\nramp_fraction = " + number(spec.ramp_fraction, "%.17g") + "\n";
+  return out;
 }
 
 }  // namespace quell::motion

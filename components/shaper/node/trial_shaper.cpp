@@ -35,14 +35,8 @@ ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
                                 std::to_string(quell_MAX_IMPULSES) + "]");
   }
   ImpulseSequence seq;
-  for (int k = 0; k < axis.impulse_count; ++k) {
-    if (!std::isfinite(axis.amplitude[k]) || !std::isfinite(axis.time_s[k]) || axis.time_s[k] < 0 ||
-        axis.time_s[k] > limits::kMaxImpulseTime_s) {
-      throw std::invalid_argument("axis " + std::to_string(index + 1) + ": impulse " + std::to_string(k) +
-                                  " has an impossible amplitude or time");
-    }
-    seq.push_back({axis.amplitude[k], axis.time_s[k]});
-  }
+  // The rest of the rule (quell/shaper/impulses.hpp) is ShapedReference's, in both chains.
+  for (int k = 0; k < axis.impulse_count; ++k) seq.push_back({axis.amplitude[k], axis.time_s[k]});
   return seq;
 }
 }  // namespace

@@ -9,16 +9,9 @@ namespace quell::shaper {
 
 ShapedReference::ShapedReference(const motion::Trajectory& trajectory, std::array<ImpulseSequence, 3> axes)
     : trajectory_(trajectory), axes_(std::move(axes)), end_time_(trajectory.duration()) {
-  for (const auto& seq : axes_) {
-    if (seq.empty()) throw std::invalid_argument("an axis has no impulses");
-    double sum = 0;
-    for (const auto& impulse : seq) {
-      if (!(impulse.time_s >= 0)) throw std::invalid_argument("impulse times must be non-negative");
-      sum += impulse.amplitude;
-      end_time_ = std::max(end_time_, trajectory.duration() + impulse.time_s);
-    }
-    if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
-      throw std::invalid_argument("impulse amplitudes must sum to 1, got " + std::to_string(sum));
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    if (auto reason = invalid_reason(axes_[i], motion::kAxisNames[i])) throw std::invalid_argument(*reason);
+    for (const auto& impulse : axes_[i]) end_time_ = std::max(end_time_, trajectory.duration() + impulse.time_s);
   }
 }
 

@@ -33,19 +33,8 @@ ShaperFile read(ConfigReader& r) {
       throw ConfigError(r.name() + ": " + a_key + " has " + std::to_string(a.size()) + " entries and " + t_key + " " +
                         std::to_string(t.size()) + ": one time per amplitude");
     }
-    if (t[0] != 0) throw ConfigError(r.name() + ": " + t_key + "[0] must be 0 (the first impulse starts the move)");
-    double sum = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      if (k > 0 && t[k] < t[k - 1]) {
-        throw ConfigError(r.name() + ": " + t_key + "[" + std::to_string(k) + "] is before the impulse ahead of it");
-      }
-      sum += a[k];
-      f.axes[i].push_back({a[k], t[k]});
-    }
-    if (std::abs(sum - 1) > limits::kImpulseSumTolerance) {
-      throw ConfigError(r.name() + ": " + a_key + " sums to " + std::to_string(sum) +
-                        ", not 1 (the move would end elsewhere)");
-    }
+    for (std::size_t k = 0; k < a.size(); ++k) f.axes[i].push_back({a[k], t[k]});
+    if (auto reason = invalid_reason(f.axes[i], axis)) throw ConfigError(r.name() + ": " + *reason);
   }
   r.reject_unknown_keys();
   return f;

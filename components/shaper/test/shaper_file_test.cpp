@@ -52,9 +52,9 @@ TEST(ShaperFile, TheProvenanceKeysAreOptional) {
 TEST(ShaperFile, RefusesEveryBrokenFileNamingTheKey) {
   const std::string ok2 = "[theta2]\namplitude = [1]\ntime_s = [0]\n[theta3]\namplitude = [1]\ntime_s = [0]\n";
   const std::pair<std::string, std::string> cases[] = {
-      {"[theta1]\namplitude = [0.5, 0.6]\ntime_s = [0, 0.1]\n" + ok2, "theta1.amplitude sums to"},
-      {"[theta1]\namplitude = [0.5, 0.5]\ntime_s = [0.01, 0.1]\n" + ok2, "theta1.time_s[0] must be 0"},
-      {"[theta1]\namplitude = [0.5, 0.2, 0.3]\ntime_s = [0, 0.2, 0.1]\n" + ok2, "theta1.time_s[2] is before"},
+      {"[theta1]\namplitude = [0.5, 0.6]\ntime_s = [0, 0.1]\n" + ok2, "theta1: amplitudes sum to 1.1, not 1"},
+      {"[theta1]\namplitude = [0.5, 0.5]\ntime_s = [0.01, 0.1]\n" + ok2, "theta1.time_s[0] = 0.01: the first impulse is at 0"},
+      {"[theta1]\namplitude = [0.5, 0.2, 0.3]\ntime_s = [0, 0.2, 0.1]\n" + ok2, "theta1.time_s[2] = 0.1 is before the impulse ahead of it"},
       {"[theta1]\namplitude = [0.5, 0.5]\ntime_s = [0]\n" + ok2, "one time per amplitude"},
       {"[theta1]\namplitude = [1]\n" + ok2, "[theta1] needs amplitude and time_s"},
       {ok2, "[theta1] needs amplitude and time_s"},

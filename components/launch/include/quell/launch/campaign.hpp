@@ -141,8 +141,9 @@ class Campaign {
   // and D the last impulse time of 3-hump EI at the lowest identified mode (needs run 0).
   [[nodiscard]] MlistSettings mlist_settings() const;
   [[nodiscard]] uint32_t tick_count() const noexcept { return tick_count_; }
-  // The Trial of run `index` in mode `mode` with these shapers.
-  [[nodiscard]] quell_Trial make_trial(uint32_t index, const std::string& mode,
+  // The Trial of run `index`, the `number_in_mode`th of mode `mode` (the baseline: 0), with
+  // these shapers; its noise seed is run_seed's.
+  [[nodiscard]] quell_Trial make_trial(uint32_t index, const std::string& mode, uint32_t number_in_mode,
                                        const std::array<quell_AxisShaper, 3>& shapers) const;
   // Measures a run's samples (run 0 is the baseline: it sets what φ is measured against).
   RunRecord measure_run(uint32_t index, const std::string& mode, const quell_Trial& trial,
@@ -204,6 +205,11 @@ RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_
 
 // A name of modes(); anything else is refused.
 bool is_mode(const std::string& name);
+
+// The accelerometer's noise seed of a run: the launch's seed, the run's mode and its number
+// within that mode (1, 2, ...; the baseline's 0: the seed alone). A mode's runs draw the same
+// noise whichever other modes the launch runs (docs/architecture.md "The chain of a trial").
+uint64_t run_seed(uint64_t seed, const std::string& mode, uint32_t number_in_mode);
 
 // SHA-256 of the samples as IEEE doubles, little-endian, ax ay az per tick.
 std::string accel_digest(const std::vector<Vector3>& samples);

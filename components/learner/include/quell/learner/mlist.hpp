@@ -66,8 +66,8 @@ class MlistLearner {
 
   [[nodiscard]] double tap_spacing_s() const noexcept { return static_cast<double>(spacing_ticks_) * dt_; }
   [[nodiscard]] std::size_t tap_count() const noexcept { return taps_; }
-  // The impulses of amplitudes `a` (one per tap, as next() and best() give them): the taps that
-  // carry any, at their times.
+  // The impulses of amplitudes `a` (one per tap, as next() and best() give them): tap 0, at 0,
+  // whatever it carries (a shaper's first impulse is at 0), then the taps that carry any.
   [[nodiscard]] shaper::ImpulseSequence impulses(const std::vector<double>& a) const;
 
   // The measured ν (whole record, as long as the baseline's, finite) of a trial run with

@@ -77,5 +77,9 @@ TrajectorySpec table3_trajectory(int number);
 // optional ramp_fraction and [limits] (max_speed_deg_s, max_acceleration_deg_s2, each a
 // number or a list of 3). Errors name the file, line and key.
 TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits);
+// `spec` as a trajectory file (name, points_deg, durations_s, ramp_fraction) that
+// load_trajectory_file reads back to the same spec bit for bit when its points are on a 0.1°
+// grid and its durations on a 10 ms grid (as random_move.hpp's are).
+std::string trajectory_file_text(const TrajectorySpec& spec);
 
 }  // namespace quell::motion

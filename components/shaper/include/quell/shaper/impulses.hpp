@@ -7,8 +7,11 @@
 // designed for a 5 % vibration tolerance by default.
 #pragma once
 
+#include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace quell::shaper {
@@ -31,6 +34,22 @@ ImpulseSequence two_impulse(double a1, double t2_s);
 // amplitude of the vibration left after the last impulse relative to an unshaped impulse's:
 //   V = e^{−ζ ω T_N} √(C² + S²),  C = Σ A_i e^{ζ ω T_i} cos(ω_d T_i),  S = … sin(ω_d T_i).
 double residual_vibration(const ImpulseSequence& impulses, double omega_rad_s, double damping_ratio);
+
+// The one rule of a shaper the chain runs. The Trial topic's validation, shaper files, the
+// shaped reference (so both deployments' shapers) and the learners' proposals all apply it:
+// 1 to limits::kMaxImpulses impulses (or the design's own count), finite amplitudes within
+// ±limits::kMaxImpulseAmplitude summing to 1 within limits::kImpulseSumTolerance, the first
+// impulse at 0 (a leading delay suppresses nothing: it only moves the move and its vibration
+// later), times finite, non-decreasing and at most limits::kMaxImpulseTime_s.
+struct ImpulseRule {
+  std::size_t count = 0;      // the design's own number of impulses; 0: any
+  bool non_negative = false;  // no negative impulse (MLIST's FIR)
+  bool two_impulse = false;   // eq. 15's two-impulse form (ZV, IST, TVIST, LIST): A1 in [0.5, 1], T2 > 0
+};
+// Why `seq` breaks `rule`, naming the field as `at`.amplitude[k], `at`.time_s[k]; nullopt when
+// it keeps it.
+std::optional<std::string> invalid_reason(const ImpulseSequence& seq, std::string_view at,
+                                          const ImpulseRule& rule = {});
 
 // Parses a name to_string gives (one of shaper_kinds()); throws std::invalid_argument otherwise.
 ShaperKind parse_shaper_kind(const std::string& name);
