@@ -16,7 +16,7 @@ target_link_libraries(quell_launch PUBLIC quell_learner quell_dds quell_topics q
                                           nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_version quell_warnings)
 
 add_executable(quell_launch_test test/launch_config_test.cpp test/progress_test.cpp test/output_test.cpp
-                                 test/offline_test.cpp)
+                                 test/offline_test.cpp test/campaign_test.cpp)
 target_link_libraries(quell_launch_test PRIVATE quell_launch quell_test_support quell_warnings)
 target_compile_definitions(quell_launch_test PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 gtest_discover_tests(quell_launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)

@@ -45,8 +45,10 @@ struct Search {
     double sum = 0;
     for (double v : x) sum += std::max(v, 0.0);
     shaper::ImpulseSequence fir;
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      if (x[k] > 0 && sum > 0) fir.push_back({x[k] / sum, static_cast<double>(k) * spacing_s});
+    // Tap 0 stays the first impulse even when empty, as MLIST's FIR keeps it (the rule of a shaper).
+    for (std::size_t k = 0; k < x.size() && sum > 0; ++k) {
+      const double a = std::max(x[k], 0.0);
+      if (k == 0 || a > 0) fir.push_back({a / sum, static_cast<double>(k) * spacing_s});
     }
     if (fir.empty()) fir.push_back({1.0, 0.0});
     std::array<quell_AxisShaper, 3> shapers{};

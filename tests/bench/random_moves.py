@@ -15,8 +15,11 @@ import argparse
 import concurrent.futures
 import json
 import os
+import queue
+import shutil
 import subprocess
 import sys
+import threading
 
 import numpy as np
 
@@ -40,6 +43,7 @@ def seed_range(text):
 
 def launch(args, move, deployment, slot):
     out = os.path.join(args.out, f"random-{move['seed']}-{deployment}")
+    shutil.rmtree(out, ignore_errors=True)  # the benchmark's own folder: an interrupted run's too
     cmd = [args.launcher, "--deployment", deployment, "--trajectory", move["file"], "--payload",
            str(move["payload_kg"]), "--seed", str(move["noise_seed"]), "--mode", ",".join(MODES), "--trials",
            str(args.trials), "--out", out, "--no-plots", "--overwrite"]
@@ -57,11 +61,19 @@ def launch(args, move, deployment, slot):
     return {"exit": done.returncode, "stderr": done.stderr.strip().splitlines()[-3:], "summary": summary}
 
 
-def run_move(args, move, slot):
-    result = {"move": move}
-    for deployment in args.deployments:
-        result[deployment] = launch(args, move, deployment, slot)
-    return result
+def run_move(args, move, slots):
+    # A DDS domain of its own while it runs: a slot no other running launch holds.
+    slot = slots.get()
+    try:
+        result = {"move": move, "trials": args.trials}
+        for deployment in args.deployments:
+            try:
+                result[deployment] = launch(args, move, deployment, slot)
+            except (OSError, ValueError) as e:
+                result[deployment] = {"exit": -1, "stderr": [f"{type(e).__name__}: {e}"], "summary": None}
+        return result
+    finally:
+        slots.put(slot)
 
 
 def ratios(summary, trials):
@@ -83,7 +95,8 @@ def ratios(summary, trials):
 
 
 def table(name, rows, seeds):
-    lines = [f"**{name}** ({len(rows)} moves)", "",
+    lines = [f"**{name}** ({len(rows)} moves; wins: the moves on which the mode's M is the lowest of the ten "
+             "shapers and learners)", "",
              "| mode | median | 90th percentile | worst | wins |", "|---|---|---|---|---|"]
     wins = {m: 0 for m in FIXED + LEARNED}
     for ratio, info in rows:
@@ -126,6 +139,10 @@ def main():
     args = p.parse_args()
     if not set(args.deployments) <= {"single", "processes"} or not args.deployments:
         sys.exit("random_moves.py: --deployments is single, processes or single,processes")
+    if not args.tuning and not args.validation:
+        sys.exit("random_moves.py: --tuning and --validation are both empty: no move to run")
+    if args.jobs < 1 or args.trials < 1:
+        sys.exit("random_moves.py: --jobs and --trials are at least 1")
     os.makedirs(args.out, exist_ok=True)
     seeds = args.tuning + args.validation
     stored = os.path.join(args.out, "results.json")
@@ -133,18 +150,36 @@ def main():
         try:
             with open(stored) as f:
                 results = [r for r in json.load(f) if r["move"]["seed"] in seeds]
+            if any(r.get("trials") != args.trials for r in results):
+                sys.exit(f"random_moves.py: --reuse: {stored} was run with another --trials")
         except (OSError, ValueError, KeyError, TypeError) as e:
             sys.exit(f"random_moves.py: --reuse: cannot read {stored}: {e}")
         if any(d not in r for r in results for d in args.deployments):
             sys.exit(f"random_moves.py: --reuse: {stored} holds no runs of every --deployments given")
         moves = [r["move"] for r in results]
     else:
-        made = subprocess.run([args.mover, "--out", os.path.join(args.out, "moves")] + [str(s) for s in seeds],
-                              stdout=subprocess.PIPE, text=True, check=True)
+        try:
+            made = subprocess.run([args.mover, "--out", os.path.join(args.out, "moves")] + [str(s) for s in seeds],
+                                  stdout=subprocess.PIPE, text=True, check=True)
+        except (OSError, subprocess.CalledProcessError) as e:
+            sys.exit(f"random_moves.py: {args.mover}: {e} (build it: cmake --build --preset release)")
         moves = [json.loads(line) for line in made.stdout.splitlines()]
+        slots = queue.Queue()
+        for slot in range(args.jobs):
+            slots.put(slot)
+        results, lock = [], threading.Lock()
+
+        def one(move):
+            r = run_move(args, move, slots)
+            with lock:  # each move kept as it ends: an interrupted benchmark keeps what it ran
+                results.append(r)
+                with open(stored + ".tmp", "w") as f:
+                    json.dump(results, f, indent=1)
+                os.replace(stored + ".tmp", stored)
+            return r
+
         with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            futures = [pool.submit(run_move, args, m, i % args.jobs) for i, m in enumerate(moves)]
-            results = [f.result() for f in futures]
+            results = list(pool.map(one, moves))
         with open(stored, "w") as f:
             json.dump(results, f, indent=1)
     lines, failures = [], []

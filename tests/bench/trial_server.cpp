@@ -22,6 +22,7 @@
 #include "quell/launch/launch_config.hpp"
 #include "quell/launch/output.hpp"
 #include "quell/node.hpp"
+#include "quell/shaper/impulses.hpp"
 
 namespace {
 
@@ -51,6 +52,12 @@ Request parse_request(const std::string& line, int number) {
         if (!(a >= 0)) throw std::invalid_argument("axis " + std::to_string(i + 1) + " has a negative amplitude");
         fir.push_back({a, T[k].get<double>()});
       }
+      // A study's delayed shaper (its first impulse after 0) is written as the rule of a shaper
+      // writes a delay: an empty impulse at 0 ahead of it.
+      if (!fir.empty() && fir.front().time_s > 0) fir.insert(fir.begin(), {0.0, 0.0});
+      const std::string axis = "axis " + std::to_string(i + 1);
+      if (auto reason = fir.empty() ? std::nullopt : quell::shaper::invalid_reason(fir, axis, {.non_negative = true}))
+        throw std::invalid_argument(*reason);
       r.shapers[i] = fir.empty() ? quell::launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
                                  : quell::launch::from_impulses(quell_SHAPER_MLIST, fir);
     }

@@ -215,7 +215,7 @@ TEST_F(List, ACorruptOrForeignLearningDbIsRefusedAndLeftUntouched) {
   sqlite3_close(db);
   for (const auto& [folder, message] :
        {std::pair{corrupt, "not a database, or corrupt"}, std::pair{foreign, "not a Quell learning database"},
-        std::pair{older, "schema version 1, this Quell reads version 4"}}) {
+        std::pair{older, "schema version 1, this Quell reads version 3"}}) {
     const std::string before = bytes_of(folder + "/learning.db");
     for (const auto& args :
          std::vector<std::vector<std::string>>{{"--deployment", "single", "--mode", "none"}, {"--resume", folder}}) {
@@ -252,7 +252,7 @@ TEST_F(List, AnOlderFinishedLaunchIsReplacedAndAnOlderUnfinishedOneRefused) {
        std::vector<std::vector<std::string>>{{"--deployment", "single", "--mode", "none"}, {"--resume", unfinished}}) {
     const auto r = launch(unfinished, args, "unfinished");
     EXPECT_EQ(r.exit_code, 2) << r.log;
-    EXPECT_NE(r.log.find("schema version 1, this Quell reads version 4"), std::string::npos) << r.log;
+    EXPECT_NE(r.log.find("schema version 1, this Quell reads version 3"), std::string::npos) << r.log;
     EXPECT_NE(r.log.find("unfinished"), std::string::npos) << r.log;
     EXPECT_EQ(bytes_of(unfinished + "/learning.db"), before);
   }

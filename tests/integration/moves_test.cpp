@@ -109,8 +109,10 @@ TEST_F(Moves, AModesRunsAreItsOwnWhicheverOtherModesRun) {
   };
   const auto alone = with("none,mlist");
   const auto list_alone = with("none,list");
+  const auto fixed_alone = with("none,3hump_ei");
   const auto every = with(kEveryMode);
-  ASSERT_FALSE(alone.is_null() || list_alone.is_null() || every.is_null());
+  ASSERT_FALSE(alone.is_null() || list_alone.is_null() || fixed_alone.is_null() || every.is_null());
+  EXPECT_EQ(digests_of(fixed_alone, "3hump_ei"), digests_of(every, "3hump_ei"));
   EXPECT_EQ(digests_of(alone, "mlist"), digests_of(every, "mlist"));
   EXPECT_EQ(digests_of(list_alone, "list"), digests_of(every, "list"));
   EXPECT_EQ(alone["result"]["M_mlist"], every["result"]["M_mlist"]);

@@ -134,7 +134,7 @@ TEST(Validate, AnMlistFirOfEveryImpulsePassesAndOtherTypesKeepTheirCounts) {
               t.shaper[1].amplitude[0] = -0.5;
               t.shaper[1].amplitude[1] = t.shaper[1].amplitude[2] = 0.75;
             }),
-            "shaper[1].amplitude[0] = -0.5: this shaper has no negative impulse");
+            "shaper[1].amplitude[0] = -0.5: MLIST's FIR has no negative impulse");
   EXPECT_EQ(reason_after([&](auto& t) {
               fir(t.shaper[0], 40);
               t.shaper[0].type = quell_SHAPER_LIST;

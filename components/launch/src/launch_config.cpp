@@ -215,6 +215,9 @@ std::string describe(const LaunchConfig& c) {
   line("trajectory.ramp_fraction", g17(k.trajectory.ramp_fraction));
   line("payload_kg", g17(k.payload_kg));
   line("seed", std::to_string(k.seed));
+  // The noise rule (run_seed): a launch interrupted under the rule before it is not resumed
+  // with other noise.
+  line("noise", "the seed, the run's mode and its number within the mode");
   line("robot", std::to_string(k.robot));
   line("dt_s", g17(k.dt_s));
   line("residual_window_s", g17(k.residual_window_s));

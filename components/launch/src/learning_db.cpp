@@ -12,9 +12,7 @@ namespace quell::launch {
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"
-constexpr int kSchemaVersion = 4;  // 2: each run's record carries M_arm; 3: MLIST runs keep their samples;
-                                   // 4: a run's noise from the seed, its mode and its number in the mode
-                                   // (run_seed): an unfinished launch of 3 would go on with other noise
+constexpr int kSchemaVersion = 3;           // 2: each run's record carries M_arm; 3: MLIST runs keep their samples
 constexpr int kBusyTimeoutMs = 2000;
 
 // MLIST's learner reads every trial's signal again on a resume, but for its final one's.
@@ -194,7 +192,9 @@ LearningDb LearningDb::resume(const std::string& dir, const std::string& fingerp
     throw LearningDbError(path + ": holds no unfinished launch of this Quell to resume; it was left untouched");
   }
   if (stored->fingerprint != fingerprint) {
-    throw LearningDbError(path + ": from another configuration (the fingerprints differ); it was left untouched");
+    throw LearningDbError(path +
+                          ": from another configuration, or from a Quell whose runs differ (the fingerprints differ); "
+                          "it was left untouched");
   }
   LearningDb db(open(path, SQLITE_OPEN_READWRITE, "cannot open"), path);
   db.exec("PRAGMA synchronous=FULL");

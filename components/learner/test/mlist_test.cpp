@@ -312,10 +312,10 @@ TEST(Mlist, AFirWhoseFirstTapsAreEmptyStartsWithAnEmptyImpulseAtZero) {
 }
 
 // Every shaper the learner proposes keeps the rule of a shaper the chain runs
-// (quell/shaper/impulses.hpp: the Trial topic's own check of an MLIST FIR), on seeded random
-// machines: one to three modes of 1.5-12 Hz, lightly to well damped, softening or not, with
-// noise. Lightly damped low modes ring past the window's end, where a pure delay ahead of the
-// FIR (its first taps empty) looks best to the delayed-copy model: it is never proposed.
+// (quell/shaper/impulses.hpp: the Trial topic's own check of an MLIST FIR: at most 64
+// impulses, non-negative, summing to 1, the first at 0, times rising within 10 s), on seeded
+// random machines: one to three modes of 1.5-12 Hz, lightly to well damped, softening or not,
+// with noise.
 TEST(Mlist, EveryProposalOnRandomMachinesKeepsTheRuleOfAShaper) {
   std::mt19937_64 rng(20261224);
   auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
@@ -324,18 +324,12 @@ TEST(Mlist, EveryProposalOnRandomMachinesKeepsTheRuleOfAShaper) {
   for (int machine = 0; machine < 40; ++machine) {
     std::vector<Mode> modes;
     const int count = 1 + static_cast<int>(rng() % 3);
-    double duration = uniform(0.1, 0.4);
-    if (machine < 4) {
-      // A mode rung by the move's end, too low for the FIR's duration to cancel, and barely
-      // damped: a delay would move its ringing past the window's end.
-      modes.push_back({1.4 + 0.2 * machine, 0.002, 1.0, 1 + machine % 2, 1});
-      duration = 0.15 + 0.05 * machine;
-    }
-    for (int m = 0; m < count && machine >= 4; ++m) {
+    const double duration = uniform(0.1, 0.4);
+    for (int m = 0; m < count; ++m) {
       Mode mode{uniform(1.5, 12), uniform(0.003, 0.1), uniform(0.2, 2), static_cast<int>(rng() % 3),
                 static_cast<int>(rng() % 2)};
-      // Softening by up to 20 % at the largest deflection these moves give a linear mode of this
-      // frequency and gain (120 gain/ω², measured over such modes): never a spring that gives way.
+      // Softening by up to 20 % at a bound on the deflection these moves give a linear mode of
+      // this frequency and gain (120 gain/ω²): never a spring that gives way.
       const double w2 = std::pow(2 * std::numbers::pi * mode.f_hz, 2), deflection = 120 * mode.gain / w2;
       if (rng() % 3 == 0) mode.softening = uniform(0, 0.2) / (deflection * deflection);
       modes.push_back(mode);

@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
 #include "quell/config.hpp"
 #include "quell/limits.hpp"
@@ -51,6 +53,11 @@ std::string trajectory_file_text(const TrajectorySpec& spec) {
     std::snprintf(b, sizeof b, format, v);
     return std::string(b);
   };
+  // The reader's own limit and a name needing no escapes: what is written reads back as it is.
+  if (spec.name.size() > 31 || std::any_of(spec.name.begin(), spec.name.end(), [](char c) {
+        return c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20;
+      }))
+    throw std::invalid_argument("a trajectory file's name has at most 31 characters, no quote, backslash or control");
   std::string out = "name = \"" + spec.name + "\"\npoints_deg = [";
   for (std::size_t k = 0; k < spec.points_rad.size(); ++k) {
     out += k ? ", [" : "[";

@@ -49,10 +49,13 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const robot::RobotParams& rob
     const quell_AxisShaper& axis = trial.shaper[i];
     if (axis.type == quell_SHAPER_TVIST) {
       // A1 from eq. 16 (in amplitude[0]); T2(t) from the map anchored at the identified frequency.
-      if (!(axis.frequency_hz > 0) || !(axis.damping_ratio >= 0 && axis.damping_ratio < 1) ||
-          !(axis.amplitude[0] > 0.4 && axis.amplitude[0] <= 1)) {
+      // A1's range is the rule of a shaper's two-impulse form (quell/shaper/impulses.hpp).
+      const double a1 = axis.amplitude[0];
+      const auto form =
+          invalid_reason({{a1, 0.0}, {1 - a1, 0.5 / axis.frequency_hz}}, "TVIST", {.count = 2, .two_impulse = true});
+      if (!(axis.frequency_hz > 0) || !(axis.damping_ratio >= 0 && axis.damping_ratio < 1) || form) {
         throw std::invalid_argument("axis " + std::to_string(i + 1) +
-                                    ": TVIST needs frequency > 0, 0 <= zeta < 1, A1 in (0.4, 1]");
+                                    ": TVIST needs frequency > 0, 0 <= zeta < 1, A1 in [0.5, 1]");
       }
       tvist_[i] = true;
       a1_[i] = axis.amplitude[0];

@@ -39,7 +39,7 @@ std::optional<std::string> invalid_reason(const ImpulseSequence& seq, std::strin
       return at + ".time_s" + index + " = " + number_text(seq[k].time_s) + " is before the impulse ahead of it";
     if (rule.non_negative && seq[k].amplitude < 0)
       return at + ".amplitude" + index + " = " + number_text(seq[k].amplitude) +
-             ": this shaper has no negative impulse";
+             ": MLIST's FIR has no negative impulse";
     sum += seq[k].amplitude;
   }
   if (std::abs(sum - 1) > limits::kImpulseSumTolerance)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <numbers>
 
 namespace quell::shaper {
@@ -35,11 +37,26 @@ TEST(ShapedReference, TimeVaryingWithConstantDelayIsTheFixedShaper) {
   }
 }
 
-TEST(ShapedReference, RefusesSequencesThatDoNotSumToOne) {
+// The rule of a shaper (impulses.hpp), so that neither deployment runs what the other refuses:
+// each refusal names the axis and the impulse; an empty first impulse at 0 (a delay) is kept.
+TEST(ShapedReference, RefusesWhatTheRuleOfAShaperRefusesNamingTheAxis) {
   const motion::Trajectory traj(motion::table3_trajectory(1));
-  EXPECT_THROW(
-      ShapedReference(traj, {ImpulseSequence{{0.5, 0.0}}, ImpulseSequence{{1.0, 0.0}}, ImpulseSequence{{1.0, 0.0}}}),
-      std::invalid_argument);
+  const ImpulseSequence unshaped{{1.0, 0.0}};
+  auto refusal = [&](const ImpulseSequence& theta2) {
+    try {
+      (void)ShapedReference(traj, {unshaped, theta2, unshaped});
+      return std::string();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_EQ(refusal({{0.5, 0.0}}), "theta2: amplitudes sum to 0.5, not 1 (the move would end elsewhere)");
+  EXPECT_EQ(refusal({{0.5, 0.01}, {0.5, 0.1}}), "theta2.time_s[0] = 0.01: the first impulse is at 0");
+  EXPECT_EQ(refusal({{3.0, 0.0}, {-2.0, 0.1}}), "theta2.amplitude[0] = 3 is outside [-2, 2]");
+  EXPECT_EQ(refusal({{0.5, 0.0}, {0.5, -0.1}}), "theta2.time_s[1] = -0.1 is outside [0, 10] s");
+  EXPECT_EQ(refusal(ImpulseSequence(65, {1.0 / 65, 0.0})), "theta2 has 65 impulses, outside [1, 64]");
+  EXPECT_EQ(refusal({}), "theta2 has 0 impulses, outside [1, 64]");
+  EXPECT_EQ(refusal({{0.0, 0.0}, {0.5, 0.05}, {0.5, 0.1}}), "");
 }
 
 }  // namespace

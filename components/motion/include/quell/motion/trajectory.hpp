@@ -79,7 +79,9 @@ TrajectorySpec table3_trajectory(int number);
 TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits);
 // `spec` as a trajectory file (name, points_deg, durations_s, ramp_fraction) that
 // load_trajectory_file reads back to the same spec bit for bit when its points are on a 0.1°
-// grid and its durations on a 10 ms grid (as random_move.hpp's are).
+// grid and its durations on a 10 ms grid (as random_move.hpp's are). It writes no [limits]: the
+// file is checked against the defaults. A name the reader would refuse (over 31 characters, a
+// quote, a backslash, a control character) throws std::invalid_argument.
 std::string trajectory_file_text(const TrajectorySpec& spec);
 
 }  // namespace quell::motion

@@ -35,12 +35,13 @@ ImpulseSequence two_impulse(double a1, double t2_s);
 //   V = e^{−ζ ω T_N} √(C² + S²),  C = Σ A_i e^{ζ ω T_i} cos(ω_d T_i),  S = … sin(ω_d T_i).
 double residual_vibration(const ImpulseSequence& impulses, double omega_rad_s, double damping_ratio);
 
-// The one rule of a shaper the chain runs. The Trial topic's validation, shaper files, the
-// shaped reference (so both deployments' shapers) and the learners' proposals all apply it:
-// 1 to limits::kMaxImpulses impulses (or the design's own count), finite amplitudes within
-// ±limits::kMaxImpulseAmplitude summing to 1 within limits::kImpulseSumTolerance, the first
-// impulse at 0 (a leading delay suppresses nothing: it only moves the move and its vibration
-// later), times finite, non-decreasing and at most limits::kMaxImpulseTime_s.
+// The one rule of how a shaper the chain runs is written. The Trial topic's validation, shaper
+// files and the shaped reference (so both deployments) apply it, and the campaign applies the
+// topic's check to every trial a learner proposes: 1 to limits::kMaxImpulses impulses (or the
+// design's own count), finite amplitudes within ±limits::kMaxImpulseAmplitude summing to 1
+// within limits::kImpulseSumTolerance, the first impulse at 0 (a delay ahead of a shaper is
+// written as an empty first impulse), times finite, non-decreasing, at most
+// limits::kMaxImpulseTime_s.
 struct ImpulseRule {
   std::size_t count = 0;      // the design's own number of impulses; 0: any
   bool non_negative = false;  // no negative impulse (MLIST's FIR)
