@@ -1,6 +1,7 @@
 # The base: what every room uses and no middleware: the strict TOML reader (config.hpp), SHA-256
-# (digest.hpp), units, and the command line's decimal numbers (cli.hpp, over CLI11).
-add_library(quell_base src/config.cpp src/digest.cpp)
+# (digest.hpp), units, the rule of a shaper's impulses (impulse_rule.hpp), and the command line's
+# decimal numbers (cli.hpp, over CLI11).
+add_library(quell_base src/config.cpp src/digest.cpp src/impulse_rule.cpp)
 target_include_directories(quell_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(quell_base PUBLIC CLI11::CLI11 PRIVATE OpenSSL::Crypto tomlplusplus::tomlplusplus quell_warnings)
 quell_assert_no_middleware(quell_base)

@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "quell/config.hpp"
-#include "quell/shaper/impulses.hpp"
+#include "quell/impulse_rule.hpp"
 
 namespace quell::lockstep {
 
@@ -42,11 +42,11 @@ std::optional<std::string> first_of(const Checks&... checks) {
   return result;
 }
 
-// The one rule of an IDL shaper type's impulses (quell/shaper/impulses.hpp): each design's own
+// The one rule of an IDL shaper type's impulses (quell/impulse_rule.hpp): each design's own
 // count (components/shaper/src/impulses.cpp; only MLIST's FIR and a user's shaper have any
 // number), MLIST's FIR non-negative by its definition, the paper's two-impulse form for ZV, IST,
 // TVIST and LIST (eq. 15, eq. 16, eq. 17, eq. 21).
-shaper::ImpulseRule rule_of_type(int32_t type) {
+ImpulseRule rule_of_type(int32_t type) {
   switch (type) {
     case quell_SHAPER_ZV:
     case quell_SHAPER_IST:
@@ -82,14 +82,13 @@ std::optional<std::string> invalid_reason(const quell_AxisShaper& a, int axis) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +
            std::to_string(quell_MAX_IMPULSES) + "]";
   }
-  const shaper::ImpulseRule rule = rule_of_type(type);
+  const ImpulseRule rule = rule_of_type(type);
   if (rule.count > 0 && a.impulse_count != rule.count) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + ": a shaper of type " + std::to_string(type) +
            " has " + std::to_string(rule.count);
   }
-  shaper::ImpulseSequence seq;
-  for (int k = 0; k < a.impulse_count; ++k) seq.push_back({a.amplitude[k], a.time_s[k]});
-  if (auto r = shaper::invalid_reason(seq, at, rule)) return r;
+  const std::size_t n = a.impulse_count;
+  if (auto r = impulse_rule_reason(std::span(a.amplitude).first(n), std::span(a.time_s).first(n), at, rule)) return r;
   return first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
                   in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", ""));
 }

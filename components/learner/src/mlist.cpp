@@ -222,7 +222,7 @@ void MlistLearner::refit_response() {
 
 shaper::ImpulseSequence MlistLearner::impulses(const std::vector<double>& a) const {
   shaper::ImpulseSequence out;
-  // Tap 0 is always the first impulse, at 0, as every shaper's is (quell/shaper/impulses.hpp),
+  // Tap 0 is always the first impulse, at 0, as every shaper's is (quell/impulse_rule.hpp),
   // even when it carries nothing: the FIR the model chose then starts with a delay, and it runs
   // as chosen (docs/learning.md "The shaper").
   for (std::size_t k = 0; k < a.size(); ++k) {

@@ -147,7 +147,7 @@ TEST(ListTrials, ADrownedAxisLearnsWithoutItsPhase) {
 }
 
 // Every two-impulse shaper LIST proposes keeps the rule of the Trial topic's LIST shaper
-// (quell/shaper/impulses.hpp: A1 at 0 in [0.5, 1], 1 - A1 at T2 > 0), whatever the measures
+// (quell/impulse_rule.hpp: A1 at 0 in [0.5, 1], 1 - A1 at T2 > 0), whatever the measures
 // say: seeded random modes and measured M, φ valid or not, over whole budgets.
 TEST(ListTrials, EveryProposalOnRandomMeasuresKeepsTheRuleOfAShaper) {
   std::mt19937_64 rng(20261224);

@@ -312,7 +312,7 @@ TEST(Mlist, AFirWhoseFirstTapsAreEmptyStartsWithAnEmptyImpulseAtZero) {
 }
 
 // Every shaper the learner proposes keeps the rule of a shaper the chain runs
-// (quell/shaper/impulses.hpp: the Trial topic's own check of an MLIST FIR: at most 64
+// (quell/impulse_rule.hpp: the Trial topic's own check of an MLIST FIR: at most 64
 // impulses, non-negative, summing to 1, the first at 0, times rising within 10 s), on seeded
 // random machines: one to three modes of 1.5-12 Hz, lightly to well damped, softening or not,
 // with noise.

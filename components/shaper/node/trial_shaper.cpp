@@ -35,7 +35,7 @@ ImpulseSequence impulses_of(const quell_AxisShaper& axis, int index) {
                                 std::to_string(quell_MAX_IMPULSES) + "]");
   }
   ImpulseSequence seq;
-  // The rest of the rule (quell/shaper/impulses.hpp) is ShapedReference's, in both chains.
+  // The rest of the rule (quell/impulse_rule.hpp) is ShapedReference's, in both chains.
   for (int k = 0; k < axis.impulse_count; ++k) seq.push_back({axis.amplitude[k], axis.time_s[k]});
   return seq;
 }
@@ -49,7 +49,7 @@ TrialShaper::TrialShaper(const quell_Trial& trial, const robot::RobotParams& rob
     const quell_AxisShaper& axis = trial.shaper[i];
     if (axis.type == quell_SHAPER_TVIST) {
       // A1 from eq. 16 (in amplitude[0]); T2(t) from the map anchored at the identified frequency.
-      // A1's range is the rule of a shaper's two-impulse form (quell/shaper/impulses.hpp).
+      // A1's range is the rule of a shaper's two-impulse form (quell/impulse_rule.hpp).
       const double a1 = axis.amplitude[0];
       const auto form =
           invalid_reason({{a1, 0.0}, {1 - a1, 0.5 / axis.frequency_hz}}, "TVIST", {.count = 2, .two_impulse = true});

@@ -4,52 +4,12 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "quell/config.hpp"
-#include "quell/limits.hpp"
-
 namespace quell::shaper {
 
-namespace {
-// `field` = v is finite and in [lo, hi], or the reason it is not.
-std::optional<std::string> outside(double v, double lo, double hi, const std::string& field, const char* unit) {
-  if (std::isfinite(v) && v >= lo && v <= hi) return std::nullopt;
-  if (!std::isfinite(v)) return field + " = " + number_text(v) + " is not finite";
-  return field + " = " + number_text(v) + " is outside " + closed_range(lo, hi, unit);
-}
-}  // namespace
-
-std::optional<std::string> invalid_reason(const ImpulseSequence& seq, std::string_view at_view,
-                                          const ImpulseRule& rule) {
-  const std::string at(at_view);
-  const auto max = static_cast<std::size_t>(limits::kMaxImpulses);
-  if (seq.empty() || seq.size() > max)
-    return at + " has " + std::to_string(seq.size()) + " impulses, outside [1, " + std::to_string(max) + "]";
-  if (rule.count > 0 && seq.size() != rule.count)
-    return at + " has " + std::to_string(seq.size()) + " impulses: its design has " + std::to_string(rule.count);
-  double sum = 0;
-  for (std::size_t k = 0; k < seq.size(); ++k) {
-    const std::string index = "[" + std::to_string(k) + "]";
-    if (auto r = outside(seq[k].amplitude, -limits::kMaxImpulseAmplitude, limits::kMaxImpulseAmplitude,
-                         at + ".amplitude" + index, ""))
-      return r;
-    if (auto r = outside(seq[k].time_s, 0, limits::kMaxImpulseTime_s, at + ".time_s" + index, "s")) return r;
-    if (k == 0 && seq[0].time_s != 0)
-      return at + ".time_s[0] = " + number_text(seq[0].time_s) + ": the first impulse is at 0";
-    if (k > 0 && seq[k].time_s < seq[k - 1].time_s)
-      return at + ".time_s" + index + " = " + number_text(seq[k].time_s) + " is before the impulse ahead of it";
-    if (rule.non_negative && seq[k].amplitude < 0)
-      return at + ".amplitude" + index + " = " + number_text(seq[k].amplitude) +
-             ": MLIST's FIR has no negative impulse";
-    sum += seq[k].amplitude;
-  }
-  if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
-    return at + ": amplitudes sum to " + number_text(sum) + ", not 1 (the move would end elsewhere)";
-  if (rule.two_impulse) {
-    if (auto r = outside(seq[0].amplitude, 0.5, 1, at + ".amplitude[0] (A1)", "")) return r;
-    if (seq.size() == 2 && !(seq[1].time_s > 0))
-      return at + ".time_s[1] (T2) = " + number_text(seq[1].time_s) + " must be > 0";
-  }
-  return std::nullopt;
+std::optional<std::string> invalid_reason(const ImpulseSequence& seq, std::string_view at, const ImpulseRule& rule) {
+  std::vector<double> amplitude, time_s;
+  for (const auto& impulse : seq) amplitude.push_back(impulse.amplitude), time_s.push_back(impulse.time_s);
+  return impulse_rule_reason(amplitude, time_s, at, rule);
 }
 
 namespace {

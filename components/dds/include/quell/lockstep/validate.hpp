@@ -37,11 +37,11 @@ std::optional<std::string> invalid_reason(const quell_PlantState& s);
 std::optional<std::string> invalid_reason(const quell_Acceleration& s);
 // A Trial any component could run: period, length and payload in range, 1..8 finite points
 // with positive segment durations, a ramp fraction in (0, 0.5], per axis a known shaper type
-// whose impulses keep the rule of quell/shaper/impulses.hpp (its type's count, the first at 0,
+// whose impulses keep the rule of quell/impulse_rule.hpp (its type's count, the first at 0,
 // summing to 1; LIST and IST: A1 in [0.5, 1], T2 > 0), and a residual window inside the trial.
 std::optional<std::string> invalid_reason(const quell_Trial& s);
 // One axis's shaper of a Trial (`axis` 0-2 names it shaper[axis]): the Trial's check of it, the
-// rule of quell/shaper/impulses.hpp with its IDL type's count and form.
+// rule of quell/impulse_rule.hpp with its IDL type's count and form.
 std::optional<std::string> invalid_reason(const quell_AxisShaper& a, int axis);
 
 // A valid Trial that holds `pose_rad` (one point) unshaped for `tick_count` ticks, its whole

@@ -7,12 +7,13 @@
 // designed for a 5 % vibration tolerance by default.
 #pragma once
 
-#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "quell/impulse_rule.hpp"
 
 namespace quell::shaper {
 
@@ -35,20 +36,9 @@ ImpulseSequence two_impulse(double a1, double t2_s);
 //   V = e^{−ζ ω T_N} √(C² + S²),  C = Σ A_i e^{ζ ω T_i} cos(ω_d T_i),  S = … sin(ω_d T_i).
 double residual_vibration(const ImpulseSequence& impulses, double omega_rad_s, double damping_ratio);
 
-// The one rule of how a shaper the chain runs is written. The Trial topic's validation, shaper
-// files and the shaped reference (so both deployments) apply it, and the campaign applies the
-// topic's check to every trial a learner proposes: 1 to limits::kMaxImpulses impulses (or the
-// design's own count), finite amplitudes within ±limits::kMaxImpulseAmplitude summing to 1
-// within limits::kImpulseSumTolerance, the first impulse at 0 (a delay ahead of a shaper is
-// written as an empty first impulse), times finite, non-decreasing, at most
-// limits::kMaxImpulseTime_s.
-struct ImpulseRule {
-  std::size_t count = 0;      // the design's own number of impulses; 0: any
-  bool non_negative = false;  // no negative impulse (MLIST's FIR)
-  bool two_impulse = false;   // eq. 15's two-impulse form (ZV, IST, TVIST, LIST): A1 in [0.5, 1], T2 > 0
-};
-// Why `seq` breaks `rule`, naming the field as `at`.amplitude[k], `at`.time_s[k]; nullopt when
-// it keeps it.
+// The rule of a shaper (quell/impulse_rule.hpp) on a sequence: why `seq` breaks `rule`, naming
+// the field as `at`.amplitude[k], `at`.time_s[k]; nullopt when it keeps it.
+using ImpulseRule = ::quell::ImpulseRule;
 std::optional<std::string> invalid_reason(const ImpulseSequence& seq, std::string_view at,
                                           const ImpulseRule& rule = {});
 
