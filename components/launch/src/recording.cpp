@@ -35,21 +35,11 @@ std::vector<std::string_view> csv_fields(std::string_view line) {
   }
 }
 
-}  // namespace
-
-Recording read_recording(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read the recording");
+// The rows after the header: each four finite numbers t,ax,ay,az within an accelerometer's
+// range (blank lines skipped). `t` and `rows` (each sample's line in the file) beside the samples.
+void read_rows(std::istream& in, const std::string& path, Recording& r, std::vector<double>& t,
+               std::vector<std::size_t>& rows) {
   std::string line;
-  if (!std::getline(in, line)) throw ConfigError(path + ": empty: a recording is a header t,ax,ay,az and its rows");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a spreadsheet's UTF-8 byte order mark
-  const auto header = csv_fields(line);
-  if (header != std::vector<std::string_view>{"t", "ax", "ay", "az"})
-    throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
-  std::vector<double> t;
-  std::vector<std::size_t> rows;
-  Recording r;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
@@ -76,10 +66,12 @@ Recording read_recording(const std::string& path) {
     rows.push_back(number);  // blank lines skipped: sample n's line in the file
     r.samples.emplace_back(v[1], v[2], v[3]);
   }
-  if (r.samples.size() < kMinSamples) {
-    throw ConfigError(path + ": " + std::to_string(r.samples.size()) + " samples; a recording has " +
-                      std::to_string(kMinSamples) + " at least");
-  }
+}
+
+// Even sampling: t increases by the mean period (within 1 %) at every row, at a rate quell-learn
+// can learn from; sets r.dt_s and r.t0_s.
+void check_sampling(const std::string& path, const std::vector<double>& t, const std::vector<std::size_t>& rows,
+                    Recording& r) {
   r.dt_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   r.t0_s = t.front();
   if (!(r.dt_s > 0)) {
@@ -108,6 +100,11 @@ Recording read_recording(const std::string& path) {
                     kMaxRecordingRate_Hz);
     throw ConfigError(path + b);
   }
+}
+
+// No axis held at its extreme, far from its mean, for kClippedRun samples and kClippedTime_s:
+// a sensor on its rail.
+void check_clipping(const std::string& path, const Recording& r, const std::vector<std::size_t>& rows) {
   for (int axis = 0; axis < 3; ++axis) {
     double extreme = 0, mean = 0;
     for (const auto& s : r.samples) {
@@ -129,6 +126,30 @@ Recording read_recording(const std::string& path) {
       }
     }
   }
+}
+
+}  // namespace
+
+Recording read_recording(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot read the recording");
+  std::string line;
+  if (!std::getline(in, line)) throw ConfigError(path + ": empty: a recording is a header t,ax,ay,az and its rows");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a spreadsheet's UTF-8 byte order mark
+  const auto header = csv_fields(line);
+  if (header != std::vector<std::string_view>{"t", "ax", "ay", "az"})
+    throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
+  std::vector<double> t;
+  std::vector<std::size_t> rows;
+  Recording r;
+  read_rows(in, path, r, t, rows);
+  if (r.samples.size() < kMinSamples) {
+    throw ConfigError(path + ": " + std::to_string(r.samples.size()) + " samples; a recording has " +
+                      std::to_string(kMinSamples) + " at least");
+  }
+  check_sampling(path, t, rows, r);
+  check_clipping(path, r, rows);
   return r;
 }
 
