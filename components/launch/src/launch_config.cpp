@@ -279,40 +279,44 @@ std::string flags_to_json(const LaunchConfig& c, const LaunchFlags& f) {
 
 }  // namespace
 
-LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default_config) {
-  LaunchFlags f = given;
-  std::optional<StoredLaunch> stored;
-  if (!given.resume.empty()) {
-    // Everything but the placement comes from the interrupted launch.
-    if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload || given.seed ||
-        given.trials || !given.shaper.empty() || !given.sets.empty() ||
-        (!given.out.empty() && given.out != given.resume)) {
-      throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
-    }
-    try {
-      stored = LearningDb::inspect(given.resume);
-    } catch (const LearningDbError& e) {
-      throw ConfigError(std::string("--resume: ") + e.what());
-    }
-    if (!stored) throw ConfigError("--resume: " + given.resume + " holds no learning.db: there is no launch to resume");
-    if (stored->finished) throw ConfigError("--resume: the launch in " + given.resume + " finished already");
-    try {
-      const auto j = nlohmann::json::parse(stored->flags);
-      f.config_file = j.at("config").get<std::string>();
-      f.mode = j.at("mode").get<std::string>();
-      f.trajectory = j.at("trajectory").get<std::string>();
-      f.payload = j.at("payload").get<double>();
-      f.seed = j.at("seed").get<int64_t>();
-      f.trials = j.at("trials").get<int64_t>();
-      f.shaper = j.value("shaper", std::string());
-      f.sets = j.value("set", std::vector<std::string>());
-      if (f.deployment.empty()) f.deployment = j.at("deployment").get<std::string>();
-    } catch (const nlohmann::json::exception& e) {
-      throw ConfigError("--resume: the stored flags of " + given.resume + "/learning.db cannot be read: " + e.what());
-    }
-    f.out = given.resume;
+namespace {
+// --resume DIR: the flags the interrupted launch in DIR was started with (into `f`, its placement
+// kept), and what DIR's learning.db holds.
+StoredLaunch resumed_flags(const LaunchFlags& given, LaunchFlags& f) {
+  // Everything but the placement comes from the interrupted launch.
+  if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload || given.seed ||
+      given.trials || !given.shaper.empty() || !given.sets.empty() ||
+      (!given.out.empty() && given.out != given.resume)) {
+    throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
   }
-  LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file, f.sets);
+  std::optional<StoredLaunch> stored;
+  try {
+    stored = LearningDb::inspect(given.resume);
+  } catch (const LearningDbError& e) {
+    throw ConfigError(std::string("--resume: ") + e.what());
+  }
+  if (!stored) throw ConfigError("--resume: " + given.resume + " holds no learning.db: there is no launch to resume");
+  if (stored->finished) throw ConfigError("--resume: the launch in " + given.resume + " finished already");
+  try {
+    const auto j = nlohmann::json::parse(stored->flags);
+    f.config_file = j.at("config").get<std::string>();
+    f.mode = j.at("mode").get<std::string>();
+    f.trajectory = j.at("trajectory").get<std::string>();
+    f.payload = j.at("payload").get<double>();
+    f.seed = j.at("seed").get<int64_t>();
+    f.trials = j.at("trials").get<int64_t>();
+    f.shaper = j.value("shaper", std::string());
+    f.sets = j.value("set", std::vector<std::string>());
+    if (f.deployment.empty()) f.deployment = j.at("deployment").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError("--resume: the stored flags of " + given.resume + "/learning.db cannot be read: " + e.what());
+  }
+  f.out = given.resume;
+  return *stored;
+}
+
+// The command line's flags over the launch file's keys, each checked against its range.
+void apply_flags(LaunchConfig& config, const LaunchFlags& f, const LaunchFlags& given) {
   if (!f.out.empty()) config.out_dir = f.out;
   if (!f.mode.empty()) config.mode = f.mode;
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
@@ -340,6 +344,15 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
     config.list_trials = *f.trials;
   }
   if (f.secure) config.secure = true;
+}
+}  // namespace
+
+LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default_config) {
+  LaunchFlags f = given;
+  std::optional<StoredLaunch> stored;
+  if (!given.resume.empty()) stored = resumed_flags(given, f);
+  LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file, f.sets);
+  apply_flags(config, f, given);
   finalise(config);
   if (config.secure && config.campaign.deployment == "single") {
     throw ConfigError(
