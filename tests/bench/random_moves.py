@@ -88,14 +88,23 @@ def ratios(summary, trials):
     learning = [run for run in runs if run["mlist"]["step"] != "best"]
     last = learning[-1] if learning else None
     return out, {"stopped_early": len(runs) < trials,
-                 "last_off": abs(last["M"] - last["mlist"]["predicted_M"]) / last["M"] if last else 0,
+                 "last_off": abs(last["M"] - last["mlist"]["predicted_M"]) / last["mlist"]["predicted_M"] if last else 0,
+                 "mlist_final_over_first": ml[-1] / ml[0],
                  "M_none": r["M_none"], "best": best, "best_mode": r["best_fixed"], "M": M,
                  "mlist_trials": r["mlist_trials"], "mlist_worst_over_first": max(ml) / ml[0],
                  "mlist_over_none": M["mlist"] / r["M_none"]}
 
 
+# Moves whose unshaped M is below this [m/s] (a few times the sensor noise's own M) are reported,
+# not judged: what a shaper leaves there is mostly the noise.
+JUDGED_M_NONE = 0.15
+
+
 def table(name, rows, seeds):
-    lines = [f"**{name}** ({len(rows)} moves; wins: the moves on which the mode's M is the lowest of the ten "
+    quiet = [(seed, info) for seed, (_, info) in zip(seeds, rows) if info["M_none"] < JUDGED_M_NONE]
+    kept = [(seed, row) for seed, row in zip(seeds, rows) if row[1]["M_none"] >= JUDGED_M_NONE]
+    seeds, rows = [seed for seed, _ in kept], [row for _, row in kept]
+    lines = [f"**{name}** ({len(rows)} moves judged; wins: the moves on which the mode's M is the lowest of the ten "
              "shapers and learners)", "",
              "| mode | median | 90th percentile | worst | wins |", "|---|---|---|---|---|"]
     wins = {m: 0 for m in FIXED + LEARNED}
@@ -120,7 +129,13 @@ def table(name, rows, seeds):
               f"trial measured more than 25 % off its prediction ({', '.join(map(str, contradicted)) or 'none'})."]
     lines += ["", f"MLIST ≤ 0.15 × M_none in {sum(1 for i in reach if i['mlist_over_none'] <= 0.15)} of the "
               f"{len(reach)} moves where a fixed shaper reaches ≤ 0.3 × M_none; MLIST's worst trial over its first: "
-              f"at most {max(i['mlist_worst_over_first'] for _, i in rows):.2f}"]
+              f"at most {max(i['mlist_worst_over_first'] for _, i in rows):.2f} "
+              f"({sum(1 for _, i in rows if i['mlist_worst_over_first'] > 1.5)} moves above 1.5); final over first "
+              f"above 1.01 on {sum(1 for _, i in rows if i['mlist_final_over_first'] > 1.01)} moves"]
+    if quiet:
+        lines += ["", f"Not judged (M_none below {JUDGED_M_NONE} m/s): " + ", ".join(
+            f"{seed} (M_none {info['M_none']:.3f}, MLIST / best fixed {info['M']['mlist'] / info['best']:.2f})"
+            for seed, info in quiet)]
     return lines
 
 

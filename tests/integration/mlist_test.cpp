@@ -121,6 +121,26 @@ TEST_F(Mlist, BeatsTheBestFixedShaperAndListSafelyWithinItsDelay) {
   }
 }
 
+// [mlist] max_delay bounds the FIR's last impulse: ZVD's duration at the lowest identified mode
+// (ZVD is designed per axis at that axis's mode: its longest is the lowest mode's), or seconds.
+TEST_F(Mlist, TheDelayBudgetIsAStandardShapersDurationOrSeconds) {
+  for (const std::string budget : {"zvd", "0.2"}) {
+    SCOPED_TRACE("mlist.max_delay=" + budget);
+    const std::string out = dir + "/delay-" + budget;
+    const auto r = launch(out,
+                          {"--deployment", "single", "--trajectory", "1", "--payload", "60", "--mode", "none,zvd,mlist",
+                           "--trials", "3", "--set", "mlist.max_delay=" + budget},
+                          "delay-" + budget);
+    ASSERT_EQ(r.exit_code, 0) << r.log;
+    const auto& result = r.summary["result"];
+    EXPECT_EQ(r.summary["config"]["mlist_max_delay"], budget);
+    const double allowed = budget == "zvd" ? last_impulse_s(runs_of(r.summary, "zvd").front()) : 0.2;
+    EXPECT_NEAR(result["mlist_max_delay_s"].get<double>(), allowed, 1e-12);
+    for (const auto& run : runs_of(r.summary, "mlist")) EXPECT_LE(last_impulse_s(run), allowed + 1e-12);
+    EXPECT_GT(result["mlist_duration_s"].get<double>(), 0.5 * allowed) << "the budget is used";
+  }
+}
+
 // A budget of one trial is the fit to the baseline, not an unshaped run.
 TEST_F(Mlist, OneTrialIsTheFit) {
   const std::string out = dir + "/one";

@@ -15,8 +15,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const char* const kFigures[] = {"fig-compare.png", "fig-list-trials.png", "fig-m-per-trial.png", "fig-spectrum.png",
-                                "fig-mlist-shaper.png"};
+const char* const kFigures[] = {"fig-compare.png",  "fig-list-trials.png",  "fig-m-per-trial.png",
+                                "fig-spectrum.png", "fig-mlist-shaper.png", "fig-delay.png"};
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

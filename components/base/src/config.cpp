@@ -231,6 +231,16 @@ void ConfigReader::number_rows(std::string_view key, std::vector<std::vector<dou
 
 bool ConfigReader::has(std::string_view key) const { return table_->at_path(key).node() != nullptr; }
 
+std::string ConfigReader::origin(std::string_view key) const {
+  const toml::node* node = table_->at_path(key).node();
+  return node != nullptr ? where(name_, *node) : name_;
+}
+
+bool ConfigReader::holds_text(std::string_view key) const {
+  const toml::node* node = table_->at_path(key).node();
+  return node != nullptr && node->is_string();
+}
+
 void ConfigReader::set(std::string_view assignment) {
   const std::string origin = std::string(kSetOrigin) + std::string(assignment);
   const auto eq = assignment.find('=');

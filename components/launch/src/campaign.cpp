@@ -1,6 +1,7 @@
 #include "quell/launch/campaign.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -425,19 +426,30 @@ void Campaign::run_list(uint32_t& index, std::vector<RunRecord>& runs, const Tri
   }
 }
 
+std::string MlistDelay::text() const {
+  if (!seconds) return shaper::to_string(shaper);
+  char b[40];
+  // The shortest text that reads back as the same double (exact, as a fingerprint needs).
+  const auto end = std::to_chars(b, b + sizeof b, *seconds).ptr;
+  return {b, end};
+}
+
 MlistSettings Campaign::mlist_settings() const {
-  // The FIR shaper adds no more delay than 3-hump EI at the lowest identified mode, the longest
-  // of the standard robust shapers a user would try (with no mode identified, the settings'
-  // own duration: the learner needs no identified mode, only the residual).
+  // By default the FIR shaper adds no more delay than 3-hump EI at the lowest identified mode,
+  // the longest of the standard robust shapers a user would try; [mlist] max_delay names
+  // another standard shaper or a number of seconds (with no mode identified and no seconds, the
+  // settings' own duration: the learner needs no identified mode, only the residual).
   std::optional<IdentifiedMode> lowest;
   for (const auto& m : identified_) {
     if (m && (!lowest || m->natural_hz < lowest->natural_hz)) lowest = m;
   }
   MlistSettings settings = config_.mlist;
   settings.max_taps = std::min<std::size_t>(settings.max_taps, quell_MAX_IMPULSES);
-  if (lowest) {
+  if (config_.mlist_delay.seconds) {
+    settings.max_duration_s = *config_.mlist_delay.seconds;
+  } else if (lowest) {
     settings.max_duration_s =
-        shaper::design(shaper::ShaperKind::kEi3Hump, lowest->natural_hz, lowest->damping_ratio).back().time_s;
+        shaper::design(config_.mlist_delay.shaper, lowest->natural_hz, lowest->damping_ratio).back().time_s;
   }
   return settings;
 }

@@ -1,6 +1,7 @@
 #include "quell/launch/launch_config.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,39 @@ namespace {
 using limits::kMaxTrials;
 using limits::kMinTrials;
 constexpr double kMaxPayload_kg = limits::kMaxPayload_kg;
+// [mlist] max_delay: a standard shaper's name (its duration at the lowest identified mode) or
+// seconds, as a number or as text (--set over the file's text value gives text).
+void read_mlist_delay(ConfigReader& r, MlistDelay& delay) {
+  constexpr std::string_view key = "mlist.max_delay";
+  const std::string range = closed_range(limits::kMinMlistDelay_s, limits::kMaxMlistDelay_s, "s");
+  std::string names;
+  for (auto kind : shaper::shaper_kinds()) {
+    if (kind != shaper::ShaperKind::kNone) names += std::string(names.empty() ? "" : ", ") + shaper::to_string(kind);
+  }
+  if (!r.holds_text(key)) {
+    double seconds = 0;
+    const bool given = r.has(key);
+    r.number(key, seconds, limits::kMinMlistDelay_s, limits::kMaxMlistDelay_s, "s");
+    if (given) delay.seconds = seconds;
+    return;
+  }
+  std::string text;
+  r.text(key, text, 64);
+  for (auto kind : shaper::shaper_kinds()) {
+    if (kind != shaper::ShaperKind::kNone && text == shaper::to_string(kind)) {
+      delay.shaper = kind;
+      return;
+    }
+  }
+  double seconds = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seconds);
+  if (error != std::errc() || end != text.data() + text.size())
+    throw ConfigError(r.origin(key) + ": " + std::string(key) + " = \"" + text + "\": a standard shaper (" + names +
+                      ": its duration at the lowest identified mode) or seconds " + range);
+  if (!std::isfinite(seconds) || seconds < limits::kMinMlistDelay_s || seconds > limits::kMaxMlistDelay_s)
+    throw ConfigError(r.origin(key) + ": " + std::string(key) + " = " + text + " s is out of range: allowed " + range);
+  delay.seconds = seconds;
+}
 }  // namespace
 
 LaunchConfig load_launch_config(const std::string& path, const std::vector<std::string>& sets) {
@@ -75,6 +109,7 @@ LaunchConfig load_launch_config(const std::string& path, const std::vector<std::
   }
   r.number("list.improvement", c.campaign.list.improvement, 0, 0.5, "");
   r.number("list.t2_band", c.campaign.list.t2_band, 0.05, 0.9, "");
+  read_mlist_delay(r, c.campaign.mlist_delay);
   r.boolean("report.plots", c.plots);
   r.reject_unknown_keys();
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
@@ -235,6 +270,8 @@ std::string describe(const LaunchConfig& c) {
   }
   line("list.improvement", g17(k.list.improvement));
   line("list.t2_band", g17(k.list.t2_band));
+  // Only when not the default, so that the fingerprints of launches without it stay as they were.
+  if (!k.mlist_delay.is_default()) line("mlist.max_delay", k.mlist_delay.text());
   line("plant file sha256", file_digest(c.plant_config));
   line("servo file sha256", file_digest(c.servo_config));
   line("accel file sha256", file_digest(c.accel_config));

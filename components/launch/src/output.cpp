@@ -255,7 +255,8 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
                        {"robot", c.robot},
                        {"dt_s", c.dt_s},
                        {"tick_count", campaign.tick_count()},
-                       {"modes", c.modes}};
+                       {"modes", c.modes},
+                       {"mlist_max_delay", c.mlist_delay.text()}};
   json identified = json::array();
   for (int i = 0; i < 3; ++i) {
     const auto& m = campaign.identified()[i];
@@ -277,6 +278,7 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
       {"mlist_trials_to_10pct", res.mlist_trials_to_10pct ? json(*res.mlist_trials_to_10pct) : json(nullptr)},
       {"mlist_duration_s", opt(res.mlist_duration_s)},
       {"mlist_settling_s", opt(res.mlist_settling_s)},
+      {"mlist_max_delay_s", res.M_mlist ? json(campaign.mlist_settings().max_duration_s) : json(nullptr)},
       {"best_fixed", res.best_fixed ? json(*res.best_fixed) : json(nullptr)},
       {"M_best_fixed", opt(res.M_best_fixed)},
       {"shapers", final_shapers(runs)},

@@ -268,5 +268,50 @@ TEST(LaunchConfig, AUsersOwnStartingPointIsCheckedAndKept) {
   }
 }
 
+// [mlist] max_delay: a standard shaper's name or seconds, from the file or --set (where the
+// shipped file's text value makes --set's number text); the default leaves the fingerprint of
+// a launch as it was, any other value is in it; a bad value is named.
+TEST(LaunchConfig, MlistsDelayBudgetIsAShapersNameOrSeconds) {
+  const auto plain = resolve_launch({}, QUELL_DEFAULT_CONFIG);
+  EXPECT_TRUE(plain.campaign.mlist_delay.is_default());
+  EXPECT_EQ(plain.description.find("mlist.max_delay"), std::string::npos);
+  LaunchFlags f;
+  f.sets = {"mlist.max_delay=3hump_ei"};
+  EXPECT_EQ(resolve_launch(f, QUELL_DEFAULT_CONFIG).fingerprint, plain.fingerprint);
+  f.sets = {"mlist.max_delay=zvd"};
+  const auto zvd = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  EXPECT_EQ(zvd.campaign.mlist_delay.shaper, shaper::ShaperKind::kZvd);
+  EXPECT_FALSE(zvd.campaign.mlist_delay.seconds);
+  EXPECT_NE(zvd.fingerprint, plain.fingerprint);
+  EXPECT_NE(zvd.description.find("mlist.max_delay = zvd\n"), std::string::npos);
+  f.sets = {"mlist.max_delay=0.25"};
+  EXPECT_EQ(resolve_launch(f, QUELL_DEFAULT_CONFIG).campaign.mlist_delay.seconds, 0.25);
+  const std::string deploy = std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().string();
+  auto file = [&](const std::string& mlist) {
+    return write("delay.toml", "[files]\nplant = \"" + deploy + "/plant.toml\"\nservo = \"" + deploy +
+                                   "/servo.toml\"\naccel = \"" + deploy + "/accel.toml\"\n[mlist]\n" + mlist);
+  };
+  EXPECT_EQ(resolve_launch({}, file("max_delay = 0.4\n")).campaign.mlist_delay.seconds, 0.4);
+  EXPECT_EQ(resolve_launch({}, file("max_delay = 1\n")).campaign.mlist_delay.seconds, 1.0);
+  EXPECT_EQ(resolve_launch({}, file("max_delay = \"ei\"\n")).campaign.mlist_delay.shaper, shaper::ShaperKind::kEi);
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"max_delay = 5\n", ":6: mlist.max_delay = 5 is out of range: allowed [0.01, 2] s"},
+           {"max_delay = 0\n", "allowed [0.01, 2] s"},
+           {"max_delay = \"none\"\n",
+            ":6: mlist.max_delay = \"none\": a standard shaper (zv, zvd, mzv, ei, 2hump_ei, "
+            "3hump_ei: its duration at the lowest identified mode) or seconds [0.01, 2] s"},
+           {"max_delay = \"3hump\"\n", "a standard shaper"},
+           {"max_delay = \"0.25s\"\n", "a standard shaper"},
+           {"max_delay = \"3\"\n", "mlist.max_delay = 3 s is out of range"},
+           {"max_delay = [0.2]\n", "mlist.max_delay"},
+           {"delay = 0.2\n", "unknown key 'mlist.delay'"}}) {
+    const auto error = error_of({}, file(text));
+    EXPECT_NE(error.find(message), std::string::npos) << text << " -> " << error;
+  }
+  f.sets = {"mlist.max_delay=fast"};
+  EXPECT_NE(error_of(f).find("--set mlist.max_delay=fast: mlist.max_delay = \"fast\""), std::string::npos)
+      << error_of(f);
+}
+
 }  // namespace
 }  // namespace quell::launch

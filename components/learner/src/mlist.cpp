@@ -102,7 +102,8 @@ MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const Residu
     throw std::invalid_argument(
         "MLIST: dt and the tap spacing must be positive, the duration a tick at least, two taps");
   if (!(settings_.prior_weight > 0) || settings_.cg_iterations < 1 || settings_.remembered_trials < 1 ||
-      !(settings_.first_radius > 0) || !(settings_.min_radius > 0) || !(settings_.improvement >= 0))
+      !(settings_.first_radius > 0) || !(settings_.min_radius > 0) || !(settings_.improvement >= 0) ||
+      !(settings_.agreement >= 0))
     throw std::invalid_argument("MLIST: the prior weight, iterations, remembered trials and radii must be positive");
   const std::size_t size = baseline_nu[0].size();
   const auto [first, last] = window_samples(size, dt_s, window);
@@ -309,7 +310,10 @@ void MlistLearner::propose() {
   next_ = minimise(radius_, predicted);
   predicted_M_ = predicted;
   step_ = trials_ == 0 ? MlistStep::kFit : MlistStep::kStep;
-  converged_ = trials_ > 0 && (M_ref_ - predicted < settings_.improvement * M_ref_ || radius_ < settings_.min_radius);
+  // It ends early only on a model its latest trial bore out, one whose measured M came within
+  // `agreement` of its prediction: a contradicted model's "no gain left" says little.
+  converged_ =
+      trials_ > 0 && agreed_ && (M_ref_ - predicted < settings_.improvement * M_ref_ || radius_ < settings_.min_radius);
 }
 
 double MlistLearner::observe(const Signals& nu) {
@@ -324,6 +328,7 @@ double MlistLearner::observe(const Signals& nu) {
     observed_a_.erase(observed_a_.begin());
     observed_nu_.erase(observed_nu_.begin());
   }
+  agreed_ = std::abs(M - predicted_M_) <= settings_.agreement * predicted_M_;
   const double predicted_gain = M_ref_ - predicted_M_;
   const double ratio = predicted_gain > 0 ? (M_ref_ - M) / predicted_gain : -1;
   const bool first = trials_ == 0;
@@ -340,7 +345,14 @@ double MlistLearner::observe(const Signals& nu) {
     if (!first && predicted_gain > 0)
       radius_ = ratio > 0.75 ? std::max(radius_, 2 * step_length) : ratio < 0.25 ? 0.5 * step_length : radius_;
   } else if (!first) {
-    radius_ = 0.5 * step_length;
+    // The step made M worse: the region shrinks to where a parabola through M_ref, the model's
+    // change over the step (its slope) and the measured M has its minimum, between a tenth and
+    // half of the step; a strongly curved M needs far shorter steps than halving finds in time.
+    double shrink = 0.5;
+    const double slope = predicted_M_ - M_ref_;
+    const double curvature = M - M_ref_ - slope;
+    if (slope < 0 && curvature > 0) shrink = std::clamp(-slope / (2 * curvature), 0.1, 0.5);
+    radius_ = shrink * step_length;
   }
   refit_response();
   if (first) {

@@ -349,5 +349,56 @@ TEST(Mlist, EveryProposalOnRandomMachinesKeepsTheRuleOfAShaper) {
   EXPECT_GE(proposals, 80);
 }
 
+// The learner ends before its budget only after a trial whose measured M came within 25 % of
+// its prediction. Trials measured far worse than predicted (the baseline's record given back
+// for each) collapse the trust region below its minimum, which alone once ended the learning;
+// it goes on until a trial bears the model out.
+TEST(Mlist, ItEndsEarlyOnlyAfterATrialThatBoreItsModelOut) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1, 0, 1.0e3}, {9.0, 0.04, 0.3, 2, 1, 0}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-4);
+  const double duration = shaper::design(shaper::ShaperKind::kEi3Hump, 5.0, 0.03).back().time_s;
+  MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+  learner.observe(run(modes, learner.impulses(learner.next()), 1e-4, 100));
+  const MlistSettings defaults;
+  int contradicted = 0;
+  while (learner.trust_radius() >= defaults.min_radius) {
+    ASSERT_LT(contradicted, 20) << "the region must collapse";
+    ASSERT_FALSE(learner.converged());
+    learner.observe(baseline);
+    ++contradicted;
+  }
+  EXPECT_GE(contradicted, 2);
+  EXPECT_FALSE(learner.converged()) << "the region collapsed after a trial the model did not predict";
+  // A trial close to the best, which the model predicts: now the learning may end.
+  const double predicted = learner.predicted_M();
+  const double M = learner.observe(run(modes, learner.impulses(learner.next()), 1e-4, 100));
+  ASSERT_LE(std::abs(M - predicted), defaults.agreement * predicted);
+  EXPECT_TRUE(learner.converged());
+}
+
+// A step that makes M much worse than the model said shrinks the region to where the parabola
+// through the reference, the model's slope and the measured M has its minimum: a tenth of the
+// step when the measured rise dwarfs the predicted fall, half of it (the classic rule) at most.
+TEST(Mlist, AStepFarWorseThanPredictedShrinksTheRegionMoreThanHalf) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1, 0, 1.0e3}, {9.0, 0.04, 0.3, 2, 1, 0}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-4);
+  const double duration = shaper::design(shaper::ShaperKind::kEi3Hump, 5.0, 0.03).back().time_s;
+  MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+  learner.observe(run(modes, learner.impulses(learner.next()), 1e-4, 100));
+  ASSERT_EQ(learner.step(), MlistStep::kStep);
+  const std::vector<double> best = learner.best(), step = learner.next();
+  double length = 0;
+  for (std::size_t k = 0; k < step.size(); ++k) length += (step[k] - best[k]) * (step[k] - best[k]);
+  length = std::sqrt(length);
+  ASSERT_GT(length, 0);
+  const double M_best = learner.best_M(), predicted = learner.predicted_M();
+  ASSERT_LT(predicted, M_best);
+  // The step's trial measured as the baseline (far worse than the model said): the parabola's
+  // minimum lies below a tenth of the step, so the region is a tenth of it.
+  learner.observe(baseline);
+  EXPECT_NEAR(learner.trust_radius(), 0.1 * length, 1e-9 * length);
+  EXPECT_EQ(learner.best(), best) << "a worse trial never becomes the reference";
+}
+
 }  // namespace mlist_test
 }  // namespace quell::learner

@@ -64,6 +64,10 @@ class ConfigReader {
   void number_rows(std::string_view key, std::vector<std::vector<double>>& rows, std::size_t min_rows,
                    std::size_t max_rows, std::size_t columns, double min, double max, std::string_view unit);
   [[nodiscard]] bool has(std::string_view key) const;
+  // The key is present and holds a string (a key that takes a name or a number reads it as one).
+  [[nodiscard]] bool holds_text(std::string_view key) const;
+  // Where a present key was given, as messages name it: "FILE:LINE", or its "--set KEY=VALUE".
+  [[nodiscard]] std::string origin(std::string_view key) const;
 
   // Throws ConfigError for the first key present in the file that no call above asked for.
   void reject_unknown_keys() const;

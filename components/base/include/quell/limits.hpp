@@ -13,6 +13,7 @@ inline constexpr double kMinSegment_s = 0.01, kMaxSegment_s = 60.0;       // a s
 inline constexpr double kMinRampFraction = 0.01, kMaxRampFraction = 0.5;  // t_a / D of a segment
 inline constexpr double kMaxImpulseTime_s = 10.0;                         // a shaper's last impulse
 inline constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;               // run.trials, --trials: a learner's budget
+inline constexpr double kMinMlistDelay_s = 0.01, kMaxMlistDelay_s = 2.0;  // mlist.max_delay in seconds
 inline constexpr double kMinWindow_s = 0.2, kMaxWindow_s = 10.0;          // run.residual_window_s, quell-learn --window
 inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
 inline constexpr double kMaxImpulseAmplitude = 2.0;      // |amplitude| of one impulse (negative ones allowed)

@@ -39,6 +39,16 @@ using learner::SpectralPeak;
 using learner::UpdateRule;
 using learner::Vector3;
 
+// MLIST's delay budget ([mlist] max_delay): its FIR's last impulse at most `seconds`, or where
+// none is given the duration of the standard shaper `shaper` at the lowest identified mode.
+struct MlistDelay {
+  shaper::ShaperKind shaper = shaper::ShaperKind::kEi3Hump;
+  std::optional<double> seconds;
+  [[nodiscard]] bool is_default() const { return !seconds && shaper == shaper::ShaperKind::kEi3Hump; }
+  // "3hump_ei", or the seconds (the shortest text that reads back exactly), as describe() writes it.
+  [[nodiscard]] std::string text() const;
+};
+
 struct CampaignConfig {
   motion::TrajectorySpec trajectory;
   std::string trajectory_label = "1";  // as given on the command line
@@ -58,7 +68,8 @@ struct CampaignConfig {
   std::array<std::optional<double>, 3> list_initial_a1{}, list_initial_t2_s{};
   ListSettings list;
   uint32_t mlist_trials = 10;  // MLIST's trial budget, its final trial included
-  MlistSettings mlist;         // max_duration_s is set from the identified modes (run_mlist)
+  MlistSettings mlist;         // max_duration_s is set from mlist_delay and the identified modes
+  MlistDelay mlist_delay;      // [mlist] max_delay
   // Mode `given`: the user's shaper per axis (--shaper FILE, shaper.toml).
   std::optional<std::array<shaper::ImpulseSequence, 3>> given_shaper;
 };
@@ -138,7 +149,8 @@ class Campaign {
   [[nodiscard]] const std::optional<SpectralPeak>& elbow_upper_mode() const noexcept { return elbow_upper_mode_; }
   [[nodiscard]] const ResidualWindow& window() const noexcept { return window_; }
   // MLIST's settings for this launch: the configured ones, at most the IDL's MAX_IMPULSES taps,
-  // and D the last impulse time of 3-hump EI at the lowest identified mode (needs run 0).
+  // and D from mlist_delay: its seconds, or its shaper's last impulse time at the lowest
+  // identified mode (needs run 0).
   [[nodiscard]] MlistSettings mlist_settings() const;
   [[nodiscard]] uint32_t tick_count() const noexcept { return tick_count_; }
   // The Trial of run `index`, the `number_in_mode`th of mode `mode` (the baseline: 0), with

@@ -39,7 +39,8 @@ struct MlistSettings {
   std::size_t max_taps = 64;           // impulses at most (Δ grows to fit D); the campaign caps it at the IDL's
   double first_radius = 0.5;           // the trust region after trial 1, × ‖a_1 − a_unshaped‖
   double min_radius = 1e-3;            // a smaller region ends the learning
-  double improvement = 0.01;           // a predicted gain below this (relative) ends the learning
+  double improvement = 0.01;           // a predicted gain below this (relative) ends the learning...
+  double agreement = 0.25;             // ...after a trial measured within this (relative) of its prediction
   double prior_weight = 0.01;          // λ: the baseline's weight against the shaped trials' in g
   int cg_iterations = 300;             // conjugate-gradient iterations of g's normal equations
   std::size_t remembered_trials = 16;  // g from the latest this many trials (memory and time stay bounded)
@@ -61,7 +62,8 @@ class MlistLearner {
   // M (eq. 18) that the model predicts for next().
   [[nodiscard]] double predicted_M() const noexcept { return predicted_M_; }
   [[nodiscard]] double trust_radius() const noexcept { return radius_; }
-  // No step is predicted to gain more than `improvement`, or the trust region has collapsed.
+  // No step is predicted to gain more than `improvement`, or the trust region has collapsed,
+  // and the latest trial's measured M came within `agreement` of its prediction.
   [[nodiscard]] bool converged() const noexcept { return converged_; }
 
   [[nodiscard]] double tap_spacing_s() const noexcept { return static_cast<double>(spacing_ticks_) * dt_; }
@@ -109,6 +111,7 @@ class MlistLearner {
   double best_M_ = 0, predicted_M_ = 0, radius_ = 0;
   MlistStep step_ = MlistStep::kFit;
   bool converged_ = false;
+  bool agreed_ = false;  // the latest trial's M came within `agreement` of its prediction
   std::size_t trials_ = 0;
 };
 
