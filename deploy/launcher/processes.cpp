@@ -182,6 +182,7 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
     flag("--mode", config.mode);
     flag("--trajectory", config.campaign.trajectory_label);
     flag("--shaper", config.shaper_file);
+    flag("--mlist-start", config.mlist_start_file);
     for (const auto& assignment : flags.sets) learner_flags.insert(learner_flags.end(), {"--set", assignment});
     char payload[40];
     std::snprintf(payload, sizeof payload, "%.17g", config.campaign.payload_kg);

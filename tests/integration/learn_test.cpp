@@ -108,6 +108,63 @@ TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
   }
 }
 
+// A warm start (--mlist-start, a launch's shaper.toml): MLIST's first trial runs that FIR (the
+// same grid: the same trajectory and payload), five processes give the single process's digests,
+// and quell-learn, given the same start with the first recording, answers the launch's shapers.
+TEST_F(Learn, AWarmStartRunsItsShaperFirstInEveryDeploymentAndInQuellLearn) {
+  const std::string first = dir + "/first", warm = dir + "/warm", five = dir + "/five";
+  launch(first, {"--trajectory", "1", "--payload", "60", "--mode", "none,mlist", "--trials", "3"});
+  const std::string start = first + "/shaper.toml";
+  const std::vector<std::string> args{"--trajectory", "1", "--payload",     "60", "--mode", "none,mlist",
+                                      "--trials",     "4", "--mlist-start", start};
+  const auto summary = launch(warm, args);
+  std::vector<nlohmann::json> runs{summary["runs"][0]};
+  for (const auto& r : summary["runs"]) {
+    if (r["mode"] == "mlist") runs.push_back(r);
+  }
+  ASSERT_GE(runs.size(), 3U);
+  EXPECT_EQ(runs[1]["mlist"]["step"], "start");
+  const auto stored = nlohmann::json::parse(std::ifstream(first + "/summary.json"));
+  const auto& learned = stored["result"]["shapers"]["mlist"]["shaper"]["theta2"];
+  const auto& ran = runs[1]["shaper"]["theta2"];
+  ASSERT_EQ(ran["A"].size(), learned["A"].size());
+  for (std::size_t k = 0; k < ran["A"].size(); ++k) {
+    EXPECT_NEAR(ran["A"][k].get<double>(), learned["A"][k].get<double>(), 1e-12) << k;
+    EXPECT_NEAR(ran["T"][k].get<double>(), learned["T"][k].get<double>(), 1e-12) << k;
+  }
+  {
+    std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config",  config(),    "--out", five,
+                                  "--deployment",   "processes", "--no-plots"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Child child(argv, {}, five + ".log");
+    ASSERT_EQ(child.wait_for(300s).value_or(-1), 0) << child.log();
+    const auto processes = nlohmann::json::parse(std::ifstream(five + "/summary.json"));
+    ASSERT_EQ(processes["runs"].size(), summary["runs"].size());
+    for (std::size_t k = 0; k < summary["runs"].size(); ++k)
+      EXPECT_EQ(processes["runs"][k]["accel_sha256"], summary["runs"][k]["accel_sha256"]) << "run " << k;
+  }
+  const std::string state = dir + "/state-warm";
+  std::string applied;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    std::vector<std::string> a{"--state", state, "--recording", csv_of(warm, runs[k])};
+    if (k == 0)
+      a.insert(a.end(),
+               {"--config", config(), "--trajectory", "1", "--payload", "60", "--trials", "4", "--mlist-start", start});
+    if (!applied.empty()) a.insert(a.end(), {"--applied", applied});
+    const auto answer = learn(a, "warm" + std::to_string(k));
+    ASSERT_EQ(answer.code, 0) << answer.log;
+    const auto& expect = k + 1 == runs.size() ? runs[k]["shaper"] : runs[k + 1]["shaper"];
+    const auto& got = k + 1 == runs.size() ? answer.json["final"] : answer.json["next"];
+    EXPECT_EQ(got["theta2"]["A"], expect["theta2"]["A"]) << "recording " << k;
+    EXPECT_EQ(got["theta2"]["T"], expect["theta2"]["T"]) << "recording " << k;
+    if (k + 1 == runs.size()) break;
+    applied = answer.json["file"];
+  }
+  // A later recording may not change the state's start.
+  const auto again = learn({"--state", state, "--again", "--mlist-start", first + "/summary.json"}, "again");
+  EXPECT_NE(again.code, 0);
+}
+
 // Each bad input: exit 2, a message naming it, and learning.db byte for byte as it was.
 TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   const std::string out = dir + "/launch";
@@ -126,7 +183,8 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
     styled << "\xEF\xBB\xBFt, ax, ay, az\r\n";
     std::string line;
     for (std::getline(plain, line); std::getline(plain, line);) {
-      for (std::size_t at = line.find(','); at != std::string::npos; at = line.find(',', at + 2)) line.insert(at + 1, " ");
+      for (std::size_t at = line.find(','); at != std::string::npos; at = line.find(',', at + 2))
+        line.insert(at + 1, " ");
       styled << line << "\r\n";
     }
     styled << "\r\n";

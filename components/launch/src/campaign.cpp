@@ -457,6 +457,7 @@ MlistSettings Campaign::mlist_settings() const {
 void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
                          const RunObserver& on_run, const std::vector<RunRecord>& history) {
   MlistLearner learner(baseline_nu_, config_.dt_s, window_, mlist_settings());
+  if (config_.mlist_start) learner.start_from(*config_.mlist_start);
   for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
     // The last trial runs the best measured shaper (M_mlist is measured there); a budget of one
     // trial is the fit's.

@@ -110,6 +110,8 @@ LaunchConfig load_launch_config(const std::string& path, const std::vector<std::
   r.number("list.improvement", c.campaign.list.improvement, 0, 0.5, "");
   r.number("list.t2_band", c.campaign.list.t2_band, 0.05, 0.9, "");
   read_mlist_delay(r, c.campaign.mlist_delay);
+  std::string start;
+  r.text("mlist.start", start, 4096);
   r.boolean("report.plots", c.plots);
   r.reject_unknown_keys();
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
@@ -127,6 +129,7 @@ LaunchConfig load_launch_config(const std::string& path, const std::vector<std::
   // system's, not the user's).
   c.out_dir = c.out_dir.empty() ? (std::filesystem::current_path() / "out").string() : relative(c.out_dir);
   c.shaper_file = shaper.empty() ? "" : relative(shaper);
+  c.mlist_start_file = start.empty() ? "" : relative(start);
   return c;
 }
 
@@ -157,6 +160,28 @@ motion::TrajectorySpec resolve_trajectory(const std::string& which) {
   return motion::load_trajectory_file(which, limits);
 }
 
+shaper::ImpulseSequence read_mlist_start(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw ConfigError("--mlist-start (mlist.start): " + path + " is not a file (a launch's shaper.toml)");
+  const shaper::ShaperFile file = shaper::read_shaper_file(path);
+  std::optional<shaper::ImpulseSequence> fir;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& axis = file.axes[i];
+    if (axis.size() == 1 && axis[0].amplitude == 1 && axis[0].time_s == 0) continue;  // unshaped
+    for (std::size_t k = 0; k < axis.size(); ++k) {
+      if (axis[k].amplitude < 0)
+        throw ConfigError("--mlist-start: " + path + ": " + std::string(motion::kAxisNames[i]) + ".amplitude[" +
+                          std::to_string(k) + "] is negative; MLIST's shaper is non-negative");
+    }
+    if (fir && *fir != axis)
+      throw ConfigError("--mlist-start: " + path + ": the axes hold different shapers; MLIST starts from one shaper, " +
+                        "the same on every axis it shapes (a launch's shaper.toml of mode mlist)");
+    fir = axis;
+  }
+  if (!fir) throw ConfigError("--mlist-start: " + path + ": every axis is unshaped; there is no shaper to start from");
+  return *fir;
+}
+
 void finalise(LaunchConfig& c) {
   if (c.campaign.deployment != "processes" && c.campaign.deployment != "single" && c.campaign.deployment != "netns") {
     throw ConfigError("--deployment: '" + c.campaign.deployment + "' is not one of processes, single, netns");
@@ -181,6 +206,12 @@ void finalise(LaunchConfig& c) {
     if (!given) c.campaign.modes.emplace_back("given");
   } else if (given) {
     throw ConfigError("--mode given runs the shaper of --shaper FILE (run.shaper), and none was given");
+  }
+  c.campaign.mlist_start.reset();
+  if (!c.mlist_start_file.empty()) {
+    if (std::find(c.campaign.modes.begin(), c.campaign.modes.end(), "mlist") == c.campaign.modes.end())
+      throw ConfigError("--mlist-start (mlist.start): MLIST does not run in this launch (--mode " + c.mode + ")");
+    c.campaign.mlist_start = read_mlist_start(c.mlist_start_file);
   }
   c.campaign.list_trials = c.campaign.mlist_trials = static_cast<uint32_t>(c.list_trials);
   c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
@@ -216,6 +247,9 @@ void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_flag("--print-config", f.print_config, "print the launch these flags resolve to, and run nothing");
   app.add_flag("--overwrite", f.overwrite, "replace the finished launch in the output folder (else refused)");
   app.add_option("--shaper", f.shaper, "run the shaper of FILE (shaper.toml) as mode given: run.shaper");
+  app.add_option(
+      "--mlist-start", f.mlist_start,
+      "MLIST's first trial runs the shaper of FILE (a launch's shaper.toml) instead of the fit: mlist.start");
   app.add_flag("--plots,!--no-plots", f.plots, "draw the report (PNG plots, report.md) after the launch: report.plots");
 }
 
@@ -284,6 +318,14 @@ std::string describe(const LaunchConfig& c) {
     sha.update(shaper::shaper_file_text(impulses));
     line("given shaper sha256", sha.hex());
   }
+  // Only when given, as the given shaper: the warm start's impulses.
+  if (k.mlist_start) {
+    shaper::ShaperFile impulses;
+    impulses.axes = {*k.mlist_start, *k.mlist_start, *k.mlist_start};
+    Sha256 sha;
+    sha.update(shaper::shaper_file_text(impulses));
+    line("mlist start sha256", sha.hex());
+  }
   return d;
 }
 
@@ -310,6 +352,7 @@ std::string flags_to_json(const LaunchConfig& c, const LaunchFlags& f) {
                       {"trials", c.list_trials},
                       {"deployment", c.campaign.deployment},
                       {"shaper", absolute(c.shaper_file)},
+                      {"mlist_start", absolute(c.mlist_start_file)},
                       {"set", f.sets}};
   return j.dump();
 }
@@ -322,7 +365,7 @@ namespace {
 StoredLaunch resumed_flags(const LaunchFlags& given, LaunchFlags& f) {
   // Everything but the placement comes from the interrupted launch.
   if (!given.config_file.empty() || !given.mode.empty() || !given.trajectory.empty() || given.payload || given.seed ||
-      given.trials || !given.shaper.empty() || !given.sets.empty() ||
+      given.trials || !given.shaper.empty() || !given.mlist_start.empty() || !given.sets.empty() ||
       (!given.out.empty() && given.out != given.resume)) {
     throw ConfigError("--resume DIR continues a launch as it was started: only --deployment may be given with it");
   }
@@ -343,6 +386,7 @@ StoredLaunch resumed_flags(const LaunchFlags& given, LaunchFlags& f) {
     f.seed = j.at("seed").get<int64_t>();
     f.trials = j.at("trials").get<int64_t>();
     f.shaper = j.value("shaper", std::string());
+    f.mlist_start = j.value("mlist_start", std::string());
     f.sets = j.value("set", std::vector<std::string>());
     if (f.deployment.empty()) f.deployment = j.at("deployment").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
@@ -358,6 +402,7 @@ void apply_flags(LaunchConfig& config, const LaunchFlags& f, const LaunchFlags& 
   if (!f.mode.empty()) config.mode = f.mode;
   if (!f.trajectory.empty()) config.campaign.trajectory_label = f.trajectory;
   if (!f.shaper.empty()) config.shaper_file = f.shaper;
+  if (!f.mlist_start.empty()) config.mlist_start_file = f.mlist_start;
   if (!f.deployment.empty()) config.campaign.deployment = f.deployment;
   if (given.plots != 0) config.plots = given.plots > 0;
   if (!given.external.empty()) config.external_list = given.external;
@@ -452,6 +497,7 @@ std::string config_text(const LaunchConfig& c) {
   out += "domain = " + std::to_string(c.domain) + "\n";
   out += "external = " + c.external_list + "\n";
   out += "shaper = " + c.shaper_file + "\n";
+  out += "mlist start = " + c.mlist_start_file + "\n";
   return out + c.description;
 }
 

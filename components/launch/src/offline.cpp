@@ -31,8 +31,18 @@ struct StateConfig {
   std::optional<double> motion_end_s;  // a machine of the user's
   double window_s = 1.5, dt_s = 0;
   uint32_t tick_count = 0;
-  nlohmann::json launch;  // Quell's robot: the flags of the launch whose geometry it uses
+  nlohmann::json launch;                               // Quell's robot: the flags of the launch whose geometry it uses
+  std::optional<shaper::ImpulseSequence> mlist_start;  // --mlist-start's FIR
 };
+
+nlohmann::json impulses_json(const shaper::ImpulseSequence& seq) {
+  nlohmann::json A = nlohmann::json::array(), T = nlohmann::json::array();
+  for (const auto& imp : seq) {
+    A.push_back(imp.amplitude);
+    T.push_back(imp.time_s);
+  }
+  return {{"A", A}, {"T", T}};
+}
 
 LaunchFlags flags_from(const nlohmann::json& j) {
   LaunchFlags f;
@@ -76,6 +86,7 @@ Campaign campaign_of(const StateConfig& s, const std::string& default_config) {
   }
   cc.modes = {s.mode};
   cc.list_trials = cc.mlist_trials = static_cast<uint32_t>(s.trials);
+  cc.mlist_start = s.mlist_start;
   if (!s.motion_end_s) return Campaign(cc);
   MachineGeometry machine;
   machine.window = {*s.motion_end_s, s.window_s};
@@ -85,6 +96,8 @@ Campaign campaign_of(const StateConfig& s, const std::string& default_config) {
 
 std::string describe(const StateConfig& s) {
   std::string d = "quell-learn\nmode = " + s.mode + "\ntrials = " + std::to_string(s.trials) + "\n";
+  // Only when given, so that the states made without one keep their fingerprints.
+  if (s.mlist_start) d += "mlist_start = " + impulses_json(*s.mlist_start).dump() + "\n";
   if (s.motion_end_s) {
     char b[160];
     std::snprintf(b, sizeof b, "motion_end_s = %.17g\nwindow_s = %.17g\ndt_s = %.17g\ntick_count = %u\n",
@@ -96,6 +109,7 @@ std::string describe(const StateConfig& s) {
 
 nlohmann::json state_json(const StateConfig& s) {
   nlohmann::json j = {{"tool", "quell-learn"}, {"mode", s.mode}, {"trials", s.trials}};
+  if (s.mlist_start) j["mlist_start"] = impulses_json(*s.mlist_start);
   if (s.motion_end_s) {
     j["motion_end_s"] = *s.motion_end_s;
     j["window_s"] = s.window_s;
@@ -113,6 +127,16 @@ StateConfig state_from(const std::string& flags) {
   StateConfig s;
   s.mode = j.at("mode").get<std::string>();
   s.trials = j.at("trials").get<int64_t>();
+  if (j.contains("mlist_start")) {
+    const auto A = j.at("mlist_start").at("A").get<std::vector<double>>();
+    const auto T = j.at("mlist_start").at("T").get<std::vector<double>>();
+    if (A.size() != T.size())
+      throw ConfigError("its mlist_start has " + std::to_string(A.size()) + " amplitudes and " +
+                        std::to_string(T.size()) + " times");
+    shaper::ImpulseSequence seq;
+    for (std::size_t k = 0; k < A.size(); ++k) seq.push_back({A[k], T[k]});
+    s.mlist_start = seq;
+  }
   if (j.contains("motion_end_s")) {
     s.motion_end_s = j.at("motion_end_s").get<double>();
     s.window_s = j.at("window_s").get<double>();
@@ -183,6 +207,8 @@ void check_same_configuration(const OfflineRequest& req, const StateConfig& stat
   if (given("--mode") && req.mode != state.mode) refuse("--mode " + req.mode, "--mode " + state.mode);
   if (req.trials && *req.trials != state.trials)
     refuse("--trials " + std::to_string(*req.trials), "--trials " + std::to_string(state.trials));
+  if (given("--mlist-start") && (!state.mlist_start || read_mlist_start(req.mlist_start) != *state.mlist_start))
+    refuse("--mlist-start " + req.mlist_start, state.mlist_start ? "another warm start" : "no warm start");
   if (state.motion_end_s) {
     if (given("--window") && std::abs(req.window_s - state.window_s) > 1e-12)
       refuse("--window", "--window " + number_text(state.window_s));
@@ -248,6 +274,10 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
       throw ConfigError("--window: Quell's robot's window is its launch's run.residual_window_s (--set it)");
     state.mode = req.mode;
     state.trials = req.trials.value_or(kMachineTrials);
+    if (!req.mlist_start.empty()) {
+      if (req.mode != "mlist") throw ConfigError("--mlist-start: MLIST's warm start, and --mode is " + req.mode);
+      state.mlist_start = read_mlist_start(req.mlist_start);
+    }
     if (req.motion_end_s) {
       state.motion_end_s = *req.motion_end_s - rec.t0_s;  // from the first sample
       state.window_s = req.window_s;

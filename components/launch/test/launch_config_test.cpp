@@ -66,7 +66,7 @@ TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   const std::map<std::string, std::string> key_of{
       {"--out", "out"},           {"--mode", "mode"},   {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
       {"--trials", "trials"},     {"--seed", "seed"},   {"--deployment", "deployment"}, {"--secure", "secure"},
-      {"--external", "external"}, {"--plots", "plots"}, {"--shaper", "shaper"}};
+      {"--external", "external"}, {"--plots", "plots"}, {"--shaper", "shaper"},         {"--mlist-start", "start"}};
   std::ifstream in(QUELL_DEFAULT_CONFIG);
   const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CLI::App app;
@@ -311,6 +311,37 @@ TEST(LaunchConfig, MlistsDelayBudgetIsAShapersNameOrSeconds) {
   f.sets = {"mlist.max_delay=fast"};
   EXPECT_NE(error_of(f).find("--set mlist.max_delay=fast: mlist.max_delay = \"fast\""), std::string::npos)
       << error_of(f);
+}
+
+// --mlist-start FILE (mlist.start): one non-negative FIR, the same on every shaped axis, with
+// MLIST in the launch; the start is in the fingerprint and what --resume stores.
+TEST(LaunchConfig, AWarmStartIsOneNonNegativeShaperForMlist) {
+  const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
+  const std::string good =
+      write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\namplitude = [1]\ntime_s = [0]\n");
+  LaunchFlags f;
+  f.mlist_start = good;
+  const auto warm = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  ASSERT_TRUE(warm.campaign.mlist_start);
+  EXPECT_EQ(*warm.campaign.mlist_start, (shaper::ImpulseSequence{{0.5, 0.0}, {0.5, 0.1}}));
+  EXPECT_NE(warm.description.find("mlist start sha256 = "), std::string::npos);
+  EXPECT_NE(warm.fingerprint, resolve_launch({}, QUELL_DEFAULT_CONFIG).fingerprint);
+  // (write() gives each file a fresh test folder: one file at a time.)
+  const std::string one = "amplitude = [1]\ntime_s = [0]\n";
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"", "is not a file"},
+           {"[theta1]\n" + fir + "[theta2]\namplitude = [0.6, 0.4]\ntime_s = [0, 0.1]\n[theta3]\n" + one,
+            "the axes hold different shapers"},
+           {"[theta1]\namplitude = [1.2, -0.2]\ntime_s = [0, 0.1]\n[theta2]\n" + one + "[theta3]\n" + one,
+            "theta1.amplitude[1] is negative; MLIST's shaper is non-negative"},
+           {"[theta1]\n" + one + "[theta2]\n" + one + "[theta3]\n" + one, "every axis is unshaped"}}) {
+    f.mlist_start = write("bad-start.toml", text);
+    if (text.empty()) std::filesystem::remove(f.mlist_start);
+    EXPECT_NE(error_of(f).find(message), std::string::npos) << text << " -> " << error_of(f);
+  }
+  f.mlist_start = write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\n" + one);
+  f.mode = "none,zv";
+  EXPECT_EQ(error_of(f), "--mlist-start (mlist.start): MLIST does not run in this launch (--mode none,zv)");
 }
 
 }  // namespace

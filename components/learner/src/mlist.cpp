@@ -12,7 +12,7 @@ namespace quell::learner {
 
 namespace {
 constexpr std::pair<MlistStep, const char*> kStepNames[] = {
-    {MlistStep::kFit, "fit"}, {MlistStep::kStep, "step"}, {MlistStep::kBest, "best"}};
+    {MlistStep::kFit, "fit"}, {MlistStep::kStart, "start"}, {MlistStep::kStep, "step"}, {MlistStep::kBest, "best"}};
 
 // Amplitudes below this are dropped (and the rest renormalised): the shaper node sums only the
 // impulses that matter, and SLSQP leaves bound-active taps at rounding-level values.
@@ -314,6 +314,42 @@ void MlistLearner::propose() {
   // `agreement` of its prediction: a contradicted model's "no gain left" says little.
   converged_ =
       trials_ > 0 && agreed_ && (M_ref_ - predicted < settings_.improvement * M_ref_ || radius_ < settings_.min_radius);
+}
+
+void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
+  if (trials_ > 0) throw std::invalid_argument("MLIST: a warm start is its first trial; this learner has observed one");
+  if (fir.empty()) throw std::invalid_argument("MLIST: a warm start needs at least one impulse");
+  double sum = 0;
+  for (const auto& imp : fir) {
+    if (!std::isfinite(imp.amplitude) || imp.amplitude < 0 || !std::isfinite(imp.time_s) || imp.time_s < 0)
+      throw std::invalid_argument(
+          "MLIST: a warm start's impulses must be non-negative at non-negative times (its shaper family's)");
+    sum += imp.amplitude;
+  }
+  if (std::abs(sum - 1) > 1e-9) throw std::invalid_argument("MLIST: a warm start's amplitudes must sum to 1");
+  std::vector<double> a(taps_, 0.0);
+  const double spacing = tap_spacing_s();
+  for (const auto& imp : fir) {
+    const double x = imp.time_s / spacing;
+    const auto k = static_cast<std::size_t>(std::floor(x));
+    if (k + 1 >= taps_) {
+      a[taps_ - 1] += imp.amplitude;
+      continue;
+    }
+    const double f = x - static_cast<double>(k);
+    a[k] += (1 - f) * imp.amplitude;
+    a[k + 1] += f * imp.amplitude;
+  }
+  double kept = 0;
+  for (double& v : a) {
+    v = v < kTapFloor ? 0.0 : v;
+    kept += v;
+  }
+  for (double& v : a) v /= kept;
+  next_ = a;
+  const Eigen::Map<const Eigen::VectorXd> av(next_.data(), static_cast<Eigen::Index>(taps_));
+  predicted_M_ = M_of(L_ * av);
+  step_ = MlistStep::kStart;
 }
 
 double MlistLearner::observe(const Signals& nu) {

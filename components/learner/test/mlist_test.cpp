@@ -400,5 +400,43 @@ TEST(Mlist, AStepFarWorseThanPredictedShrinksTheRegionMoreThanHalf) {
   EXPECT_EQ(learner.best(), best) << "a worse trial never becomes the reference";
 }
 
+// A warm start: the first trial is the given FIR on the learner's grid. Impulses on the grid
+// stay as they are, one between two taps is split between them (keeping its amplitude and its
+// mean time), one past the last tap lands on it; the model's prediction is of that FIR; bad
+// starts are refused and change nothing.
+TEST(Mlist, AWarmStartRunsTheGivenFirOnTheGrid) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  MlistLearner learner(baseline, kDt, kWindow, settings(0.1));
+  const double d = learner.tap_spacing_s();
+  ASSERT_EQ(d, 0.005);
+  const std::vector<double> fit = learner.next();
+  EXPECT_THROW(learner.start_from({{0.6, 0.0}, {-0.1, 0.01}, {0.5, 0.02}}), std::invalid_argument);
+  EXPECT_THROW(learner.start_from({{0.6, 0.0}, {0.3, 0.01}}), std::invalid_argument);
+  EXPECT_THROW(learner.start_from({}), std::invalid_argument);
+  EXPECT_EQ(learner.next(), fit) << "a refused start changes nothing";
+  EXPECT_EQ(learner.step(), MlistStep::kFit);
+  learner.start_from({{0.5, 0.0}, {0.2, 0.0125}, {0.3, 0.5}});
+  EXPECT_EQ(learner.step(), MlistStep::kStart);
+  const auto& a = learner.next();
+  ASSERT_EQ(a.size(), learner.tap_count());
+  EXPECT_DOUBLE_EQ(a[0], 0.5);
+  EXPECT_DOUBLE_EQ(a[2], 0.1);  // 12.5 ms: half at 10 ms, half at 15 ms
+  EXPECT_DOUBLE_EQ(a[3], 0.1);
+  EXPECT_DOUBLE_EQ(a.back(), 0.3) << "past the budget: on the last tap";
+  double sum = 0, mean = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    sum += a[k];
+    mean += a[k] * static_cast<double>(k) * d;
+  }
+  EXPECT_NEAR(sum, 1, 1e-15);
+  EXPECT_NEAR(mean, 0.2 * 0.0125 + 0.3 * 0.1, 1e-15);
+  const double predicted = learner.predicted_M();
+  const double M = learner.observe(run(modes, learner.impulses(a)));
+  EXPECT_NEAR(M, predicted, 1e-9 * M) << "the prediction is the start's, exact on a linear machine";
+  EXPECT_THROW(learner.start_from({{1.0, 0.0}}), std::invalid_argument) << "only before the first trial";
+  EXPECT_EQ(learner.step(), MlistStep::kStep);
+}
+
 }  // namespace mlist_test
 }  // namespace quell::learner

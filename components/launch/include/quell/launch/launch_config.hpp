@@ -22,12 +22,13 @@ struct LaunchConfig {
   int64_t stall_timeout_ms = 1000;
   int64_t list_trials = 10;
   bool secure = false;
-  std::string plant_config;  // path of plant.toml ("" = built-in defaults)
-  std::string servo_config;  // servo.toml
-  std::string accel_config;  // accel.toml
-  std::string shaper_file;   // run.shaper, --shaper: the shaper mode `given` runs ("" = none)
-  bool resume = false;       // continue the launch in out_dir (learning.db)
-  bool plots = true;         // draw the report (deploy/report) when the launch ends
+  std::string plant_config;      // path of plant.toml ("" = built-in defaults)
+  std::string servo_config;      // servo.toml
+  std::string accel_config;      // accel.toml
+  std::string shaper_file;       // run.shaper, --shaper: the shaper mode `given` runs ("" = none)
+  std::string mlist_start_file;  // mlist.start, --mlist-start: MLIST's warm start ("" = the fit)
+  bool resume = false;           // continue the launch in out_dir (learning.db)
+  bool plots = true;             // draw the report (deploy/report) when the launch ends
   // --deployment processes: components something outside plays (a real sensor, another
   // DDS vendor's program), which the launcher does not start. Not part of the fingerprint.
   std::vector<std::string> external;
@@ -61,6 +62,7 @@ struct LaunchFlags {
   std::string resume;             // DIR of an interrupted launch: continue it (only --deployment may change)
   std::string external;           // --external: comma list (run.external)
   std::string shaper;             // --shaper FILE (run.shaper): run that shaper.toml as mode given
+  std::string mlist_start;        // --mlist-start FILE (mlist.start): MLIST's first trial runs its FIR
   std::vector<std::string> sets;  // --set KEY=VALUE: a key of the launch file (the flags still win)
   bool print_config = false;      // --print-config: print the resolved launch, run nothing
   bool overwrite = false;         // --overwrite: replace a finished launch in the output folder
@@ -79,6 +81,10 @@ LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default
 // so on stderr. (A resumed launch was checked by resolve_launch.)
 // Throws ConfigError naming the problem (nothing is changed then).
 void check_output_folder(const LaunchConfig& config, bool overwrite = false);
+
+// MLIST's warm start from a shaper file (--mlist-start): its one FIR, the same on every axis it
+// shapes, non-negative; a ConfigError naming the file and the problem otherwise.
+shaper::ImpulseSequence read_mlist_start(const std::string& path);
 
 // What --print-config prints: the resolved launch, one `key = value` per line, its placement
 // (out, deployment, domain, external) first, then what fixes its results (the fingerprint's).

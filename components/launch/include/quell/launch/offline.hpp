@@ -37,7 +37,7 @@ Recording read_recording(const std::string& path);
 
 // quell-learn's flags that configure a state (its first recording's call): the state's own,
 // and those that choose the launch of Quell's robot, each with its key in the stored launch.
-inline constexpr const char* kStateFlags[] = {"--mode", "--trials", "--motion-end", "--window"};
+inline constexpr const char* kStateFlags[] = {"--mode", "--trials", "--motion-end", "--window", "--mlist-start"};
 struct LaunchFlagKey {
   const char* flag;
   const char* key;
@@ -68,6 +68,8 @@ struct OfflineRequest {
   // residual window after it [s]; the sensor's axes are the machine's.
   std::optional<double> motion_end_s;
   double window_s = 1.5;
+  // MLIST's warm start: a shaper.toml whose FIR its first trial proposes instead of the fit.
+  std::string mlist_start;
   // Else Quell's robot, as the launch these flags resolve to runs it (its trajectory, robot and
   // window): the way to replay a simulated launch's CSVs.
   LaunchFlags launch;

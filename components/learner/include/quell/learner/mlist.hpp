@@ -47,7 +47,7 @@ struct MlistSettings {
 };
 
 // How an MLIST trial's shaper was found.
-enum class MlistStep { kFit, kStep, kBest };
+enum class MlistStep { kFit, kStart, kStep, kBest };
 const char* mlist_step_name(MlistStep step);
 MlistStep parse_mlist_step(const std::string& name);  // throws std::invalid_argument
 
@@ -71,6 +71,13 @@ class MlistLearner {
   // The impulses of amplitudes `a` (one per tap, as next() and best() give them): tap 0, at 0,
   // whatever it carries (a shaper's first impulse is at 0), then the taps that carry any.
   [[nodiscard]] shaper::ImpulseSequence impulses(const std::vector<double>& a) const;
+
+  // A warm start: the first trial runs `fir` (a shaper learned before, for another payload or a
+  // similar move) in place of the fit. Its impulses are put on this learner's grid, each split
+  // between the two taps around its time (keeping its amplitude and its mean time), one later
+  // than the last tap on the last. Only before the first trial; `fir` must be non-negative and
+  // sum to 1 (std::invalid_argument, nothing changed, otherwise).
+  void start_from(const shaper::ImpulseSequence& fir);
 
   // The measured ν (whole record, as long as the baseline's, finite) of a trial run with
   // next(); computes the next proposal. Returns that trial's M. A record that is not the

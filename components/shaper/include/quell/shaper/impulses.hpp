@@ -20,6 +20,7 @@ namespace quell::shaper {
 struct Impulse {
   double amplitude;  // A_i [1]
   double time_s;     // T_i [s]
+  friend bool operator==(const Impulse&, const Impulse&) = default;
 };
 using ImpulseSequence = std::vector<Impulse>;
 
