@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
                  "first recording: the residual window after it [s] (" + quell::number_text(req.window_s) + ")")
       ->transform(quell::decimal_number());
   app.add_option("--mlist-start", req.mlist_start,
-                 "first recording: MLIST's first proposal is the shaper of FILE (a shaper.toml of mode mlist, learned "
-                 "before) instead of the fit");
+                 "first recording: MLIST's first proposal is the shaper of FILE (a shaper.toml of one non-negative FIR "
+                 "on every shaped axis, as MLIST learns them) instead of the fit");
   app.add_option("--config", req.launch.config_file, "without --motion-end: Quell's robot as this launch file runs it");
   app.add_option("--trajectory", req.launch.trajectory, "without --motion-end: the launch's trajectory");
   app.add_option_function<double>(

@@ -150,6 +150,7 @@ TEST_F(Learn, AWarmStartRunsItsShaperFirstInEveryDeploymentAndInQuellLearn) {
     if (k == 0)
       a.insert(a.end(),
                {"--config", config(), "--trajectory", "1", "--payload", "60", "--trials", "4", "--mlist-start", start});
+    if (k == 1) a.insert(a.end(), {"--mlist-start", start});  // the state's own start, given again: accepted
     if (!applied.empty()) a.insert(a.end(), {"--applied", applied});
     const auto answer = learn(a, "warm" + std::to_string(k));
     ASSERT_EQ(answer.code, 0) << answer.log;
@@ -160,9 +161,21 @@ TEST_F(Learn, AWarmStartRunsItsShaperFirstInEveryDeploymentAndInQuellLearn) {
     if (k + 1 == runs.size()) break;
     applied = answer.json["file"];
   }
-  // A later recording may not change the state's start.
-  const auto again = learn({"--state", state, "--again", "--mlist-start", first + "/summary.json"}, "again");
-  EXPECT_NE(again.code, 0);
+  // A later recording may not change the state's start: refused by name, the state untouched.
+  const std::string other = dir + "/other.toml";
+  std::ofstream(other) << "[theta1]\namplitude = [1]\ntime_s = [0]\n[theta2]\namplitude = [0.5, 0.5]\ntime_s = [0, "
+                          "0.1]\n[theta3]\namplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
+  const auto read_db = [&] {
+    std::ifstream in(state + "/learning.db", std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string before = read_db();
+  const auto changed = learn({"--state", state, "--recording", csv_of(warm, runs[1]), "--mlist-start", other}, "other");
+  EXPECT_EQ(changed.code, 2) << changed.log;
+  EXPECT_NE(changed.log.find("--mlist-start " + other + ": " + state + " was made with another warm start"),
+            std::string::npos)
+      << changed.log;
+  EXPECT_EQ(read_db(), before);
 }
 
 // Each bad input: exit 2, a message naming it, and learning.db byte for byte as it was.

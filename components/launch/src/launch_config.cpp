@@ -168,11 +168,8 @@ shaper::ImpulseSequence read_mlist_start(const std::string& path) {
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& axis = file.axes[i];
     if (axis.size() == 1 && axis[0].amplitude == 1 && axis[0].time_s == 0) continue;  // unshaped
-    for (std::size_t k = 0; k < axis.size(); ++k) {
-      if (axis[k].amplitude < 0)
-        throw ConfigError("--mlist-start: " + path + ": " + std::string(motion::kAxisNames[i]) + ".amplitude[" +
-                          std::to_string(k) + "] is negative; MLIST's shaper is non-negative");
-    }
+    if (const auto why = shaper::invalid_reason(axis, motion::kAxisNames[i], shaper::ImpulseRule{.non_negative = true}))
+      throw ConfigError("--mlist-start: " + path + ": " + *why + " (MLIST's shaper is non-negative)");
     if (fir && *fir != axis)
       throw ConfigError("--mlist-start: " + path + ": the axes hold different shapers; MLIST starts from one shaper, " +
                         "the same on every axis it shapes (a launch's shaper.toml of mode mlist)");
@@ -311,21 +308,16 @@ std::string describe(const LaunchConfig& c) {
   line("accel file sha256", file_digest(c.accel_config));
   // Only when given (the fingerprints of launches without one stay as they were): the impulses
   // themselves, whatever the file's comments or provenance say.
-  if (k.given_shaper) {
+  auto impulses_sha = [](const std::array<shaper::ImpulseSequence, 3>& axes) {
     shaper::ShaperFile impulses;
-    impulses.axes = *k.given_shaper;
+    impulses.axes = axes;
     Sha256 sha;
     sha.update(shaper::shaper_file_text(impulses));
-    line("given shaper sha256", sha.hex());
-  }
+    return sha.hex();
+  };
+  if (k.given_shaper) line("given shaper sha256", impulses_sha(*k.given_shaper));
   // Only when given, as the given shaper: the warm start's impulses.
-  if (k.mlist_start) {
-    shaper::ShaperFile impulses;
-    impulses.axes = {*k.mlist_start, *k.mlist_start, *k.mlist_start};
-    Sha256 sha;
-    sha.update(shaper::shaper_file_text(impulses));
-    line("mlist start sha256", sha.hex());
-  }
+  if (k.mlist_start) line("mlist start sha256", impulses_sha({*k.mlist_start, *k.mlist_start, *k.mlist_start}));
   return d;
 }
 
@@ -497,7 +489,7 @@ std::string config_text(const LaunchConfig& c) {
   out += "domain = " + std::to_string(c.domain) + "\n";
   out += "external = " + c.external_list + "\n";
   out += "shaper = " + c.shaper_file + "\n";
-  out += "mlist start = " + c.mlist_start_file + "\n";
+  out += "mlist.start = " + c.mlist_start_file + "\n";
   return out + c.description;
 }
 

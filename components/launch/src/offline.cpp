@@ -135,6 +135,8 @@ StateConfig state_from(const std::string& flags) {
                         std::to_string(T.size()) + " times");
     shaper::ImpulseSequence seq;
     for (std::size_t k = 0; k < A.size(); ++k) seq.push_back({A[k], T[k]});
+    if (const auto why = shaper::invalid_reason(seq, "mlist_start", shaper::ImpulseRule{.non_negative = true}))
+      throw ConfigError("its " + *why);
     s.mlist_start = seq;
   }
   if (j.contains("motion_end_s")) {
@@ -294,7 +296,14 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
       }
     } else {
       state.launch = flags_json(req.launch);
-      if (!req.trials) state.trials = resolve_launch(req.launch, default_config).list_trials;
+      const LaunchConfig launch = resolve_launch(req.launch, default_config);
+      if (!req.trials) state.trials = launch.list_trials;
+      // The launch file's own warm start (mlist.start), kept in the state as --mlist-start's is:
+      // a later call replays the same start whatever the file holds by then.
+      if (req.mlist_start.empty() && launch.campaign.mlist_start) {
+        if (req.mode != "mlist") throw ConfigError("mlist.start: MLIST's warm start, and --mode is " + req.mode);
+        state.mlist_start = launch.campaign.mlist_start;
+      }
     }
     if (applied) {
       for (int i = 0; i < 3; ++i) {

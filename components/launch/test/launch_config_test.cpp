@@ -314,7 +314,7 @@ TEST(LaunchConfig, MlistsDelayBudgetIsAShapersNameOrSeconds) {
 }
 
 // --mlist-start FILE (mlist.start): one non-negative FIR, the same on every shaped axis, with
-// MLIST in the launch; the start is in the fingerprint and what --resume stores.
+// MLIST in the launch; the start is in the fingerprint.
 TEST(LaunchConfig, AWarmStartIsOneNonNegativeShaperForMlist) {
   const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
   const std::string good =
@@ -333,7 +333,7 @@ TEST(LaunchConfig, AWarmStartIsOneNonNegativeShaperForMlist) {
            {"[theta1]\n" + fir + "[theta2]\namplitude = [0.6, 0.4]\ntime_s = [0, 0.1]\n[theta3]\n" + one,
             "the axes hold different shapers"},
            {"[theta1]\namplitude = [1.2, -0.2]\ntime_s = [0, 0.1]\n[theta2]\n" + one + "[theta3]\n" + one,
-            "theta1.amplitude[1] is negative; MLIST's shaper is non-negative"},
+            "theta1.amplitude[1] = -0.2: MLIST's FIR has no negative impulse (MLIST's shaper is non-negative)"},
            {"[theta1]\n" + one + "[theta2]\n" + one + "[theta3]\n" + one, "every axis is unshaped"}}) {
     f.mlist_start = write("bad-start.toml", text);
     if (text.empty()) std::filesystem::remove(f.mlist_start);

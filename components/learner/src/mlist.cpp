@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "quell/limits.hpp"
+
 namespace quell::learner {
 
 namespace {
@@ -104,7 +106,9 @@ MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const Residu
   if (!(settings_.prior_weight > 0) || settings_.cg_iterations < 1 || settings_.remembered_trials < 1 ||
       !(settings_.first_radius > 0) || !(settings_.min_radius > 0) || !(settings_.improvement >= 0) ||
       !(settings_.agreement >= 0))
-    throw std::invalid_argument("MLIST: the prior weight, iterations, remembered trials and radii must be positive");
+    throw std::invalid_argument(
+        "MLIST: the prior weight, iterations, remembered trials and radii must be positive, the improvement and "
+        "agreement not negative");
   const std::size_t size = baseline_nu[0].size();
   const auto [first, last] = window_samples(size, dt_s, window);
   first_ = first;
@@ -326,16 +330,17 @@ void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
           "MLIST: a warm start's impulses must be non-negative at non-negative times (its shaper family's)");
     sum += imp.amplitude;
   }
-  if (std::abs(sum - 1) > 1e-9) throw std::invalid_argument("MLIST: a warm start's amplitudes must sum to 1");
+  if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
+    throw std::invalid_argument("MLIST: a warm start's amplitudes must sum to 1");
   std::vector<double> a(taps_, 0.0);
   const double spacing = tap_spacing_s();
   for (const auto& imp : fir) {
     const double x = imp.time_s / spacing;
-    const auto k = static_cast<std::size_t>(std::floor(x));
-    if (k + 1 >= taps_) {
+    if (x >= static_cast<double>(taps_ - 1)) {  // at or past the last tap (and no cast of a huge x)
       a[taps_ - 1] += imp.amplitude;
       continue;
     }
+    const auto k = static_cast<std::size_t>(std::floor(x));
     const double f = x - static_cast<double>(k);
     a[k] += (1 - f) * imp.amplitude;
     a[k + 1] += f * imp.amplitude;
@@ -345,6 +350,7 @@ void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
     v = v < kTapFloor ? 0.0 : v;
     kept += v;
   }
+  if (!(kept > 0)) throw std::invalid_argument("MLIST: a warm start's impulses are all below the tap floor");
   for (double& v : a) v /= kept;
   next_ = a;
   const Eigen::Map<const Eigen::VectorXd> av(next_.data(), static_cast<Eigen::Index>(taps_));

@@ -232,11 +232,16 @@ TEST(Mlist, BadInputIsRefusedByNameAndChangesNothing) {
   MlistSettings no_prior = settings(0.3);
   no_prior.prior_weight = 0;
   EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_prior); }),
-            "MLIST: the prior weight, iterations, remembered trials and radii must be positive");
+            "MLIST: the prior weight, iterations, remembered trials and radii must be positive, the improvement and "
+            "agreement not negative");
+  MlistSettings contrary = settings(0.3);
+  contrary.agreement = -0.1;
+  EXPECT_THROW(MlistLearner(baseline, kDt, kWindow, contrary), std::invalid_argument);
   MlistSettings no_memory = settings(0.3);
   no_memory.remembered_trials = 0;
   EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_memory); }),
-            "MLIST: the prior weight, iterations, remembered trials and radii must be positive");
+            "MLIST: the prior weight, iterations, remembered trials and radii must be positive, the improvement and "
+            "agreement not negative");
 
   MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
   const auto before = learner.next();
@@ -398,6 +403,34 @@ TEST(Mlist, AStepFarWorseThanPredictedShrinksTheRegionMoreThanHalf) {
   learner.observe(baseline);
   EXPECT_NEAR(learner.trust_radius(), 0.1 * length, 1e-9 * length);
   EXPECT_EQ(learner.best(), best) << "a worse trial never becomes the reference";
+}
+
+// The parabola's minimum inside the clamp: a step measured worse than the best by 2/3 of the
+// fall the model predicted has its minimum at 0.3 of the step (−s / (2 (δ − s)) with s the
+// predicted change and δ the measured rise), and the region becomes 0.3 of the step.
+TEST(Mlist, AStepALittleWorseShrinksTheRegionToTheParabolasMinimum) {
+  const std::vector<Mode> modes{{5.0, 0.03, 1.0, 1, 0, 1.0e3}, {9.0, 0.04, 0.3, 2, 1, 0}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, 1e-4);
+  const double duration = shaper::design(shaper::ShaperKind::kEi3Hump, 5.0, 0.03).back().time_s;
+  MlistLearner learner(baseline, kDt, kWindow, settings(duration));
+  const Signals first = run(modes, learner.impulses(learner.next()), 1e-4, 100);
+  const double M1 = learner.observe(first);
+  ASSERT_EQ(learner.best_M(), M1);
+  const std::vector<double> best = learner.best(), step = learner.next();
+  double length = 0;
+  for (std::size_t k = 0; k < step.size(); ++k) length += (step[k] - best[k]) * (step[k] - best[k]);
+  length = std::sqrt(length);
+  const double slope = learner.predicted_M() - M1;
+  ASSERT_LT(slope, 0);
+  // M is homogeneous: the first trial's record scaled gives any M wanted.
+  const double rise = -2.0 / 3.0 * slope;
+  Signals worse = first;
+  for (auto& axis : worse) {
+    for (double& v : axis) v *= (M1 + rise) / M1;
+  }
+  const double M = learner.observe(worse);
+  ASSERT_NEAR(M, M1 + rise, 1e-12 * M1);
+  EXPECT_NEAR(learner.trust_radius(), 0.3 * length, 1e-9 * length);
 }
 
 // A warm start: the first trial is the given FIR on the learner's grid. Impulses on the grid
