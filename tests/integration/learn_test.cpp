@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -176,6 +177,38 @@ TEST_F(Learn, AWarmStartRunsItsShaperFirstInEveryDeploymentAndInQuellLearn) {
             std::string::npos)
       << changed.log;
   EXPECT_EQ(read_db(), before);
+}
+
+// A warm-started launch stopped by Ctrl-C (five processes) resumes, its learner replayed from
+// the same start, to the uninterrupted launch's end bit for bit.
+TEST_F(Learn, AWarmStartedLaunchResumesToTheUninterruptedEnd) {
+  const std::string first = dir + "/first", whole = dir + "/whole", out = dir + "/interrupted";
+  launch(first, {"--trajectory", "1", "--payload", "60", "--mode", "none,mlist", "--trials", "3"});
+  const std::vector<std::string> args{
+      "--trajectory",        "1", "--payload", "20", "--mode", "mlist", "--trials", "6", "--mlist-start",
+      first + "/shaper.toml"};
+  const auto reference = launch(whole, args);
+  std::vector<std::string> argv{QUELL_LAUNCH_BIN, "--config",  config(),    "--out", out,
+                                "--deployment",   "processes", "--no-plots"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  {
+    Child launcher(argv, {}, out + ".log");
+    ASSERT_TRUE(launcher.wait_for_log("run   2 mlist", 120s)) << launcher.log();
+    ::kill(launcher.pid(), SIGINT);
+    const auto code = launcher.wait_for(30s);
+    ASSERT_TRUE(code.has_value());
+    if (*code == 0) GTEST_SKIP() << "the launch ended before the signal: nothing to resume";
+    ASSERT_EQ(*code, 130) << launcher.log();
+  }
+  Child resumed({QUELL_LAUNCH_BIN, "--resume", out, "--deployment", "single", "--no-plots"}, {}, out + "-resumed.log");
+  ASSERT_EQ(resumed.wait_for(300s).value_or(-1), 0) << resumed.log();
+  const auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  ASSERT_EQ(summary["runs"].size(), reference["runs"].size());
+  for (std::size_t k = 0; k < summary["runs"].size(); ++k) {
+    EXPECT_EQ(summary["runs"][k]["accel_sha256"], reference["runs"][k]["accel_sha256"]) << "run " << k;
+    EXPECT_EQ(summary["runs"][k]["mlist"], reference["runs"][k]["mlist"]) << "run " << k;
+  }
+  EXPECT_EQ(summary["runs"][1]["mlist"]["step"], "start");
 }
 
 // Each bad input: exit 2, a message naming it, and learning.db byte for byte as it was.
