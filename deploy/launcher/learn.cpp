@@ -34,31 +34,34 @@ nlohmann::json shaper_json(const quell::shaper::ShaperFile& f) {
   return axes;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"quell-learn: the next shaper from a recording of your machine's move, the learner of a launch"};
+// The command line: the state, the recording and the answer's flags, and the state's
+// configuration (first recording only).
+struct Flags {
   std::string state, recording, applied;
   quell::launch::OfflineRequest req;
   double motion_end = -1;
-  app.add_option("--state", state, "the learning state's folder (its learning.db; made by the first recording)")
-      ->required();
   bool again = false;
-  auto* rec_option = app.add_option("--recording", recording,
+};
+
+void add_flags(CLI::App& app, Flags& f) {
+  app.add_option("--state", f.state, "the learning state's folder (its learning.db; made by the first recording)")
+      ->required();
+  auto* rec_option = app.add_option("--recording", f.recording,
                                     "the recording: CSV t,ax,ay,az [s, m/s²], evenly sampled at 200 Hz to 1 MHz");
   auto* again_flag =
-      app.add_flag("--again", again, "the state's answer again, recording nothing (one lost, or never read)")
+      app.add_flag("--again", f.again, "the state's answer again, recording nothing (one lost, or never read)")
           ->excludes(rec_option);
-  app.add_option("--applied", applied,
+  app.add_option("--applied", f.applied,
                  "the shaper.toml the recording was made with (the one proposed; none: unshaped)");
+  auto& req = f.req;
   app.add_option("--mode", req.mode, "first recording: list or mlist (default)");
   app.add_option_function<int64_t>(
-         "--trials", [&](const int64_t& n) { req.trials = n; },
+         "--trials", [&req](const int64_t& n) { req.trials = n; },
          "first recording: the budget, the final trial included, " + std::to_string(quell::limits::kMinTrials) + "-" +
              std::to_string(quell::limits::kMaxTrials) + " (the launch's run.trials; " +
              std::to_string(quell::launch::kMachineTrials) + " for a machine of yours)")
       ->transform(quell::decimal<int64_t>());
-  app.add_option("--motion-end", motion_end,
+  app.add_option("--motion-end", f.motion_end,
                  "first recording: when the commanded motion ended [s] (a machine of yours)")
       ->transform(quell::decimal_number());
   app.add_option("--window", req.window_s,
@@ -70,7 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", req.launch.config_file, "without --motion-end: Quell's robot as this launch file runs it");
   app.add_option("--trajectory", req.launch.trajectory, "without --motion-end: the launch's trajectory");
   app.add_option_function<double>(
-         "--payload", [&](const double& kg) { req.launch.payload = kg; },
+         "--payload", [&req](const double& kg) { req.launch.payload = kg; },
          "without --motion-end: the launch's payload [kg]")
       ->transform(quell::decimal_number());
   app.add_option("--set", req.launch.sets, "without --motion-end: KEY=VALUE of the launch file")
@@ -79,90 +82,115 @@ int main(int argc, char** argv) {
   again_flag->excludes("--applied");
   for (const char* flag : quell::launch::kStateFlags) again_flag->excludes(flag);
   for (const auto& launch_flag : quell::launch::kLaunchFlags) again_flag->excludes(launch_flag.flag);
+}
+
+// The outermost of the state's folders missing now (a refused call removes what it made; ""
+// when the folder exists). `state` is resolved first where ".." would make a folder beside it.
+// False, with the message on stderr, when the file system cannot tell.
+bool find_top_missing(std::string& state, std::string& top_missing) {
+  std::error_code error;
+  // "new/../s" would make new/ beside s/: the folder itself is meant.
+  const auto& parts = std::filesystem::path(state);
+  if (std::find(parts.begin(), parts.end(), "..") != parts.end()) {
+    const auto resolved = std::filesystem::weakly_canonical(state, error);
+    if (error) {
+      error.clear();
+      state = std::filesystem::absolute(state, error).lexically_normal().string();
+    } else {
+      state = resolved.string();
+    }
+  }
+  auto folder = std::filesystem::path(state);
+  if (!folder.has_filename()) folder = folder.parent_path();  // "a/b/" is a/b
+  for (; !folder.empty() && !std::filesystem::exists(folder, error) && !error; folder = folder.parent_path())
+    top_missing = folder.string();
+  if (error) {
+    std::cerr << "quell-learn: --state " << state << ": " << error.message() << " (nothing was changed)\n";
+    return false;
+  }
+  return true;
+}
+
+// The step's shaper into `file`, whole or not at all (an answer lost after the state took the
+// recording: --again answers again).
+void write_shaper(const std::string& file, const quell::shaper::ShaperFile& shaper) {
+  {
+    std::ofstream out(file + ".tmp", std::ios::trunc);
+    out << quell::shaper::shaper_file_text(shaper);
+    if (!out.flush()) throw std::runtime_error("cannot write " + file + ".tmp");
+  }
+  std::filesystem::rename(file + ".tmp", file);
+}
+
+// The answer on stdout: the recordings, the identified modes, the last recording's measures,
+// and the next (or final) shaper with its file.
+nlohmann::json answer_json(const quell::launch::OfflineStep& step, const std::string& file) {
+  nlohmann::json identified = nlohmann::json::array();
+  for (const auto& m : step.identified) {
+    identified.push_back(m ? nlohmann::json{{"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}
+                           : nlohmann::json(nullptr));
+  }
+  nlohmann::json last = {{"recording", step.recordings - 1},
+                         {"mode", step.last.mode},
+                         {"M", step.last.M},
+                         {"M_over_M_none", step.M_none > 0 ? step.last.M / step.M_none : 1.0},
+                         {"M_axis", {step.last.M_axis[0], step.last.M_axis[1], step.last.M_axis[2]}}};
+  if (step.last.rule) {
+    nlohmann::json rules = nlohmann::json::array();
+    for (const auto r : *step.last.rule) rules.push_back(quell::learner::rule_name(r));
+    last["rule"] = rules;
+  }
+  if (step.last.mlist) last["mlist_step"] = quell::learner::mlist_step_name(step.last.mlist->step);
+  return {{"recordings", step.recordings},
+          {"identified", identified},
+          {"last", last},
+          {"finished", step.finished},
+          {step.finished ? "final" : "next", shaper_json(step.shaper)},
+          {"file", file}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"quell-learn: the next shaper from a recording of your machine's move, the learner of a launch"};
+  Flags f;
+  add_flags(app, f);
   if (const auto code = quell::parse_command_line("quell-learn", app, argc, argv)) return *code;
-  if (state.empty()) {
+  if (f.state.empty()) {
     std::cerr << "quell-learn: --state: the state's folder is required, not an empty name\n";
     return quell::kExitBadInput;
   }
-  if (recording.empty() && !again) {
+  if (f.recording.empty() && !f.again) {
     std::cerr << "quell-learn: --recording FILE (or --again) is required\n";
     return quell::kExitBadInput;
   }
+  auto& req = f.req;
   for (const char* flag : quell::launch::kStateFlags)
     if (app.count(flag) > 0) req.given.emplace_back(flag);
   for (const auto& launch_flag : quell::launch::kLaunchFlags)
     if (app.count(launch_flag.flag) > 0) req.given.emplace_back(launch_flag.flag);
-  req.recording = recording;
-  if (!applied.empty()) req.applied = applied;
-  if (app.count("--motion-end") > 0) req.motion_end_s = motion_end;
+  req.recording = f.recording;
+  if (!f.applied.empty()) req.applied = f.applied;
+  if (app.count("--motion-end") > 0) req.motion_end_s = f.motion_end;
   // A refused call leaves no folder it made: the outermost of the state's folders missing now.
   std::string top_missing;
-  {
-    std::error_code error;
-    // "new/../s" would make new/ beside s/: the folder itself is meant.
-    const auto& parts = std::filesystem::path(state);
-    if (std::find(parts.begin(), parts.end(), "..") != parts.end()) {
-      const auto resolved = std::filesystem::weakly_canonical(state, error);
-      if (error) {
-        error.clear();
-        state = std::filesystem::absolute(state, error).lexically_normal().string();
-      } else {
-        state = resolved.string();
-      }
-    }
-    auto folder = std::filesystem::path(state);
-    if (!folder.has_filename()) folder = folder.parent_path();  // "a/b/" is a/b
-    for (; !folder.empty() && !std::filesystem::exists(folder, error) && !error; folder = folder.parent_path())
-      top_missing = folder.string();
-    if (error) {
-      std::cerr << "quell-learn: --state " << state << ": " << error.message() << " (nothing was changed)\n";
-      return quell::kExitBadInput;
-    }
-  }
+  if (!find_top_missing(f.state, top_missing)) return quell::kExitBadInput;
+  const std::string& state = f.state;
   std::optional<quell::launcher::FolderLock> lock;
   const auto forget_folder = [&] {
     if (lock && !top_missing.empty()) lock->remove_made_folders(top_missing);
   };
   try {
     // Before any folder is made: a missing state for --again, the install's launch file.
-    if (again && !top_missing.empty()) throw quell::ConfigError(quell::launch::no_recording_yet(state));
+    if (f.again && !top_missing.empty()) throw quell::ConfigError(quell::launch::no_recording_yet(state));
     const std::string default_config = quell::launch::deploy_file("default.toml");
     // One call at a time on a state: a second is refused, naming the first.
     lock.emplace(state, "--state", "quell-learn");
     const auto step = quell::launch::learn_step(state, req, default_config);
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
-    // Whole or not at all (an answer lost after the state took the recording: --again
-    // answers again).
-    {
-      std::ofstream out(file + ".tmp", std::ios::trunc);
-      out << quell::shaper::shaper_file_text(step.shaper);
-      if (!out.flush()) throw std::runtime_error("cannot write " + file + ".tmp");
-    }
-    std::filesystem::rename(file + ".tmp", file);
-    nlohmann::json identified = nlohmann::json::array();
-    for (const auto& m : step.identified) {
-      identified.push_back(m ? nlohmann::json{{"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}
-                             : nlohmann::json(nullptr));
-    }
-    nlohmann::json last = {{"recording", step.recordings - 1},
-                           {"mode", step.last.mode},
-                           {"M", step.last.M},
-                           {"M_over_M_none", step.M_none > 0 ? step.last.M / step.M_none : 1.0},
-                           {"M_axis", {step.last.M_axis[0], step.last.M_axis[1], step.last.M_axis[2]}}};
-    if (step.last.rule) {
-      nlohmann::json rules = nlohmann::json::array();
-      for (const auto r : *step.last.rule) rules.push_back(quell::learner::rule_name(r));
-      last["rule"] = rules;
-    }
-    if (step.last.mlist) last["mlist_step"] = quell::learner::mlist_step_name(step.last.mlist->step);
-    const nlohmann::json out = {{"recordings", step.recordings},
-                                {"identified", identified},
-                                {"last", last},
-                                {"finished", step.finished},
-                                {step.finished ? "final" : "next", shaper_json(step.shaper)},
-                                {"file", file}};
-    std::cout << out.dump(2) << "\n";
+    write_shaper(file, step.shaper);
+    std::cout << answer_json(step, file).dump(2) << "\n";
     return quell::kExitOk;
   } catch (const std::invalid_argument& e) {
     forget_folder();

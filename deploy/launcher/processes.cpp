@@ -152,23 +152,8 @@ void say_if_outputs_complete(const std::string& out_dir) {
   }
 }
 
-}  // namespace
-
-int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char*) {
-  dds::ShutdownGuard::install();
-  const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
-  std::filesystem::create_directories(logs);
-  // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
-  if (std::getenv("QUELL_DDS_TAG") == nullptr)
-    setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
-  const std::vector<std::string> node{
-      "--domain",           std::to_string(config.domain),          "--robot", std::to_string(config.campaign.robot),
-      "--stall-timeout-ms", std::to_string(config.stall_timeout_ms)};
-  auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
-    a.insert(a.end(), node.begin(), node.end());
-    a.insert(a.end(), more.begin(), more.end());
-    return a;
-  };
+// The learner node's flags: the launch to resolve again (or to resume), and its fingerprint.
+std::vector<std::string> learner_flags_of(const launch::LaunchConfig& config, const launch::LaunchFlags& flags) {
   std::vector<std::string> learner_flags;
   auto flag = [&](const char* name, const std::string& value) {
     if (!value.empty()) learner_flags.insert(learner_flags.end(), {name, value});
@@ -192,6 +177,20 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
   }
   // The learner resolves the launch again from these flags: it must find this one.
   learner_flags.insert(learner_flags.end(), {"--fingerprint", config.fingerprint});
+  return learner_flags;
+}
+
+// The five processes with their command lines and logs (the learner's output is the launch's).
+std::vector<Component> components_of(const launch::LaunchConfig& config, const launch::LaunchFlags& flags,
+                                     const std::filesystem::path& logs) {
+  const std::vector<std::string> node{
+      "--domain",           std::to_string(config.domain),          "--robot", std::to_string(config.campaign.robot),
+      "--stall-timeout-ms", std::to_string(config.stall_timeout_ms)};
+  auto with = [&](std::vector<std::string> a, const std::vector<std::string>& more) {
+    a.insert(a.end(), node.begin(), node.end());
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
   auto file_flags = [](std::initializer_list<std::pair<const char*, std::string>> files) {
     std::vector<std::string> out;
     for (const auto& [name, path] : files) {
@@ -199,7 +198,7 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
     }
     return out;
   };
-  std::vector<Component> components{
+  return {
       {"plant", with({launch::command_file(QUELL_PLANT_BIN)}, file_flags({{"--config", config.plant_config}})),
        (logs / "plant.log").string()},
       {"servo",
@@ -212,66 +211,60 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
        (logs / "shaper.log").string()},
       {"accel", with({launch::command_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
        (logs / "accel.log").string()},
-      {"learner", with({launch::command_file(QUELL_LEARNER_BIN)}, learner_flags), ""},
+      {"learner", with({launch::command_file(QUELL_LEARNER_BIN)}, learner_flags_of(config, flags)), ""},
   };
-  // --deployment netns: the plant on host a, servo and shaper on b, accelerometer and learner
-  // on c, over deploy/cyclonedds-multihost.xml. The namespaces go when `network` does, after
-  // every process has ended.
-  std::optional<NetnsTopology> network;
-  if (config.campaign.deployment == "netns") {
-    if (const auto why = netns_unavailable(); !why.empty()) {
-      std::cerr << "quell-launch: " << why << "\n";
-      return kExitBadInput;
-    }
-    try {
-      network.emplace("q" + std::to_string(getpid()));
-    } catch (const std::exception& e) {
-      std::cerr << "quell-launch: " << e.what() << "\n";
-      return kExitFailure;
-    }
-    setenv("CYCLONEDDS_URI", ("file://" + launch::deploy_file("cyclonedds-multihost.xml")).c_str(), 1);
-    setenv("QUELL_DDS_INTERFACE", NetnsTopology::kInterface, 1);
-    const std::map<std::string, int> host_of{{"plant", 0}, {"servo", 1}, {"shaper", 1}, {"accel", 2}, {"learner", 2}};
-    for (auto& c : components) {
-      const int h = host_of.at(c.name);
-      c.argv = network->inside(h, c.argv);
-      std::printf("quell: %s on %s (%s)\n", c.name.c_str(), network->host(h).c_str(),
-                  NetnsTopology::address(h).c_str());
-    }
+}
+
+// --deployment netns: the plant on host a, servo and shaper on b, accelerometer and learner on
+// c, over deploy/cyclonedds-multihost.xml. The namespaces go when `network` does, after every
+// process has ended. An exit code when they cannot be made, else nothing.
+std::optional<int> place_on_hosts(std::vector<Component>& components, std::optional<NetnsTopology>& network) {
+  if (const auto why = netns_unavailable(); !why.empty()) {
+    std::cerr << "quell-launch: " << why << "\n";
+    return kExitBadInput;
   }
-  // --secure: credentials made for this launch (deploy/security/make-credentials), the
-  // security configuration layered over the network's, one identity per process.
-  if (config.secure) {
-    const std::string credentials = std::filesystem::absolute(std::filesystem::path(config.out_dir) / "security");
-    if (const auto why = make_credentials(credentials, config.domain, (logs / "credentials.log").string());
-        !why.empty()) {
-      std::cerr << "quell-launch: --secure: " << why << "\n";
-      return kExitFailure;
-    }
-    const char* network_uri = std::getenv("CYCLONEDDS_URI");
-    const std::string base = network_uri != nullptr && *network_uri != '\0'
-                                 ? std::string(network_uri)
-                                 : "file://" + launch::deploy_file("cyclonedds-loopback.xml");
-    setenv("CYCLONEDDS_URI", (base + ",file://" + launch::deploy_file("cyclonedds-security.xml")).c_str(), 1);
-    setenv("QUELL_SECURITY_DIR", credentials.c_str(), 1);
-    for (auto& c : components) c.env.push_back("QUELL_DDS_IDENTITY=" + c.name);
-    std::printf("quell: DDS Security on: credentials of this launch in %s (keys 0600)\n", credentials.c_str());
-  }
-  // Components played from outside (a real sensor, another vendor's DDS program) are not
-  // started; the learner's handshake waits for them as for any other.
-  for (const auto& name : config.external) {
-    std::erase_if(components, [&](const Component& c) { return c.name == name; });
-    std::printf("quell: %s is external: not started; the learner waits for it on domain %u, robot %u\n", name.c_str(),
-                config.domain, config.campaign.robot);
-  }
-  std::fflush(stdout);
   try {
-    for (auto& c : components) spawn(c);
+    network.emplace("q" + std::to_string(getpid()));
   } catch (const std::exception& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";
-    stop_all(components, 2000ms);
     return kExitFailure;
   }
+  setenv("CYCLONEDDS_URI", ("file://" + launch::deploy_file("cyclonedds-multihost.xml")).c_str(), 1);
+  setenv("QUELL_DDS_INTERFACE", NetnsTopology::kInterface, 1);
+  const std::map<std::string, int> host_of{{"plant", 0}, {"servo", 1}, {"shaper", 1}, {"accel", 2}, {"learner", 2}};
+  for (auto& c : components) {
+    const int h = host_of.at(c.name);
+    c.argv = network->inside(h, c.argv);
+    std::printf("quell: %s on %s (%s)\n", c.name.c_str(), network->host(h).c_str(), NetnsTopology::address(h).c_str());
+  }
+  return std::nullopt;
+}
+
+// --secure: credentials made for this launch (deploy/security/make-credentials), the security
+// configuration layered over the network's, one identity per process. An exit code when the
+// credentials cannot be made, else nothing.
+std::optional<int> secure(std::vector<Component>& components, const launch::LaunchConfig& config,
+                          const std::filesystem::path& logs) {
+  const std::string credentials = std::filesystem::absolute(std::filesystem::path(config.out_dir) / "security");
+  if (const auto why = make_credentials(credentials, config.domain, (logs / "credentials.log").string());
+      !why.empty()) {
+    std::cerr << "quell-launch: --secure: " << why << "\n";
+    return kExitFailure;
+  }
+  const char* network_uri = std::getenv("CYCLONEDDS_URI");
+  const std::string base = network_uri != nullptr && *network_uri != '\0'
+                               ? std::string(network_uri)
+                               : "file://" + launch::deploy_file("cyclonedds-loopback.xml");
+  setenv("CYCLONEDDS_URI", (base + ",file://" + launch::deploy_file("cyclonedds-security.xml")).c_str(), 1);
+  setenv("QUELL_SECURITY_DIR", credentials.c_str(), 1);
+  for (auto& c : components) c.env.push_back("QUELL_DDS_IDENTITY=" + c.name);
+  std::printf("quell: DDS Security on: credentials of this launch in %s (keys 0600)\n", credentials.c_str());
+  return std::nullopt;
+}
+
+// Watches the started processes until the learner has finished and the others have ended (0),
+// one of them fails (1: every process stopped), or a signal asks to stop (130).
+int supervise(std::vector<Component>& components, const launch::LaunchConfig& config) {
   Component& learner = components.back();
   for (;;) {
     if (const int signal_number = dds::ShutdownGuard::requested(); signal_number != 0) {
@@ -313,6 +306,41 @@ int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags&
     }
     std::this_thread::sleep_for(10ms);
   }
+}
+
+}  // namespace
+
+int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char*) {
+  dds::ShutdownGuard::install();
+  const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
+  std::filesystem::create_directories(logs);
+  // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
+  if (std::getenv("QUELL_DDS_TAG") == nullptr)
+    setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
+  std::vector<Component> components = components_of(config, flags, logs);
+  std::optional<NetnsTopology> network;
+  if (config.campaign.deployment == "netns") {
+    if (const auto code = place_on_hosts(components, network)) return *code;
+  }
+  if (config.secure) {
+    if (const auto code = secure(components, config, logs)) return *code;
+  }
+  // Components played from outside (a real sensor, another vendor's DDS program) are not
+  // started; the learner's handshake waits for them as for any other.
+  for (const auto& name : config.external) {
+    std::erase_if(components, [&](const Component& c) { return c.name == name; });
+    std::printf("quell: %s is external: not started; the learner waits for it on domain %u, robot %u\n", name.c_str(),
+                config.domain, config.campaign.robot);
+  }
+  std::fflush(stdout);
+  try {
+    for (auto& c : components) spawn(c);
+  } catch (const std::exception& e) {
+    std::cerr << "quell-launch: " << e.what() << "\n";
+    stop_all(components, 2000ms);
+    return kExitFailure;
+  }
+  return supervise(components, config);
 }
 
 }  // namespace quell::launcher

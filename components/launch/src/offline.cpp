@@ -240,113 +240,105 @@ std::string no_recording_yet(const std::string& state_dir) {
   return state_dir + " holds no recording yet: its first recording (--recording) makes the state";
 }
 
-OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, const std::string& default_config) {
-  const bool again = req.recording.empty();  // the state's answer, again: no recording
-  Recording rec;
-  if (!again) rec = read_recording(req.recording);
-  std::optional<shaper::ShaperFile> applied;
-  if (req.applied) applied = shaper::read_shaper_file(*req.applied);
-
-  std::optional<StoredLaunch> stored;
-  try {
-    stored = LearningDb::inspect(state_dir);
-  } catch (const LearningDbError& e) {
-    throw ConfigError(e.what());
+namespace {
+// The first recording's flags, each checked, and nothing the state would ignore.
+void check_first_flags(const OfflineRequest& req) {
+  if (req.mode != "list" && req.mode != "mlist")
+    throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
+  if (req.trials && (*req.trials < limits::kMinTrials || *req.trials > limits::kMaxTrials)) {
+    throw ConfigError("--trials must be in " + closed_range(static_cast<double>(limits::kMinTrials),
+                                                            static_cast<double>(limits::kMaxTrials), ""));
   }
+  if (!(req.window_s >= limits::kMinWindow_s && req.window_s <= limits::kMaxWindow_s)) {
+    throw ConfigError("--window must be in " + closed_range(limits::kMinWindow_s, limits::kMaxWindow_s, "s") +
+                      " (run.residual_window_s's range)");
+  }
+  // A flag that would be ignored is refused.
+  for (const auto& launch_flag : kLaunchFlags) {
+    if (req.motion_end_s && was_given(req, launch_flag.flag))
+      throw ConfigError(std::string(launch_flag.flag) +
+                        ": a machine of the user's (--motion-end) runs no launch of Quell's robot");
+  }
+  if (!req.motion_end_s && was_given(req, "--window"))
+    throw ConfigError("--window: Quell's robot's window is its launch's run.residual_window_s (--set it)");
+}
+
+// A new state's configuration, from the first recording and its flags.
+StateConfig first_state(const OfflineRequest& req, const Recording& rec,
+                        const std::optional<shaper::ShaperFile>& applied, const std::string& default_config) {
+  check_first_flags(req);
   StateConfig state;
-  if (again && (!stored || stored->runs.empty())) throw ConfigError(no_recording_yet(state_dir));
-  if (!stored) {
-    if (req.mode != "list" && req.mode != "mlist")
-      throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
-    if (req.trials && (*req.trials < limits::kMinTrials || *req.trials > limits::kMaxTrials)) {
-      throw ConfigError("--trials must be in " + closed_range(static_cast<double>(limits::kMinTrials),
-                                                              static_cast<double>(limits::kMaxTrials), ""));
-    }
-    if (!(req.window_s >= limits::kMinWindow_s && req.window_s <= limits::kMaxWindow_s)) {
-      throw ConfigError("--window must be in " + closed_range(limits::kMinWindow_s, limits::kMaxWindow_s, "s") +
-                        " (run.residual_window_s's range)");
-    }
-    // A flag that would be ignored is refused.
-    for (const auto& launch_flag : kLaunchFlags) {
-      if (req.motion_end_s && was_given(req, launch_flag.flag))
-        throw ConfigError(std::string(launch_flag.flag) +
-                          ": a machine of the user's (--motion-end) runs no launch of Quell's robot");
-    }
-    if (!req.motion_end_s && was_given(req, "--window"))
-      throw ConfigError("--window: Quell's robot's window is its launch's run.residual_window_s (--set it)");
-    state.mode = req.mode;
-    state.trials = req.trials.value_or(kMachineTrials);
-    if (!req.mlist_start.empty()) {
-      if (req.mode != "mlist") throw ConfigError("--mlist-start: MLIST's warm start, and --mode is " + req.mode);
-      state.mlist_start = read_mlist_start(req.mlist_start);
-    }
-    if (req.motion_end_s) {
-      state.motion_end_s = *req.motion_end_s - rec.t0_s;  // from the first sample
-      state.window_s = req.window_s;
-      state.dt_s = rec.dt_s;
-      state.tick_count = static_cast<uint32_t>(rec.samples.size());
-      const double duration = rec.dt_s * static_cast<double>(rec.samples.size() - 1);
-      if (!(*state.motion_end_s > 0) || *state.motion_end_s + req.window_s > duration + 1e-9) {
-        char b[200];
-        std::snprintf(b, sizeof b,
-                      ": the residual window (%.4g s from the motion's end at %.4g s) does not fit the recording, "
-                      "t from %.4g s to %.4g s",
-                      req.window_s, *req.motion_end_s, rec.t0_s, rec.t0_s + duration);
-        throw ConfigError(req.recording + b);
-      }
-    } else {
-      state.launch = flags_json(req.launch);
-      const LaunchConfig launch = resolve_launch(req.launch, default_config);
-      if (!req.trials) state.trials = launch.list_trials;
-      // The launch file's own warm start (mlist.start), kept in the state as --mlist-start's is:
-      // a later call replays the same start whatever the file holds by then.
-      if (req.mlist_start.empty() && launch.campaign.mlist_start) {
-        if (req.mode != "mlist") throw ConfigError("mlist.start: MLIST's warm start, and --mode is " + req.mode);
-        state.mlist_start = launch.campaign.mlist_start;
-      }
-    }
-    if (applied) {
-      for (int i = 0; i < 3; ++i) {
-        if (!same_impulses(applied->axes[i], {{1.0, 0.0}}))
-          throw ConfigError("the first recording is the unshaped baseline: --applied shapes " +
-                            std::string(motion::kAxisNames[i]));
-      }
-    }
-  } else {
-    try {
-      state = state_from(stored->flags);
-    } catch (const std::exception& e) {
-      throw ConfigError(state_dir + ": " + e.what());
-    }
-    check_same_configuration(req, state, again ? 0.0 : rec.t0_s, state_dir);
+  state.mode = req.mode;
+  state.trials = req.trials.value_or(kMachineTrials);
+  if (!req.mlist_start.empty()) {
+    if (req.mode != "mlist") throw ConfigError("--mlist-start: MLIST's warm start, and --mode is " + req.mode);
+    state.mlist_start = read_mlist_start(req.mlist_start);
   }
-
-  // Every recording so far and this one, in order; the campaign's trials are answered by them.
-  std::vector<std::vector<Vector3>> recordings;
-  if (stored) {
-    for (const auto& r : stored->runs) recordings.push_back(r.samples);
-  }
-  Campaign campaign = campaign_of(state, default_config);
-  const double dt = campaign.config().dt_s;
-  if (!again) {
-    if (std::abs(rec.dt_s - dt) > 1e-6 * dt) {
-      char b[160];
-      std::snprintf(b, sizeof b, ": sampled every %.6g s, the state every %.6g s", rec.dt_s, dt);
+  if (req.motion_end_s) {
+    state.motion_end_s = *req.motion_end_s - rec.t0_s;  // from the first sample
+    state.window_s = req.window_s;
+    state.dt_s = rec.dt_s;
+    state.tick_count = static_cast<uint32_t>(rec.samples.size());
+    const double duration = rec.dt_s * static_cast<double>(rec.samples.size() - 1);
+    if (!(*state.motion_end_s > 0) || *state.motion_end_s + req.window_s > duration + 1e-9) {
+      char b[200];
+      std::snprintf(b, sizeof b,
+                    ": the residual window (%.4g s from the motion's end at %.4g s) does not fit the recording, "
+                    "t from %.4g s to %.4g s",
+                    req.window_s, *req.motion_end_s, rec.t0_s, rec.t0_s + duration);
       throw ConfigError(req.recording + b);
     }
-    if (rec.samples.size() < campaign.tick_count()) {
-      throw ConfigError(req.recording + ": " + std::to_string(rec.samples.size()) +
-                        " samples, the state's recordings have " + std::to_string(campaign.tick_count()));
+  } else {
+    state.launch = flags_json(req.launch);
+    const LaunchConfig launch = resolve_launch(req.launch, default_config);
+    if (!req.trials) state.trials = launch.list_trials;
+    // The launch file's own warm start (mlist.start), kept in the state as --mlist-start's is:
+    // a later call replays the same start whatever the file holds by then.
+    if (req.mlist_start.empty() && launch.campaign.mlist_start) {
+      if (req.mode != "mlist") throw ConfigError("mlist.start: MLIST's warm start, and --mode is " + req.mode);
+      state.mlist_start = launch.campaign.mlist_start;
     }
-    rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
-    if (stored && stored->finished)
-      throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
-    recordings.push_back(rec.samples);
   }
-  const std::size_t fresh = recordings.size() - 1;
+  if (applied) {
+    for (int i = 0; i < 3; ++i) {
+      if (!same_impulses(applied->axes[i], {{1.0, 0.0}}))
+        throw ConfigError("the first recording is the unshaped baseline: --applied shapes " +
+                          std::string(motion::kAxisNames[i]));
+    }
+  }
+  return state;
+}
 
+// This call's recording against the state's: its period, its length (a longer one is cut to
+// the state's), and a learning not yet finished.
+void check_recording(const OfflineRequest& req, Recording& rec, const Campaign& campaign,
+                     const std::optional<StoredLaunch>& stored, const std::string& state_dir) {
+  const double dt = campaign.config().dt_s;
+  if (std::abs(rec.dt_s - dt) > 1e-6 * dt) {
+    char b[160];
+    std::snprintf(b, sizeof b, ": sampled every %.6g s, the state every %.6g s", rec.dt_s, dt);
+    throw ConfigError(req.recording + b);
+  }
+  if (rec.samples.size() < campaign.tick_count()) {
+    throw ConfigError(req.recording + ": " + std::to_string(rec.samples.size()) +
+                      " samples, the state's recordings have " + std::to_string(campaign.tick_count()));
+  }
+  rec.samples.resize(campaign.tick_count());  // a longer record: its first tick_count samples
+  if (stored && stored->finished)
+    throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
+}
+
+// The campaign run over the recordings, each checked against the shaper its trial carries:
+// its runs, and the trial no recording answers yet (none: the learning is finished).
+struct Replayed {
   std::vector<RunRecord> seen;
   std::optional<quell_Trial> next;
+};
+Replayed replay(Campaign& campaign, const std::vector<std::vector<Vector3>>& recordings, bool again,
+                const std::optional<shaper::ShaperFile>& applied, const std::optional<StoredLaunch>& stored,
+                const OfflineRequest& req) {
+  const std::size_t fresh = recordings.size() - 1;
+  Replayed out;
   std::size_t asked = 0;
   try {
     campaign.run(
@@ -365,14 +357,56 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
           }
           return recordings[asked++];
         },
-        [&](const RunRecord& r, bool) { seen.push_back(r); });
+        [&](const RunRecord& r, bool) { out.seen.push_back(r); });
   } catch (const NeedRecording& n) {
-    next = n.trial;
+    out.next = n.trial;
   }
   if (asked < recordings.size()) {
     throw ConfigError(req.recording + ": the learning finished with the recording before: nothing more to record (" +
                       "--again gives its final shaper)");
   }
+  return out;
+}
+}  // namespace
+
+OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, const std::string& default_config) {
+  const bool again = req.recording.empty();  // the state's answer, again: no recording
+  Recording rec;
+  if (!again) rec = read_recording(req.recording);
+  std::optional<shaper::ShaperFile> applied;
+  if (req.applied) applied = shaper::read_shaper_file(*req.applied);
+
+  std::optional<StoredLaunch> stored;
+  try {
+    stored = LearningDb::inspect(state_dir);
+  } catch (const LearningDbError& e) {
+    throw ConfigError(e.what());
+  }
+  StateConfig state;
+  if (again && (!stored || stored->runs.empty())) throw ConfigError(no_recording_yet(state_dir));
+  if (!stored) {
+    state = first_state(req, rec, applied, default_config);
+  } else {
+    try {
+      state = state_from(stored->flags);
+    } catch (const std::exception& e) {
+      throw ConfigError(state_dir + ": " + e.what());
+    }
+    check_same_configuration(req, state, again ? 0.0 : rec.t0_s, state_dir);
+  }
+
+  // Every recording so far and this one, in order; the campaign's trials are answered by them.
+  std::vector<std::vector<Vector3>> recordings;
+  if (stored) {
+    for (const auto& r : stored->runs) recordings.push_back(r.samples);
+  }
+  Campaign campaign = campaign_of(state, default_config);
+  if (!again) {
+    check_recording(req, rec, campaign, stored, state_dir);
+    recordings.push_back(rec.samples);
+  }
+  const std::size_t fresh = recordings.size() - 1;
+  const Replayed replayed = replay(campaign, recordings, again, applied, stored, req);
 
   // Accepted: stored (--again stores nothing), then answered.
   if (!(stored && stored->finished)) {
@@ -383,24 +417,24 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
       return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
     }();
     if (!again) {
-      RunRecord last = seen.at(fresh);
+      RunRecord last = replayed.seen.at(fresh);
       last.samples = rec.samples;
       db.append(last, true);
     }
-    if (!next) db.finish();
+    if (!replayed.next) db.finish();
   }
   OfflineStep out;
   out.recordings = static_cast<uint32_t>(recordings.size());
-  out.last = seen.at(fresh);
+  out.last = replayed.seen.at(fresh);
   out.last.samples.clear();
-  out.M_none = seen.front().M;
+  out.M_none = replayed.seen.front().M;
   out.identified = campaign.identified();
-  out.finished = !next;
-  if (next) {
-    for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(next->shaper[i]);
+  out.finished = !replayed.next;
+  if (replayed.next) {
+    for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(replayed.next->shaper[i]);
     out.shaper.mode = state.mode;
   } else {
-    out.shaper = best_shaper(seen).value();
+    out.shaper = best_shaper(replayed.seen).value();
   }
   return out;
 }
