@@ -460,7 +460,7 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
   if (config_.mlist_start) learner.start_from(*config_.mlist_start);
   for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
     // The last trial runs the best measured shaper (M_mlist is measured there); a budget of one
-    // trial is the fit's.
+    // trial is the fit's (or the warm start's).
     const bool final = learner.trials() > 0 && (k == config_.mlist_trials || learner.converged());
     const shaper::ImpulseSequence fir = learner.impulses(final ? learner.best() : learner.next());
     std::array<quell_AxisShaper, 3> shapers = design_shapers("none");

@@ -167,7 +167,7 @@ shaper::ImpulseSequence read_mlist_start(const std::string& path) {
   std::optional<shaper::ImpulseSequence> fir;
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& axis = file.axes[i];
-    if (axis.size() == 1 && axis[0].amplitude == 1 && axis[0].time_s == 0) continue;  // unshaped
+    if (axis == shaper::ImpulseSequence{{1.0, 0.0}}) continue;  // unshaped
     if (const auto why = shaper::invalid_reason(axis, motion::kAxisNames[i], shaper::ImpulseRule{.non_negative = true}))
       throw ConfigError("--mlist-start: " + path + ": " + *why + " (MLIST's shaper is non-negative)");
     if (fir && *fir != axis)

@@ -27,6 +27,13 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
+// A launch file of the shipped robot files (absolute: the file is elsewhere) and `text`.
+std::string launch_file(const std::string& name, const std::string& text) {
+  const std::string deploy = std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().string();
+  return write(name, "[files]\nplant = \"" + deploy + "/plant.toml\"\nservo = \"" + deploy +
+                         "/servo.toml\"\naccel = \"" + deploy + "/accel.toml\"\n" + text);
+}
+
 std::string error_of(const LaunchFlags& flags, const std::string& config = QUELL_DEFAULT_CONFIG) {
   try {
     resolve_launch(flags, config);
@@ -244,11 +251,7 @@ TEST(LaunchConfig, NumericFlagsAreReadAsTypedAndCheckedAsGiven) {
 // [list] initial_a1, initial_t2_s: a user's own Step 1, checked like every key, and part of
 // the launch's fingerprint.
 TEST(LaunchConfig, AUsersOwnStartingPointIsCheckedAndKept) {
-  const std::string deploy = std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().string();
-  auto file = [&](const std::string& list) {
-    return write("start.toml", "[files]\nplant = \"" + deploy + "/plant.toml\"\nservo = \"" + deploy +
-                                   "/servo.toml\"\naccel = \"" + deploy + "/accel.toml\"\n[list]\n" + list);
-  };
+  auto file = [](const std::string& list) { return launch_file("start.toml", "[list]\n" + list); };
   const auto plain = resolve_launch({}, file(""));
   const auto given = resolve_launch({}, file("initial_a1 = 0.6\ninitial_t2_s = [0.08, 0.09, 0.1]\n"));
   EXPECT_FALSE(plain.campaign.list_initial_a1[0].has_value());
@@ -286,11 +289,7 @@ TEST(LaunchConfig, MlistsDelayBudgetIsAShapersNameOrSeconds) {
   EXPECT_NE(zvd.description.find("mlist.max_delay = zvd\n"), std::string::npos);
   f.sets = {"mlist.max_delay=0.25"};
   EXPECT_EQ(resolve_launch(f, QUELL_DEFAULT_CONFIG).campaign.mlist_delay.seconds, 0.25);
-  const std::string deploy = std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().string();
-  auto file = [&](const std::string& mlist) {
-    return write("delay.toml", "[files]\nplant = \"" + deploy + "/plant.toml\"\nservo = \"" + deploy +
-                                   "/servo.toml\"\naccel = \"" + deploy + "/accel.toml\"\n[mlist]\n" + mlist);
-  };
+  auto file = [](const std::string& mlist) { return launch_file("delay.toml", "[mlist]\n" + mlist); };
   EXPECT_EQ(resolve_launch({}, file("max_delay = 0.4\n")).campaign.mlist_delay.seconds, 0.4);
   EXPECT_EQ(resolve_launch({}, file("max_delay = 1\n")).campaign.mlist_delay.seconds, 1.0);
   EXPECT_EQ(resolve_launch({}, file("max_delay = \"ei\"\n")).campaign.mlist_delay.shaper, shaper::ShaperKind::kEi);

@@ -8,8 +8,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "quell/limits.hpp"
-
 namespace quell::learner {
 
 namespace {
@@ -19,6 +17,16 @@ constexpr std::pair<MlistStep, const char*> kStepNames[] = {
 // Amplitudes below this are dropped (and the rest renormalised): the shaper node sums only the
 // impulses that matter, and SLSQP leaves bound-active taps at rounding-level values.
 constexpr double kTapFloor = 1e-6;
+
+// Drops the amplitudes below the floor (and caps them at 1); returns the sum of those kept.
+double drop_below_floor(std::vector<double>& a) {
+  double sum = 0;
+  for (double& v : a) {
+    v = v < kTapFloor ? 0.0 : std::min(v, 1.0);
+    sum += v;
+  }
+  return sum;
+}
 
 // The model's M, smoothed, and its gradient, for NLopt.
 struct Objective {
@@ -294,11 +302,7 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
     const double distance = (xv - a_ref_).norm();
     if (distance > radius) xv = a_ref_ + (radius / distance) * (xv - a_ref_);
   }
-  double sum = 0;
-  for (double& v : x) {
-    v = v < kTapFloor ? 0.0 : std::min(v, 1.0);
-    sum += v;
-  }
+  double sum = drop_below_floor(x);
   if (!(sum > 0)) {
     x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
     sum = 1;
@@ -322,16 +326,9 @@ void MlistLearner::propose() {
 
 void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
   if (trials_ > 0) throw std::invalid_argument("MLIST: a warm start is its first trial; this learner has observed one");
-  if (fir.empty()) throw std::invalid_argument("MLIST: a warm start needs at least one impulse");
-  double sum = 0;
-  for (const auto& imp : fir) {
-    if (!std::isfinite(imp.amplitude) || imp.amplitude < 0 || !std::isfinite(imp.time_s) || imp.time_s < 0)
-      throw std::invalid_argument(
-          "MLIST: a warm start's impulses must be non-negative at non-negative times (its shaper family's)");
-    sum += imp.amplitude;
-  }
-  if (std::abs(sum - 1) > limits::kImpulseSumTolerance)
-    throw std::invalid_argument("MLIST: a warm start's amplitudes must sum to 1");
+  // The rule of a shaper, non-negative as MLIST's family is.
+  if (const auto why = shaper::invalid_reason(fir, "the warm start", shaper::ImpulseRule{.non_negative = true}))
+    throw std::invalid_argument("MLIST: " + *why);
   std::vector<double> a(taps_, 0.0);
   const double spacing = tap_spacing_s();
   for (const auto& imp : fir) {
@@ -345,11 +342,7 @@ void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
     a[k] += (1 - f) * imp.amplitude;
     a[k + 1] += f * imp.amplitude;
   }
-  double kept = 0;
-  for (double& v : a) {
-    v = v < kTapFloor ? 0.0 : v;
-    kept += v;
-  }
+  const double kept = drop_below_floor(a);
   if (!(kept > 0)) throw std::invalid_argument("MLIST: a warm start's impulses are all below the tap floor");
   for (double& v : a) v /= kept;
   next_ = a;

@@ -109,6 +109,13 @@ Learned learn(MlistLearner& learner, const std::vector<Mode>& modes, int trials,
   return out;
 }
 
+// ‖a − b‖: the length of a step in the amplitudes.
+double distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) sum += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(sum);
+}
+
 MlistSettings settings(double duration_s) {
   MlistSettings s;
   s.max_duration_s = duration_s;
@@ -392,9 +399,7 @@ TEST(Mlist, AStepFarWorseThanPredictedShrinksTheRegionMoreThanHalf) {
   learner.observe(run(modes, learner.impulses(learner.next()), 1e-4, 100));
   ASSERT_EQ(learner.step(), MlistStep::kStep);
   const std::vector<double> best = learner.best(), step = learner.next();
-  double length = 0;
-  for (std::size_t k = 0; k < step.size(); ++k) length += (step[k] - best[k]) * (step[k] - best[k]);
-  length = std::sqrt(length);
+  const double length = distance(step, best);
   ASSERT_GT(length, 0);
   const double M_best = learner.best_M(), predicted = learner.predicted_M();
   ASSERT_LT(predicted, M_best);
@@ -417,9 +422,7 @@ TEST(Mlist, AStepALittleWorseShrinksTheRegionToTheParabolasMinimum) {
   const double M1 = learner.observe(first);
   ASSERT_EQ(learner.best_M(), M1);
   const std::vector<double> best = learner.best(), step = learner.next();
-  double length = 0;
-  for (std::size_t k = 0; k < step.size(); ++k) length += (step[k] - best[k]) * (step[k] - best[k]);
-  length = std::sqrt(length);
+  const double length = distance(step, best);
   const double slope = learner.predicted_M() - M1;
   ASSERT_LT(slope, 0);
   // M is homogeneous: the first trial's record scaled gives any M wanted.

@@ -75,8 +75,8 @@ class MlistLearner {
   // A warm start: the first trial runs `fir` (a shaper learned before, for another payload or a
   // similar move) in place of the fit. Its impulses are put on this learner's grid, each split
   // between the two taps around its time (keeping its amplitude and its mean time), one later
-  // than the last tap on the last. Only before the first trial; `fir` must be non-negative and
-  // sum to 1 (std::invalid_argument, nothing changed, otherwise).
+  // than the last tap on the last. Only before the first trial; `fir` must keep the rule of a
+  // shaper, non-negative (std::invalid_argument, nothing changed, otherwise).
   void start_from(const shaper::ImpulseSequence& fir);
 
   // The measured ν (whole record, as long as the baseline's, finite) of a trial run with
