@@ -62,8 +62,9 @@ class Moves : public ::testing::Test {
   }
 };
 
-// Move 10: the swing axis alone at an extended pose, where MLIST's second trial leaves tap 0
-// empty (a delay ahead of the FIR); move 21: all three axes over three segments.
+// Move 10: the swing axis alone at an extended pose, where MLIST's first step (its third trial,
+// after the standard one) leaves tap 0 empty (a delay ahead of the FIR); move 21: all three axes
+// over three segments, whose standard trial gives each axis its own FIR.
 TEST_F(Moves, RandomMovesGiveEveryTrialsDigestInFiveProcessesAndOneWithEveryMode) {
 #ifdef QUELL_SANITIZED
   const std::vector<uint64_t> seeds{10};  // the sanitizers look at the code, which one move runs through
@@ -72,7 +73,7 @@ TEST_F(Moves, RandomMovesGiveEveryTrialsDigestInFiveProcessesAndOneWithEveryMode
 #endif
   for (const uint64_t seed : seeds) {
     std::vector<std::string> args = move_args(seed);
-    args.insert(args.end(), {"--mode", kEveryMode, "--trials", "3"});
+    args.insert(args.end(), {"--mode", kEveryMode, "--trials", "4"});
     std::vector<std::string> single = args, multi = args;
     single.insert(single.end(), {"--deployment", "single"});
     multi.insert(multi.end(), {"--deployment", "processes"});
@@ -81,7 +82,7 @@ TEST_F(Moves, RandomMovesGiveEveryTrialsDigestInFiveProcessesAndOneWithEveryMode
     ASSERT_EQ(one.exit_code, 0) << "move " << seed << ":\n" << one.log;
     ASSERT_EQ(five.exit_code, 0) << "move " << seed << ":\n" << five.log;
     EXPECT_EQ(runs(five.summary), runs(one.summary)) << "move " << seed;
-    EXPECT_EQ(runs(one.summary).size(), 1u + 8u + 3u + 3u) << "move " << seed;
+    EXPECT_EQ(runs(one.summary).size(), 1u + 8u + 4u + 4u) << "move " << seed;
     if (seed == 10) {
       bool empty_first_tap = false;
       for (const auto& r : one.summary["runs"]) {

@@ -456,16 +456,41 @@ MlistSettings Campaign::mlist_settings() const {
 
 void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute,
                          const RunObserver& on_run, const std::vector<RunRecord>& history) {
-  MlistLearner learner(baseline_nu_, config_.dt_s, window_, mlist_settings());
-  if (config_.mlist_start) learner.start_from(*config_.mlist_start);
+  std::vector<int> shaped;
+  for (int i = 0; i < 3; ++i) {
+    if (moving_[i]) shaped.push_back(i);
+  }
+  MlistLearner learner(baseline_nu_, config_.dt_s, window_, mlist_settings(), std::max<std::size_t>(shaped.size(), 1));
+  if (config_.mlist_start) {
+    // Each shaped axis starts from the file's shaper for it; an axis the file leaves unshaped
+    // from the mean of the others.
+    const shaper::ImpulseSequence unshaped{{1.0, 0.0}};
+    std::vector<shaper::ImpulseSequence> start;
+    for (const int i : shaped) {
+      const auto& fir = (*config_.mlist_start)[static_cast<std::size_t>(i)];
+      start.push_back(fir == unshaped ? shaper::ImpulseSequence{} : fir);
+    }
+    learner.start_from(start);
+  }
+  if (!config_.mlist_delay.seconds) {
+    // The standard shaper that sets the delay budget, designed per axis as its own mode runs it
+    // (docs/learning.md "The standard trial").
+    std::vector<shaper::ImpulseSequence> standard;
+    for (const int i : shaped) {
+      const auto& m = identified_[static_cast<std::size_t>(i)];
+      standard.push_back(m ? shaper::design(config_.mlist_delay.shaper, m->natural_hz, m->damping_ratio)
+                           : shaper::ImpulseSequence{{1.0, 0.0}});
+    }
+    if (!standard.empty()) learner.add_standard(standard);
+  }
   for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
     // The last trial runs the best measured shaper (M_mlist is measured there); a budget of one
     // trial is the fit's (or the warm start's).
     const bool final = learner.trials() > 0 && (k == config_.mlist_trials || learner.converged());
-    const shaper::ImpulseSequence fir = learner.impulses(final ? learner.best() : learner.next());
     std::array<quell_AxisShaper, 3> shapers = design_shapers("none");
-    for (int i = 0; i < 3; ++i) {
-      if (moving_[i]) shapers[i] = from_impulses(quell_SHAPER_MLIST, fir, 0, 0);
+    for (std::size_t j = 0; j < shaped.size(); ++j) {
+      const auto fir = learner.impulses(final ? learner.best_taps(j) : learner.next_taps(j));
+      shapers[static_cast<std::size_t>(shaped[j])] = from_impulses(quell_SHAPER_MLIST, fir, 0, 0);
     }
     const quell_Trial trial = make_trial(index, "mlist", k, shapers);
     RunRecord r = run_one(index, "mlist", trial, execute, history);

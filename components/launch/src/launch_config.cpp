@@ -160,23 +160,20 @@ motion::TrajectorySpec resolve_trajectory(const std::string& which) {
   return motion::load_trajectory_file(which, limits);
 }
 
-shaper::ImpulseSequence read_mlist_start(const std::string& path) {
+std::array<shaper::ImpulseSequence, 3> read_mlist_start(const std::string& path) {
   if (!std::filesystem::is_regular_file(path))
     throw ConfigError("--mlist-start (mlist.start): " + path + " is not a file (a launch's shaper.toml)");
   const shaper::ShaperFile file = shaper::read_shaper_file(path);
-  std::optional<shaper::ImpulseSequence> fir;
+  bool any = false;
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& axis = file.axes[i];
     if (axis == shaper::ImpulseSequence{{1.0, 0.0}}) continue;  // unshaped
     if (const auto why = shaper::invalid_reason(axis, motion::kAxisNames[i], shaper::ImpulseRule{.non_negative = true}))
       throw ConfigError("--mlist-start: " + path + ": " + *why + " (MLIST's shaper is non-negative)");
-    if (fir && *fir != axis)
-      throw ConfigError("--mlist-start: " + path + ": the axes hold different shapers; MLIST starts from one shaper, " +
-                        "the same on every axis it shapes (a launch's shaper.toml of mode mlist)");
-    fir = axis;
+    any = true;
   }
-  if (!fir) throw ConfigError("--mlist-start: " + path + ": every axis is unshaped; there is no shaper to start from");
-  return *fir;
+  if (!any) throw ConfigError("--mlist-start: " + path + ": every axis is unshaped; there is no shaper to start from");
+  return file.axes;
 }
 
 void finalise(LaunchConfig& c) {
@@ -317,7 +314,7 @@ std::string describe(const LaunchConfig& c) {
   };
   if (k.given_shaper) line("given shaper sha256", impulses_sha(*k.given_shaper));
   // Only when given, as the given shaper: the warm start's impulses.
-  if (k.mlist_start) line("mlist start sha256", impulses_sha({*k.mlist_start, *k.mlist_start, *k.mlist_start}));
+  if (k.mlist_start) line("mlist start sha256", impulses_sha(*k.mlist_start));
   return d;
 }
 

@@ -31,9 +31,17 @@ struct StateConfig {
   std::optional<double> motion_end_s;  // a machine of the user's
   double window_s = 1.5, dt_s = 0;
   uint32_t tick_count = 0;
-  nlohmann::json launch;                               // Quell's robot: the flags of the launch whose geometry it uses
-  std::optional<shaper::ImpulseSequence> mlist_start;  // --mlist-start's FIR
+  nlohmann::json launch;  // Quell's robot: the flags of the launch whose geometry it uses
+  std::optional<std::array<shaper::ImpulseSequence, 3>> mlist_start;  // --mlist-start's FIRs, per axis
 };
+
+nlohmann::json impulses_json(const shaper::ImpulseSequence& seq);
+
+nlohmann::json axes_json(const std::array<shaper::ImpulseSequence, 3>& axes) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& axis : axes) out.push_back(impulses_json(axis));
+  return out;
+}
 
 nlohmann::json impulses_json(const shaper::ImpulseSequence& seq) {
   nlohmann::json A = nlohmann::json::array(), T = nlohmann::json::array();
@@ -97,7 +105,7 @@ Campaign campaign_of(const StateConfig& s, const std::string& default_config) {
 std::string describe(const StateConfig& s) {
   std::string d = "quell-learn\nmode = " + s.mode + "\ntrials = " + std::to_string(s.trials) + "\n";
   // Only when given, so that the states made without one keep their fingerprints.
-  if (s.mlist_start) d += "mlist_start = " + impulses_json(*s.mlist_start).dump() + "\n";
+  if (s.mlist_start) d += "mlist_start = " + axes_json(*s.mlist_start).dump() + "\n";
   if (s.motion_end_s) {
     char b[160];
     std::snprintf(b, sizeof b, "motion_end_s = %.17g\nwindow_s = %.17g\ndt_s = %.17g\ntick_count = %u\n",
@@ -109,7 +117,7 @@ std::string describe(const StateConfig& s) {
 
 nlohmann::json state_json(const StateConfig& s) {
   nlohmann::json j = {{"tool", "quell-learn"}, {"mode", s.mode}, {"trials", s.trials}};
-  if (s.mlist_start) j["mlist_start"] = impulses_json(*s.mlist_start);
+  if (s.mlist_start) j["mlist_start"] = axes_json(*s.mlist_start);
   if (s.motion_end_s) {
     j["motion_end_s"] = *s.motion_end_s;
     j["window_s"] = s.window_s;
@@ -128,16 +136,21 @@ StateConfig state_from(const std::string& flags) {
   s.mode = j.at("mode").get<std::string>();
   s.trials = j.at("trials").get<int64_t>();
   if (j.contains("mlist_start")) {
-    const auto A = j.at("mlist_start").at("A").get<std::vector<double>>();
-    const auto T = j.at("mlist_start").at("T").get<std::vector<double>>();
-    if (A.size() != T.size())
-      throw ConfigError("its mlist_start has " + std::to_string(A.size()) + " amplitudes and " +
-                        std::to_string(T.size()) + " times");
-    shaper::ImpulseSequence seq;
-    for (std::size_t k = 0; k < A.size(); ++k) seq.push_back({A[k], T[k]});
-    if (const auto why = shaper::invalid_reason(seq, "mlist_start", shaper::ImpulseRule{.non_negative = true}))
-      throw ConfigError("its " + *why);
-    s.mlist_start = seq;
+    const auto& axes = j.at("mlist_start");
+    if (!axes.is_array() || axes.size() != 3) throw ConfigError("its mlist_start is not one shaper per axis, three");
+    s.mlist_start.emplace();
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto A = axes[i].at("A").get<std::vector<double>>();
+      const auto T = axes[i].at("T").get<std::vector<double>>();
+      if (A.size() != T.size())
+        throw ConfigError("its mlist_start has " + std::to_string(A.size()) + " amplitudes and " +
+                          std::to_string(T.size()) + " times");
+      shaper::ImpulseSequence seq;
+      for (std::size_t k = 0; k < A.size(); ++k) seq.push_back({A[k], T[k]});
+      if (const auto why = shaper::invalid_reason(seq, "mlist_start", shaper::ImpulseRule{.non_negative = true}))
+        throw ConfigError("its " + *why);
+      (*s.mlist_start)[i] = seq;
+    }
   }
   if (j.contains("motion_end_s")) {
     s.motion_end_s = j.at("motion_end_s").get<double>();

@@ -301,8 +301,11 @@ void print_run(const RunRecord& r) {
   }
   if (r.mlist) {
     const auto& a = r.shaper[0].type == "mlist" ? r.shaper[0] : r.shaper[1].type == "mlist" ? r.shaper[1] : r.shaper[2];
-    std::printf("   %zu impulses over %.1f ms, predicted M %.4f, %s", a.A.size(), a.T.empty() ? 0.0 : 1e3 * a.T.back(),
-                r.mlist->predicted_M, mlist_step_name(r.mlist->step));
+    bool apart = false;  // a trial of the standard's family: each axis its own FIR
+    for (const auto& other : r.shaper) apart = apart || (other.type == "mlist" && (other.A != a.A || other.T != a.T));
+    std::printf("   %zu impulses over %.1f ms%s, predicted M %.4f, %s", a.A.size(),
+                a.T.empty() ? 0.0 : 1e3 * a.T.back(), apart ? " (each axis its own)" : "", r.mlist->predicted_M,
+                mlist_step_name(r.mlist->step));
   }
   std::printf("\n");
   std::fflush(stdout);

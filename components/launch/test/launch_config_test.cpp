@@ -312,9 +312,9 @@ TEST(LaunchConfig, MlistsDelayBudgetIsAShapersNameOrSeconds) {
       << error_of(f);
 }
 
-// --mlist-start FILE (mlist.start): one non-negative FIR, the same on every shaped axis, with
-// MLIST in the launch; the start is in the fingerprint.
-TEST(LaunchConfig, AWarmStartIsOneNonNegativeShaperForMlist) {
+// --mlist-start FILE (mlist.start): a non-negative FIR per axis (a launch's shaper.toml, its axes
+// alike or not), with MLIST in the launch; the start is in the fingerprint.
+TEST(LaunchConfig, AWarmStartIsANonNegativeShaperPerAxisForMlist) {
   const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
   const std::string good =
       write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\namplitude = [1]\ntime_s = [0]\n");
@@ -322,15 +322,14 @@ TEST(LaunchConfig, AWarmStartIsOneNonNegativeShaperForMlist) {
   f.mlist_start = good;
   const auto warm = resolve_launch(f, QUELL_DEFAULT_CONFIG);
   ASSERT_TRUE(warm.campaign.mlist_start);
-  EXPECT_EQ(*warm.campaign.mlist_start, (shaper::ImpulseSequence{{0.5, 0.0}, {0.5, 0.1}}));
+  const shaper::ImpulseSequence half{{0.5, 0.0}, {0.5, 0.1}};
+  EXPECT_EQ(*warm.campaign.mlist_start, (std::array<shaper::ImpulseSequence, 3>{half, half, {{1.0, 0.0}}}));
   EXPECT_NE(warm.description.find("mlist start sha256 = "), std::string::npos);
   EXPECT_NE(warm.fingerprint, resolve_launch({}, QUELL_DEFAULT_CONFIG).fingerprint);
   // (write() gives each file a fresh test folder: one file at a time.)
   const std::string one = "amplitude = [1]\ntime_s = [0]\n";
   for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
            {"", "is not a file"},
-           {"[theta1]\n" + fir + "[theta2]\namplitude = [0.6, 0.4]\ntime_s = [0, 0.1]\n[theta3]\n" + one,
-            "the axes hold different shapers"},
            {"[theta1]\namplitude = [1.2, -0.2]\ntime_s = [0, 0.1]\n[theta2]\n" + one + "[theta3]\n" + one,
             "theta1.amplitude[1] = -0.2: MLIST's FIR has no negative impulse (MLIST's shaper is non-negative)"},
            {"[theta1]\n" + one + "[theta2]\n" + one + "[theta3]\n" + one, "every axis is unshaped"}}) {
@@ -338,7 +337,13 @@ TEST(LaunchConfig, AWarmStartIsOneNonNegativeShaperForMlist) {
     if (text.empty()) std::filesystem::remove(f.mlist_start);
     EXPECT_NE(error_of(f).find(message), std::string::npos) << text << " -> " << error_of(f);
   }
-  f.mlist_start = write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\n" + one);
+  // Axes that differ are kept apart, each its own.
+  f.mlist_start =
+      write("start.toml", "[theta1]\n" + fir + "[theta2]\namplitude = [0.6, 0.4]\ntime_s = [0, 0.1]\n[theta3]\n" + one);
+  const auto apart = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  ASSERT_TRUE(apart.campaign.mlist_start);
+  EXPECT_EQ((*apart.campaign.mlist_start)[1], (shaper::ImpulseSequence{{0.6, 0.0}, {0.4, 0.1}}));
+  EXPECT_NE(apart.fingerprint, warm.fingerprint);
   f.mode = "none,zv";
   EXPECT_EQ(error_of(f), "--mlist-start (mlist.start): MLIST does not run in this launch (--mode none,zv)");
 }

@@ -6,13 +6,17 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace quell::learner {
 
 namespace {
-constexpr std::pair<MlistStep, const char*> kStepNames[] = {
-    {MlistStep::kFit, "fit"}, {MlistStep::kStart, "start"}, {MlistStep::kStep, "step"}, {MlistStep::kBest, "best"}};
+constexpr std::pair<MlistStep, const char*> kStepNames[] = {{MlistStep::kFit, "fit"},
+                                                            {MlistStep::kStart, "start"},
+                                                            {MlistStep::kStandard, "standard"},
+                                                            {MlistStep::kStep, "step"},
+                                                            {MlistStep::kBest, "best"}};
 
 // Amplitudes below this are dropped (and the rest renormalised): the shaper node sums only the
 // impulses that matter, and SLSQP leaves bound-active taps at rounding-level values.
@@ -106,17 +110,18 @@ MlistStep parse_mlist_step(const std::string& name) {
 }
 
 MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const ResidualWindow& window,
-                           MlistSettings settings)
-    : dt_(dt_s), settings_(settings) {
+                           MlistSettings settings, std::size_t axes)
+    : dt_(dt_s), settings_(settings), axes_(axes) {
+  if (axes < 1 || axes > 3) throw std::invalid_argument("MLIST: it shapes one to three axes");
   if (!(dt_s > 0) || !(settings_.tap_spacing_s > 0) || !(settings_.max_duration_s >= dt_s) || settings_.max_taps < 2)
     throw std::invalid_argument(
         "MLIST: dt and the tap spacing must be positive, the duration a tick at least, two taps");
   if (!(settings_.prior_weight > 0) || settings_.cg_iterations < 1 || settings_.remembered_trials < 1 ||
       !(settings_.first_radius > 0) || !(settings_.min_radius > 0) || !(settings_.improvement >= 0) ||
-      !(settings_.agreement >= 0))
+      !(settings_.agreement >= 0) || !(settings_.standard_within > 0))
     throw std::invalid_argument(
-        "MLIST: the prior weight, iterations, remembered trials and radii must be positive, the improvement and "
-        "agreement not negative");
+        "MLIST: the prior weight, iterations, remembered trials, radii and the standard trial's bound must be "
+        "positive, the improvement and agreement not negative");
   const std::size_t size = baseline_nu[0].size();
   const auto [first, last] = window_samples(size, dt_s, window);
   first_ = first;
@@ -137,6 +142,12 @@ MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const Residu
   baseline_nu_ = g_ = baseline_nu;
   (void)window_of(baseline_nu);  // refuses a non-finite baseline
   build_L();
+  families_.push_back(Family{{},
+                             Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_)),
+                             Eigen::VectorXd::Ones(static_cast<Eigen::Index>(taps_)),
+                             {},
+                             {},
+                             false});
   a_ref_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_));
   a_ref_[0] = 1;
   e_ref_ = L_.col(0);
@@ -198,15 +209,30 @@ void MlistLearner::refit_response() {
   for (std::size_t c = 0; c < 3; ++c) {
     const auto n = static_cast<Eigen::Index>(baseline_nu_[c].size());
     const Eigen::Map<const Eigen::VectorXd> nu0(baseline_nu_[c].data(), n);
+    // A shared trial's FIR applied to g gives its ν; a trial of another family (each axis its
+    // own FIR) gives, by its shared part's difference from the family's anchor, its ν's
+    // difference from the anchor's (the axes' offsets, whose share of g is unknown, cancel).
+    std::vector<std::vector<double>> firs;
     Eigen::VectorXd b = lambda * nu0, tmp(n), y(n);
     for (std::size_t k = 0; k < observed_a_.size(); ++k) {
+      const Family& f = families_[observed_family_[k]];
       const Eigen::Map<const Eigen::VectorXd> nuk(observed_nu_[k][c].data(), n);
-      correlate(observed_a_[k], spacing_ticks_, nuk, tmp);
+      if (f.offsets.empty()) {
+        firs.push_back(observed_a_[k]);
+        y = nuk;
+      } else {
+        if (observed_a_[k] == f.anchor_a) continue;
+        std::vector<double> d = observed_a_[k];
+        for (std::size_t j = 0; j < d.size(); ++j) d[j] -= f.anchor_a[j];
+        firs.push_back(std::move(d));
+        y = nuk - Eigen::Map<const Eigen::VectorXd>(f.anchor_nu[c].data(), n);
+      }
+      correlate(firs.back(), spacing_ticks_, y, tmp);
       b += tmp;
     }
     auto apply = [&](const Eigen::VectorXd& x, Eigen::VectorXd& out) {
       out = lambda * x;
-      for (const auto& a : observed_a_) {
+      for (const auto& a : firs) {
         convolve(a, spacing_ticks_, x, y);
         correlate(a, spacing_ticks_, y, tmp);
         out += tmp;
@@ -277,7 +303,9 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
   Objective o{&L_, &c, &weights_, smoothing_, {}, {}};
   Region region{&a_ref_, radius};
   Optimiser opt(n);
-  const std::vector<double> lower(n, 0.0), upper(n, 1.0);
+  const Family& family = families_[ref_family_];
+  const std::vector<double> lower(family.lower.data(), family.lower.data() + n),
+      upper(family.upper.data(), family.upper.data() + n);
   const bool set_up =
       nlopt_set_lower_bounds(opt.opt, lower.data()) > 0 && nlopt_set_upper_bounds(opt.opt, upper.data()) > 0 &&
       nlopt_set_min_objective(opt.opt, objective, &o) > 0 &&
@@ -302,12 +330,18 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted) con
     const double distance = (xv - a_ref_).norm();
     if (distance > radius) xv = a_ref_ + (radius / distance) * (xv - a_ref_);
   }
-  double sum = drop_below_floor(x);
-  if (!(sum > 0)) {
-    x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
-    sum = 1;
+  if (family.offsets.empty()) {
+    double sum = drop_below_floor(x);
+    if (!(sum > 0)) {
+      x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
+      sum = 1;
+    }
+    for (double& v : x) v /= sum;
+  } else {
+    // Within the bounds (the pull-back can leave them by rounding); each axis's FIR is floored
+    // and renormalised when it is made (taps_of).
+    for (unsigned k = 0; k < n; ++k) x[k] = std::clamp(x[k], lower[k], upper[k]);
   }
-  for (double& v : x) v /= sum;
   const Eigen::Map<const Eigen::VectorXd> a(x.data(), static_cast<Eigen::Index>(n));
   predicted = M_of(c + L_ * a);
   return x;
@@ -325,9 +359,20 @@ void MlistLearner::propose() {
 }
 
 void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
+  start_from(std::vector<shaper::ImpulseSequence>(axes_, fir));
+}
+
+void MlistLearner::start_from(const std::vector<shaper::ImpulseSequence>& per_axis) {
   if (trials_ > 0) throw std::invalid_argument("MLIST: a warm start is its first trial; this learner has observed one");
+  std::tie(next_, next_family_) = family_of(per_axis, "the warm start");
+  const Eigen::Map<const Eigen::VectorXd> av(next_.data(), static_cast<Eigen::Index>(taps_));
+  predicted_M_ = M_of(L_ * av);
+  step_ = MlistStep::kStart;
+}
+
+std::vector<double> MlistLearner::on_grid(const shaper::ImpulseSequence& fir, const char* what) const {
   // The rule of a shaper, non-negative as MLIST's family is.
-  if (const auto why = shaper::invalid_reason(fir, "the warm start", shaper::ImpulseRule{.non_negative = true}))
+  if (const auto why = shaper::invalid_reason(fir, what, shaper::ImpulseRule{.non_negative = true}))
     throw std::invalid_argument("MLIST: " + *why);
   std::vector<double> a(taps_, 0.0);
   const double spacing = tap_spacing_s();
@@ -343,12 +388,98 @@ void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
     a[k + 1] += f * imp.amplitude;
   }
   const double kept = drop_below_floor(a);
-  if (!(kept > 0)) throw std::invalid_argument("MLIST: a warm start's impulses are all below the tap floor");
+  if (!(kept > 0))
+    throw std::invalid_argument(std::string("MLIST: ") + what + "'s impulses are all below the tap floor");
   for (double& v : a) v /= kept;
-  next_ = a;
-  const Eigen::Map<const Eigen::VectorXd> av(next_.data(), static_cast<Eigen::Index>(taps_));
-  predicted_M_ = M_of(L_ * av);
-  step_ = MlistStep::kStart;
+  return a;
+}
+
+std::pair<std::vector<double>, std::size_t> MlistLearner::family_of(
+    const std::vector<shaper::ImpulseSequence>& per_axis, const char* what) {
+  if (per_axis.size() != axes_)
+    throw std::invalid_argument(std::string("MLIST: ") + what + " for " + std::to_string(per_axis.size()) +
+                                " axes, the learner shapes " + std::to_string(axes_));
+  std::vector<std::vector<double>> firs(axes_);
+  std::vector<double> mean(taps_, 0.0);
+  std::size_t given = 0;
+  for (std::size_t i = 0; i < axes_; ++i) {
+    if (per_axis[i].empty()) continue;
+    firs[i] = on_grid(per_axis[i], what);
+    ++given;
+  }
+  if (given == 0) throw std::invalid_argument(std::string("MLIST: ") + what + " gives no axis a shaper");
+  for (const auto& f : firs) {
+    for (std::size_t k = 0; k < f.size(); ++k) mean[k] += f[k] / static_cast<double>(given);
+  }
+  for (auto& f : firs) {
+    if (f.empty()) f = mean;  // an axis given nothing takes the others' mean
+  }
+  bool shared = true;
+  for (const auto& f : firs) shared = shared && f == firs.front();
+  if (shared) return {firs.front(), 0};  // one FIR on every axis: the shared family
+  // The mean over every axis is the shared part; each axis keeps its offset from it.
+  std::fill(mean.begin(), mean.end(), 0.0);
+  for (const auto& f : firs) {
+    for (std::size_t k = 0; k < taps_; ++k) mean[k] += f[k] / static_cast<double>(axes_);
+  }
+  Family family{{},
+                Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_)),
+                Eigen::VectorXd::Ones(static_cast<Eigen::Index>(taps_)),
+                {},
+                {},
+                false};
+  for (const auto& f : firs) {
+    std::vector<double> o(taps_);
+    for (std::size_t k = 0; k < taps_; ++k) {
+      o[k] = f[k] - mean[k];
+      const auto i = static_cast<Eigen::Index>(k);
+      family.lower[i] = std::max(family.lower[i], -o[k]);
+      family.upper[i] = std::min(family.upper[i], 1 - o[k]);
+    }
+    family.offsets.push_back(std::move(o));
+  }
+  families_.push_back(std::move(family));
+  return {mean, families_.size() - 1};
+}
+
+void MlistLearner::add_standard(const std::vector<shaper::ImpulseSequence>& per_axis) {
+  if (trials_ > 0) throw std::invalid_argument("MLIST: a standard trial is set before the first trial");
+  const std::size_t families = families_.size();
+  auto chosen = family_of(per_axis, "the standard shaper");
+  if (chosen.first.front() == 1.0) {  // every axis unshaped: nothing to try
+    families_.resize(families);
+    return;
+  }
+  standard_ = std::move(chosen);
+}
+
+std::vector<double> MlistLearner::taps_of(const std::vector<double>& a, std::size_t family, std::size_t axis) const {
+  if (axis >= axes_) throw std::out_of_range("MLIST: no axis " + std::to_string(axis));
+  const Family& f = families_[family];
+  if (f.offsets.empty()) return a;
+  std::vector<double> fir = a;
+  for (std::size_t k = 0; k < fir.size(); ++k) fir[k] += f.offsets[axis][k];
+  const double sum = drop_below_floor(fir);
+  for (double& v : fir) v /= sum;
+  return fir;
+}
+
+bool MlistLearner::propose_standard(double first_M) {
+  const Eigen::Map<const Eigen::VectorXd> a(standard_->first.data(), static_cast<Eigen::Index>(taps_));
+  // The shared model's guess for the axes' mean FIR (each axis's own share of g is unknown so
+  // far): a standard shaper guessed beyond the safety bound of a trial against the first is not run.
+  const double guess = M_of(L_ * a);
+  if (!(guess <= settings_.standard_within * first_M)) {
+    standard_.reset();
+    return false;
+  }
+  next_ = standard_->first;
+  next_family_ = standard_->second;
+  standard_.reset();
+  predicted_M_ = guess;
+  step_ = MlistStep::kStandard;
+  converged_ = false;
+  return true;
 }
 
 double MlistLearner::observe(const Signals& nu) {
@@ -357,16 +488,26 @@ double MlistLearner::observe(const Signals& nu) {
   const Eigen::Map<const Eigen::VectorXd> a(next_.data(), static_cast<Eigen::Index>(taps_));
   const Eigen::VectorXd s = a - a_ref_;
   const double step_length = s.norm();
+  Family& family = families_[next_family_];
+  if (!family.offsets.empty() && !family.anchored) {
+    family.anchor_a = next_;
+    family.anchor_nu = nu;
+    family.anchored = true;
+  }
   observed_a_.push_back(next_);
   observed_nu_.push_back(nu);
+  observed_family_.push_back(next_family_);
   if (observed_a_.size() > settings_.remembered_trials) {
     observed_a_.erase(observed_a_.begin());
     observed_nu_.erase(observed_nu_.begin());
+    observed_family_.erase(observed_family_.begin());
   }
   agreed_ = std::abs(M - predicted_M_) <= settings_.agreement * predicted_M_;
   const double predicted_gain = M_ref_ - predicted_M_;
   const double ratio = predicted_gain > 0 ? (M_ref_ - M) / predicted_gain : -1;
   const bool first = trials_ == 0;
+  // A standard trial is no step: it changes no region.
+  const bool step = !first && step_ != MlistStep::kStandard;
   ++trials_;
   if (M < M_ref_) {
     a_ref_ = a;
@@ -374,12 +515,13 @@ double MlistLearner::observe(const Signals& nu) {
     M_ref_ = M;
     best_a_ = next_;
     best_M_ = M;
+    ref_family_ = best_family_ = next_family_;
     // The classic trust-region rule, on how well the model predicted the gain: a good
     // prediction sets the region to twice the step at least (it grows when the step went
     // beyond half of it), a poor one to half the step.
-    if (!first && predicted_gain > 0)
+    if (step && predicted_gain > 0)
       radius_ = ratio > 0.75 ? std::max(radius_, 2 * step_length) : ratio < 0.25 ? 0.5 * step_length : radius_;
-  } else if (!first) {
+  } else if (step) {
     // The step made M worse: the region shrinks to where a parabola through M_ref, the model's
     // change over the step (its slope) and the measured M has its minimum, between a tenth and
     // half of the step; a strongly curved M needs far shorter steps than halving finds in time.
@@ -394,7 +536,9 @@ double MlistLearner::observe(const Signals& nu) {
     Eigen::VectorXd unshaped = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_));
     unshaped[0] = 1;
     radius_ = settings_.first_radius * (a - unshaped).norm();
+    if (standard_ && propose_standard(M)) return M;
   }
+  next_family_ = ref_family_;
   propose();
   return M;
 }

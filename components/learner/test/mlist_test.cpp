@@ -3,6 +3,7 @@
 // integrated here with RK4; the learner sees only the resulting tip acceleration.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -43,14 +44,16 @@ double joint_accel(int joint, double t) {
   return 2 * std::numbers::pi / (T * T) * std::sin(2 * std::numbers::pi * (t - start) / T);
 }
 
-// The sensor's signal when every joint's command is shaped by impulses `fir`.
-Signals run(const std::vector<Mode>& modes, const shaper::ImpulseSequence& fir, double noise = 0, unsigned seed = 1) {
+// The sensor's signal when joint j's command is shaped by impulses `firs[j]`.
+Signals run(const std::vector<Mode>& modes, const std::array<shaper::ImpulseSequence, 2>& firs, double noise = 0,
+            unsigned seed = 1) {
   const auto n = static_cast<std::size_t>(kRecord / kDt) + 1;
   Signals nu;
   for (auto& axis : nu) axis.assign(n, 0.0);
   auto shaped = [&](int joint, double t) {
     double sum = 0;
-    for (const auto& imp : fir) sum += imp.amplitude * joint_accel(joint, t - imp.time_s);
+    for (const auto& imp : firs[static_cast<std::size_t>(joint)])
+      sum += imp.amplitude * joint_accel(joint, t - imp.time_s);
     return sum;
   };
   for (std::size_t k = 0; k < n; ++k) nu[0][k] = kRigidGain * shaped(0, static_cast<double>(k) * kDt);
@@ -81,6 +84,11 @@ Signals run(const std::vector<Mode>& modes, const shaper::ImpulseSequence& fir, 
     }
   }
   return nu;
+}
+
+// The same, every joint's command shaped by `fir`.
+Signals run(const std::vector<Mode>& modes, const shaper::ImpulseSequence& fir, double noise = 0, unsigned seed = 1) {
+  return run(modes, std::array<shaper::ImpulseSequence, 2>{fir, fir}, noise, seed);
 }
 
 shaper::ImpulseSequence fir_of(const MlistLearner& learner, const std::vector<double>& a) {
@@ -239,16 +247,16 @@ TEST(Mlist, BadInputIsRefusedByNameAndChangesNothing) {
   MlistSettings no_prior = settings(0.3);
   no_prior.prior_weight = 0;
   EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_prior); }),
-            "MLIST: the prior weight, iterations, remembered trials and radii must be positive, the improvement and "
-            "agreement not negative");
+            "MLIST: the prior weight, iterations, remembered trials, radii and the standard trial's bound must be "
+            "positive, the improvement and agreement not negative");
   MlistSettings contrary = settings(0.3);
   contrary.agreement = -0.1;
   EXPECT_THROW(MlistLearner(baseline, kDt, kWindow, contrary), std::invalid_argument);
   MlistSettings no_memory = settings(0.3);
   no_memory.remembered_trials = 0;
   EXPECT_EQ(message([&] { MlistLearner(baseline, kDt, kWindow, no_memory); }),
-            "MLIST: the prior weight, iterations, remembered trials and radii must be positive, the improvement and "
-            "agreement not negative");
+            "MLIST: the prior weight, iterations, remembered trials, radii and the standard trial's bound must be "
+            "positive, the improvement and agreement not negative");
 
   MlistLearner learner(baseline, kDt, kWindow, settings(0.3));
   const auto before = learner.next();
@@ -449,7 +457,7 @@ TEST(Mlist, AWarmStartRunsTheGivenFirOnTheGrid) {
   const std::vector<double> fit = learner.next();
   EXPECT_THROW(learner.start_from({{0.6, 0.0}, {-0.1, 0.01}, {0.5, 0.02}}), std::invalid_argument);
   EXPECT_THROW(learner.start_from({{0.6, 0.0}, {0.3, 0.01}}), std::invalid_argument);
-  EXPECT_THROW(learner.start_from({}), std::invalid_argument);
+  EXPECT_THROW(learner.start_from(shaper::ImpulseSequence{}), std::invalid_argument);
   EXPECT_EQ(learner.next(), fit) << "a refused start changes nothing";
   EXPECT_EQ(learner.step(), MlistStep::kFit);
   learner.start_from({{0.5, 0.0}, {0.2, 0.0125}, {0.3, 0.5}});
@@ -472,6 +480,97 @@ TEST(Mlist, AWarmStartRunsTheGivenFirOnTheGrid) {
   EXPECT_NEAR(M, predicted, 1e-9 * M) << "the prediction is the start's, exact on a linear machine";
   EXPECT_THROW(learner.start_from({{1.0, 0.0}}), std::invalid_argument) << "only before the first trial";
   EXPECT_EQ(learner.step(), MlistStep::kStep);
+}
+
+// Two joints each driving its own mode: the standard trial (ZV per joint at its own mode) runs
+// after the fit, each joint its own FIR; measured best, it is where the steps start, and they
+// change only the part the axes share (each keeps its offset, every FIR keeps the rule).
+TEST(Mlist, AStandardTrialGivesEachAxisItsOwnShaperAndTheStepsStartFromIt) {
+  const std::vector<Mode> modes{{2.0, 0.02, 1.0, 1, 0}, {5.0, 0.02, 1.0, 2, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  MlistSettings wide = settings(0.3);
+  wide.standard_within = 1e9;  // run it whatever the model guesses
+  MlistLearner learner(baseline, kDt, kWindow, wide, 2);
+  const std::vector<shaper::ImpulseSequence> zv{shaper::design(shaper::ShaperKind::kZv, 2.0, 0.02),
+                                                shaper::design(shaper::ShaperKind::kZv, 5.0, 0.02)};
+  EXPECT_THROW(learner.add_standard({zv[0]}), std::invalid_argument) << "one shaper per shaped axis";
+  learner.add_standard(zv);
+  EXPECT_EQ(learner.step(), MlistStep::kFit);
+  EXPECT_EQ(learner.next_taps(0), learner.next_taps(1)) << "the fit is one FIR on both";
+  learner.observe(run(modes, learner.impulses(learner.next())));
+  ASSERT_EQ(learner.step(), MlistStep::kStandard);
+  const auto s0 = learner.next_taps(0), s1 = learner.next_taps(1);
+  EXPECT_NE(s0, s1);
+  EXPECT_NEAR(learner.impulses(s0).back().time_s, 0.25, 0.0051) << "ZV at 2 Hz, within a tap";
+  EXPECT_NEAR(learner.impulses(s1).back().time_s, 0.10, 0.0051) << "ZV at 5 Hz, within a tap";
+  const double M_standard = learner.observe(run(modes, {learner.impulses(s0), learner.impulses(s1)}));
+  ASSERT_EQ(learner.best_M(), M_standard) << "per axis, ZV cancels each joint's own mode: the best so far";
+  EXPECT_EQ(learner.best_taps(0), s0);
+  EXPECT_EQ(learner.best_taps(1), s1);
+  EXPECT_THROW((void)learner.next_taps(2), std::out_of_range);
+  for (int k = 0; k < 3 && !learner.converged(); ++k) {
+    ASSERT_EQ(learner.step(), MlistStep::kStep);
+    const auto a0 = learner.next_taps(0), a1 = learner.next_taps(1);
+    double sum0 = 0, sum1 = 0;
+    for (std::size_t j = 0; j < a0.size(); ++j) {
+      ASSERT_GE(a0[j], 0);
+      ASSERT_GE(a1[j], 0);
+      sum0 += a0[j];
+      sum1 += a1[j];
+      // Where neither FIR was floored, their difference is the standard's.
+      if (a0[j] > 1e-6 && a1[j] > 1e-6 && s0[j] > 0 && s1[j] > 0) {
+        EXPECT_NEAR(a0[j] - a1[j], s0[j] - s1[j], 1e-5);
+      }
+    }
+    EXPECT_NEAR(sum0, 1, 1e-12);
+    EXPECT_NEAR(sum1, 1, 1e-12);
+    learner.observe(run(modes, {learner.impulses(a0), learner.impulses(a1)}));
+  }
+  EXPECT_LE(learner.best_M(), M_standard);
+}
+
+// The standard trial runs only where the shared model guesses it within `standard_within` of the
+// first trial's M (the safety bound of a trial against the first); otherwise the first step
+// follows the fit, as with no standard at all.
+TEST(Mlist, AStandardTrialTheModelGuessesFarWorseThanTheFirstIsNotRun) {
+  const std::vector<Mode> modes{{2.0, 0.02, 1.0, 1, 0}, {5.0, 0.02, 1.0, 2, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  MlistSettings narrow = settings(0.3);
+  narrow.standard_within = 1e-9;
+  MlistLearner with(baseline, kDt, kWindow, narrow, 2), without(baseline, kDt, kWindow, narrow, 2);
+  with.add_standard(
+      {shaper::design(shaper::ShaperKind::kZv, 2.0, 0.02), shaper::design(shaper::ShaperKind::kZv, 5.0, 0.02)});
+  const Signals fit = run(modes, with.impulses(with.next()));
+  with.observe(fit);
+  without.observe(fit);
+  EXPECT_EQ(with.step(), MlistStep::kStep);
+  EXPECT_EQ(with.next(), without.next());
+  // Every axis unshaped is no standard trial either.
+  MlistLearner idle(baseline, kDt, kWindow, settings(0.3), 2);
+  idle.add_standard({{{1.0, 0.0}}, {{1.0, 0.0}}});
+  idle.observe(fit);
+  EXPECT_EQ(idle.step(), MlistStep::kStep);
+}
+
+// A warm start per axis: axes that differ keep their own FIRs; an axis given none takes the
+// others' mean (with one other: its FIR, one shared shaper).
+TEST(Mlist, AWarmStartPerAxisKeepsEachAxisShaper) {
+  const std::vector<Mode> modes{{2.0, 0.02, 1.0, 1, 0}, {5.0, 0.02, 1.0, 2, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}});
+  const shaper::ImpulseSequence a{{0.5, 0.0}, {0.5, 0.25}}, b{{0.5, 0.0}, {0.5, 0.1}};
+  MlistLearner apart(baseline, kDt, kWindow, settings(0.3), 2);
+  apart.start_from(std::vector<shaper::ImpulseSequence>{a, b});
+  EXPECT_EQ(apart.step(), MlistStep::kStart);
+  EXPECT_EQ(apart.impulses(apart.next_taps(0)), a);
+  EXPECT_EQ(apart.impulses(apart.next_taps(1)), b);
+  MlistLearner one(baseline, kDt, kWindow, settings(0.3), 2);
+  one.start_from(std::vector<shaper::ImpulseSequence>{a, {}});
+  EXPECT_EQ(one.next_taps(0), one.next_taps(1));
+  EXPECT_EQ(one.impulses(one.next()), a);
+  MlistLearner none(baseline, kDt, kWindow, settings(0.3), 2);
+  EXPECT_THROW(none.start_from(std::vector<shaper::ImpulseSequence>{{}, {}}), std::invalid_argument);
+  EXPECT_THROW(none.start_from(std::vector<shaper::ImpulseSequence>{a}), std::invalid_argument);
+  EXPECT_EQ(none.step(), MlistStep::kFit) << "a refused start changes nothing";
 }
 
 }  // namespace mlist_test

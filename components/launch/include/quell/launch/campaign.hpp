@@ -70,8 +70,9 @@ struct CampaignConfig {
   uint32_t mlist_trials = 10;  // MLIST's trial budget, its final trial included
   MlistSettings mlist;         // max_duration_s is set from mlist_delay and the identified modes
   MlistDelay mlist_delay;      // [mlist] max_delay
-  // [mlist] start, --mlist-start: the FIR MLIST's first trial runs in place of the fit.
-  std::optional<shaper::ImpulseSequence> mlist_start;
+  // [mlist] start, --mlist-start: the FIRs per axis (unshaped: one impulse at 0) that MLIST's
+  // first trial runs in place of the fit.
+  std::optional<std::array<shaper::ImpulseSequence, 3>> mlist_start;
   // Mode `given`: the user's shaper per axis (--shaper FILE, shaper.toml).
   std::optional<std::array<shaper::ImpulseSequence, 3>> given_shaper;
 };

@@ -84,7 +84,7 @@ void check_output_folder(const LaunchConfig& config, bool overwrite = false);
 
 // MLIST's warm start from a shaper file (--mlist-start): its one FIR, the same on every axis it
 // shapes, non-negative; a ConfigError naming the file and the problem otherwise.
-shaper::ImpulseSequence read_mlist_start(const std::string& path);
+std::array<shaper::ImpulseSequence, 3> read_mlist_start(const std::string& path);
 
 // What --print-config prints: the resolved launch, one `key = value` per line, its placement
 // (out, deployment, domain, external) first, then what fixes its results (the fingerprint's).

@@ -25,7 +25,9 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quell/learner/measures.hpp"
@@ -44,20 +46,27 @@ struct MlistSettings {
   double prior_weight = 0.01;          // λ: the baseline's weight against the shaped trials' in g
   int cg_iterations = 300;             // conjugate-gradient iterations of g's normal equations
   std::size_t remembered_trials = 16;  // g from the latest this many trials (memory and time stay bounded)
+  double standard_within = 1.5;        // the standard trial runs if the model guesses it within this × the first's M
 };
 
 // How an MLIST trial's shaper was found.
-enum class MlistStep { kFit, kStart, kStep, kBest };
+enum class MlistStep { kFit, kStart, kStandard, kStep, kBest };
 const char* mlist_step_name(MlistStep step);
 MlistStep parse_mlist_step(const std::string& name);  // throws std::invalid_argument
 
 class MlistLearner {
  public:
-  // `baseline_nu`: the unshaped run's ν (measures.hpp) over the whole record; M over `window`.
-  MlistLearner(const Signals& baseline_nu, double dt_s, const ResidualWindow& window, MlistSettings settings = {});
+  // `baseline_nu`: the unshaped run's ν (measures.hpp) over the whole record; M over `window`;
+  // `axes`: how many axes it shapes (their FIRs differ only after a standard trial, below).
+  MlistLearner(const Signals& baseline_nu, double dt_s, const ResidualWindow& window, MlistSettings settings = {},
+               std::size_t axes = 1);
 
-  // The next trial's amplitudes, one per tap (tap k at k × tap_spacing()), summing to 1.
+  // The next trial's amplitudes, one per tap (tap k at k × tap_spacing()), summing to 1: the
+  // part every axis shares; axis i's own FIR is next_taps(i) (the same on every axis unless
+  // the trial is of a standard shaper's family).
   [[nodiscard]] const std::vector<double>& next() const noexcept { return next_; }
+  [[nodiscard]] std::vector<double> next_taps(std::size_t axis) const { return taps_of(next_, next_family_, axis); }
+  [[nodiscard]] std::vector<double> best_taps(std::size_t axis) const { return taps_of(best_a_, best_family_, axis); }
   [[nodiscard]] MlistStep step() const noexcept { return step_; }
   // M (eq. 18) that the model predicts for next().
   [[nodiscard]] double predicted_M() const noexcept { return predicted_M_; }
@@ -78,6 +87,16 @@ class MlistLearner {
   // than the last tap on the last. Only before the first trial; `fir` must keep the rule of a
   // shaper, non-negative (std::invalid_argument, nothing changed, otherwise).
   void start_from(const shaper::ImpulseSequence& fir);
+  // The same, one shaper per shaped axis (a launch's shaper.toml whose axes differ); an empty
+  // one takes the others' mean. FIRs that differ start a family, as a standard trial's do.
+  void start_from(const std::vector<shaper::ImpulseSequence>& per_axis);
+
+  // A standard shaper designed per axis (one sequence per shaped axis, each at that axis's mode):
+  // the trial after the first runs it, put on the grid as start_from does. Its FIRs are the
+  // shared part (their mean) plus each axis's offset from it; when it measures best, the steps
+  // after it change the shared part only, which the delayed copies of g predict as they do for
+  // one shared FIR (docs/learning.md "The standard trial"). Only before the first trial.
+  void add_standard(const std::vector<shaper::ImpulseSequence>& per_axis);
 
   // The measured ν (whole record, as long as the baseline's, finite) of a trial run with
   // next(); computes the next proposal. Returns that trial's M. A record that is not the
@@ -96,14 +115,41 @@ class MlistLearner {
  private:
   // Minimises the model's M about (a_ref_, e_ref_) within `radius` (infinite: no region).
   std::vector<double> minimise(double radius, double& predicted) const;
+  // Makes the pending standard trial the next one, if the model's guess for it is within
+  // `standard_within` of the first trial's measured M; drops it otherwise.
+  bool propose_standard(double first_M);
   void propose();
+  // Per-axis FIRs (an empty one: the others' mean) as a shared part and its family (the shared
+  // family when they are one FIR; a new one otherwise).
+  std::pair<std::vector<double>, std::size_t> family_of(const std::vector<shaper::ImpulseSequence>& per_axis,
+                                                        const char* what);
+  // The amplitudes on the grid of a non-negative shaper (start_from, add_standard).
+  [[nodiscard]] std::vector<double> on_grid(const shaper::ImpulseSequence& fir, const char* what) const;
+  // Axis `axis`'s FIR of shared part `a` in family `family`.
+  [[nodiscard]] std::vector<double> taps_of(const std::vector<double>& a, std::size_t family, std::size_t axis) const;
   // Re-estimates g from the baseline and every observed trial, and L from g.
   void refit_response();
   void build_L();
 
+  // The shared part's family: every axis's FIR is it plus that axis's offset (the shared
+  // family, 0, has none). A family's first trial is its anchor: the later trials' differences
+  // from it are what they teach of g.
+  struct Family {
+    std::vector<std::vector<double>> offsets;  // per axis, summing to 0; empty: the shared family
+    Eigen::VectorXd lower, upper;              // the shared part's bounds that keep every axis's FIR in [0, 1]
+    std::vector<double> anchor_a;
+    Signals anchor_nu;
+    bool anchored = false;
+  };
+
   double dt_;
   MlistSettings settings_;
-  std::size_t first_ = 0, rows_ = 0;  // window samples [first_, first_ + rows_)
+  std::size_t axes_ = 1;
+  std::vector<Family> families_;
+  std::vector<std::size_t> observed_family_;
+  std::size_t next_family_ = 0, ref_family_ = 0, best_family_ = 0;
+  std::optional<std::pair<std::vector<double>, std::size_t>> standard_;  // the pending standard trial
+  std::size_t first_ = 0, rows_ = 0;                                     // window samples [first_, first_ + rows_)
   std::size_t spacing_ticks_ = 1, taps_ = 1;
   Eigen::VectorXd weights_;  // trapezoidal weights per window sample
   Eigen::MatrixXd L_;        // 3 rows_ × taps_: ∂ν/∂a, g's delayed copies
