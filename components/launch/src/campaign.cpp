@@ -472,9 +472,9 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
     }
     learner.start_from(start);
   }
-  if (!config_.mlist_delay.seconds) {
-    // The standard shaper that sets the delay budget, designed per axis as its own mode runs it
-    // (docs/learning.md "The standard trial").
+  if (!config_.mlist_delay.seconds && !config_.mlist_start) {
+    // The standard shaper that sets the delay budget, designed per axis as its own mode runs it,
+    // tried after the fit (not after a warm start: docs/learning.md "The learning rule").
     std::vector<shaper::ImpulseSequence> standard;
     for (const int i : shaped) {
       const auto& m = identified_[static_cast<std::size_t>(i)];

@@ -95,7 +95,7 @@ class MlistLearner {
   // the trial after the first runs it, put on the grid as start_from does. Its FIRs are the
   // shared part (their mean) plus each axis's offset from it; when it measures best, the steps
   // after it change the shared part only, which the delayed copies of g predict as they do for
-  // one shared FIR (docs/learning.md "The standard trial"). Only before the first trial.
+  // one shared FIR (docs/learning.md "The learning rule"). Only before the first trial.
   void add_standard(const std::vector<shaper::ImpulseSequence>& per_axis);
 
   // The measured ν (whole record, as long as the baseline's, finite) of a trial run with
