@@ -126,7 +126,9 @@ TEST_F(Learn, AWarmStartRunsItsShaperFirstInEveryDeploymentAndInQuellLearn) {
   ASSERT_GE(runs.size(), 3U);
   EXPECT_EQ(runs[1]["mlist"]["step"], "start");
   for (const auto& r : runs) {
-    if (r["mode"] == "mlist") EXPECT_NE(r["mlist"]["step"], "standard") << "no standard trial after a warm start";
+    if (r["mode"] == "mlist") {
+      EXPECT_NE(r["mlist"]["step"], "standard") << "no standard trial after a warm start";
+    }
   }
   const auto stored = nlohmann::json::parse(std::ifstream(first + "/summary.json"));
   const auto& learned = stored["result"]["shapers"]["mlist"]["shaper"]["theta2"];
