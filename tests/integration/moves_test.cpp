@@ -93,6 +93,14 @@ TEST_F(Moves, RandomMovesGiveEveryTrialsDigestInFiveProcessesAndOneWithEveryMode
       }
       EXPECT_TRUE(empty_first_tap) << "move 10 no longer exercises an MLIST FIR whose first tap is empty";
     }
+    if (seed == 21) {
+      bool apart = false;
+      for (const auto& r : one.summary["runs"]) {
+        if (r["mode"] == "mlist" && r["mlist"]["step"] == "standard")
+          apart = r["shaper"]["theta1"] != r["shaper"]["theta2"] && r["shaper"]["theta2"] != r["shaper"]["theta3"];
+      }
+      EXPECT_TRUE(apart) << "move 21 no longer exercises a standard trial whose axes' FIRs differ";
+    }
   }
 }
 

@@ -466,22 +466,41 @@ void Campaign::run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const Tr
     // from the mean of the others.
     const shaper::ImpulseSequence unshaped{{1.0, 0.0}};
     std::vector<shaper::ImpulseSequence> start;
+    bool any = false;
     for (const int i : shaped) {
       const auto& fir = (*config_.mlist_start)[static_cast<std::size_t>(i)];
       start.push_back(fir == unshaped ? shaper::ImpulseSequence{} : fir);
+      any = any || fir != unshaped;
     }
-    learner.start_from(start);
+    if (!any && !shaped.empty()) {
+      // The file shapes only axes this launch holds still: every moving axis starts from the
+      // mean of the file's shaped axes, on the grid.
+      std::vector<double> mean(learner.tap_count(), 0.0);
+      for (const auto& fir : *config_.mlist_start) {
+        if (fir == unshaped) continue;
+        const auto taps = learner.on_grid(fir, "the warm start");
+        for (std::size_t k = 0; k < taps.size(); ++k) mean[k] += taps[k];
+      }
+      double sum = 0;
+      for (const double v : mean) sum += v;
+      for (double& v : mean) v /= sum;
+      start.assign(shaped.size(), learner.impulses(mean));
+    }
+    if (!shaped.empty()) learner.start_from(start);
   }
   if (!config_.mlist_delay.seconds && !config_.mlist_start) {
     // The standard shaper that sets the delay budget, designed per axis as its own mode runs it,
     // tried after the fit (not after a warm start: docs/learning.md "The learning rule").
+    // An axis with no identified mode takes the others' mean (as a warm start's unshaped axis).
     std::vector<shaper::ImpulseSequence> standard;
+    bool any = false;
     for (const int i : shaped) {
       const auto& m = identified_[static_cast<std::size_t>(i)];
       standard.push_back(m ? shaper::design(config_.mlist_delay.shaper, m->natural_hz, m->damping_ratio)
-                           : shaper::ImpulseSequence{{1.0, 0.0}});
+                           : shaper::ImpulseSequence{});
+      any = any || m.has_value();
     }
-    if (!standard.empty()) learner.add_standard(standard);
+    if (any) learner.add_standard(standard);
   }
   for (uint32_t k = 1; k <= config_.mlist_trials; ++k) {
     // The last trial runs the best measured shaper (M_mlist is measured there); a budget of one

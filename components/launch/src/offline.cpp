@@ -137,6 +137,10 @@ StateConfig state_from(const std::string& flags) {
   s.trials = j.at("trials").get<int64_t>();
   if (j.contains("mlist_start")) {
     const auto& axes = j.at("mlist_start");
+    if (axes.is_object())
+      throw ConfigError(
+          "its mlist_start is one FIR for every axis, as an earlier Quell kept it; this Quell learns "
+          "MLIST otherwise (its standard trial): start a new state");
     if (!axes.is_array() || axes.size() != 3) throw ConfigError("its mlist_start is not one shaper per axis, three");
     s.mlist_start.emplace();
     for (std::size_t i = 0; i < 3; ++i) {

@@ -58,13 +58,42 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return f;
 }
 
-double unit_sum(unsigned n, const double* x, double* grad, void*) {
+// Σ_k a_k = 1 over the taps (`data`: how many; the variables after them, the offsets' scale,
+// are not amplitudes).
+double unit_sum(unsigned n, const double* x, double* grad, void* data) {
+  const auto taps = data ? *static_cast<const unsigned*>(data) : n;
   double s = -1;
   for (unsigned k = 0; k < n; ++k) {
-    s += x[k];
-    if (grad) grad[k] = 1;
+    if (k < taps) s += x[k];
+    if (grad) grad[k] = k < taps ? 1 : 0;
   }
   return s;
+}
+
+// Every axis's FIR a + t o_i non-negative: −(a_k + (τ / scale) o_ik) ≤ 0 for each axis i and
+// tap k, with x = (a, τ).
+struct Offsets {
+  const std::vector<std::vector<double>>* o;
+  double scale;
+};
+
+void non_negative(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  const auto& d = *static_cast<const Offsets*>(data);
+  const unsigned taps = n - 1;
+  const double t = x[taps] / d.scale;
+  for (unsigned i = 0, row = 0; i < d.o->size(); ++i) {
+    for (unsigned k = 0; k < taps; ++k, ++row) {
+      if (row >= m) return;
+      const double o = (*d.o)[i][k];
+      result[row] = -(x[k] + t * o);
+      if (grad) {
+        double* g = grad + static_cast<std::size_t>(row) * n;
+        std::fill(g, g + n, 0.0);
+        g[k] = -1;
+        g[taps] = -o / d.scale;
+      }
+    }
+  }
 }
 
 struct Region {
@@ -142,12 +171,6 @@ MlistLearner::MlistLearner(const Signals& baseline_nu, double dt_s, const Residu
   baseline_nu_ = g_ = baseline_nu;
   (void)window_of(baseline_nu);  // refuses a non-finite baseline
   build_L();
-  families_.push_back(Family{{},
-                             Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_)),
-                             Eigen::VectorXd::Ones(static_cast<Eigen::Index>(taps_)),
-                             {},
-                             {},
-                             false});
   a_ref_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_));
   a_ref_[0] = 1;
   e_ref_ = L_.col(0);
@@ -172,6 +195,11 @@ void MlistLearner::build_L() {
         L_(static_cast<Eigen::Index>(3 * r + c), static_cast<Eigen::Index>(k)) = n >= delay ? g_[c][n - delay] : 0.0;
       }
     }
+  }
+  if (anchored_) {
+    // ∂ν/∂t: what the standard trial measured beyond its shared part's response through g.
+    const Eigen::Map<const Eigen::VectorXd> a(anchor_a_.data(), static_cast<Eigen::Index>(taps_));
+    r_ = window_of(anchor_nu_) - L_ * a;
   }
 }
 
@@ -209,23 +237,23 @@ void MlistLearner::refit_response() {
   for (std::size_t c = 0; c < 3; ++c) {
     const auto n = static_cast<Eigen::Index>(baseline_nu_[c].size());
     const Eigen::Map<const Eigen::VectorXd> nu0(baseline_nu_[c].data(), n);
-    // A shared trial's FIR applied to g gives its ν; a trial of another family (each axis its
-    // own FIR) gives, by its shared part's difference from the family's anchor, its ν's
-    // difference from the anchor's (the axes' offsets, whose share of g is unknown, cancel).
+    // A shared trial's FIR applied to g gives its ν. A trial with the offsets at t gives
+    // ν_k = C(a_k) g + t r with r = ν_s − C(a_s) g (the standard trial's, at t = 1), so
+    // ν_k − t ν_s = C(a_k − t a_s) g: the axes' offsets, whose share of g is unknown, cancel.
     std::vector<std::vector<double>> firs;
     Eigen::VectorXd b = lambda * nu0, tmp(n), y(n);
     for (std::size_t k = 0; k < observed_a_.size(); ++k) {
-      const Family& f = families_[observed_family_[k]];
+      const double t = observed_t_[k];
       const Eigen::Map<const Eigen::VectorXd> nuk(observed_nu_[k][c].data(), n);
-      if (f.offsets.empty()) {
+      if (t == 0) {
         firs.push_back(observed_a_[k]);
         y = nuk;
       } else {
-        if (observed_a_[k] == f.anchor_a) continue;
+        if (!anchored_ || (t == 1 && observed_a_[k] == anchor_a_)) continue;
         std::vector<double> d = observed_a_[k];
-        for (std::size_t j = 0; j < d.size(); ++j) d[j] -= f.anchor_a[j];
+        for (std::size_t j = 0; j < d.size(); ++j) d[j] -= t * anchor_a_[j];
         firs.push_back(std::move(d));
-        y = nuk - Eigen::Map<const Eigen::VectorXd>(f.anchor_nu[c].data(), n);
+        y = nuk - t * Eigen::Map<const Eigen::VectorXd>(anchor_nu_[c].data(), n);
       }
       correlate(firs.back(), spacing_ticks_, y, tmp);
       b += tmp;
@@ -297,59 +325,98 @@ Eigen::VectorXd MlistLearner::window_of(const Signals& nu) const {
   return e;
 }
 
-std::vector<double> MlistLearner::minimise(double radius, double& predicted) const {
-  const auto n = static_cast<unsigned>(taps_);
-  const Eigen::VectorXd c = e_ref_ - L_ * a_ref_;
-  Objective o{&L_, &c, &weights_, smoothing_, {}, {}};
-  Region region{&a_ref_, radius};
+std::vector<double> MlistLearner::minimise(double radius, double& predicted, double& t) const {
+  // x = (a) for one shared FIR, (a, τ) with the offsets: τ = t × offset_scale_, so that a step
+  // in τ changes each axis's FIR by about as much as one of that length in a.
+  const bool offsets = !offsets_.empty() && anchored_;
+  const auto taps = static_cast<unsigned>(taps_);
+  const unsigned n = taps + (offsets ? 1U : 0U);
+  Eigen::MatrixXd L_ext;
+  if (offsets) {
+    L_ext.resize(L_.rows(), static_cast<Eigen::Index>(n));
+    L_ext.leftCols(static_cast<Eigen::Index>(taps)) = L_;
+    L_ext.col(static_cast<Eigen::Index>(taps)) = r_ / offset_scale_;
+  }
+  const Eigen::MatrixXd& L = offsets ? L_ext : L_;
+  Eigen::VectorXd x_ref(static_cast<Eigen::Index>(n));
+  x_ref.head(static_cast<Eigen::Index>(taps)) = a_ref_;
+  if (offsets) x_ref[static_cast<Eigen::Index>(taps)] = ref_t_ * offset_scale_;
+  const Eigen::VectorXd c = e_ref_ - L * x_ref;
+  Objective o{&L, &c, &weights_, smoothing_, {}, {}};
+  Region region{&x_ref, radius};
   Optimiser opt(n);
-  const Family& family = families_[ref_family_];
-  const std::vector<double> lower(family.lower.data(), family.lower.data() + n),
-      upper(family.upper.data(), family.upper.data() + n);
+  std::vector<double> lower(n, 0.0), upper(n, 1.0);
+  if (offsets) upper[taps] = offset_scale_;
+  Offsets offset_data{&offsets_, offset_scale_};
+  std::vector<double> tolerances(offsets ? axes_ * taps_ : 0, 1e-12);
   const bool set_up =
       nlopt_set_lower_bounds(opt.opt, lower.data()) > 0 && nlopt_set_upper_bounds(opt.opt, upper.data()) > 0 &&
       nlopt_set_min_objective(opt.opt, objective, &o) > 0 &&
-      nlopt_add_equality_constraint(opt.opt, unit_sum, nullptr, 1e-12) > 0 &&
+      nlopt_add_equality_constraint(opt.opt, unit_sum, const_cast<unsigned*>(&taps), 1e-12) > 0 &&
       (!std::isfinite(radius) || nlopt_add_inequality_constraint(opt.opt, inside_region, &region, 1e-12) > 0) &&
+      (!offsets || nlopt_add_inequality_mconstraint(opt.opt, static_cast<unsigned>(tolerances.size()), non_negative,
+                                                    &offset_data, tolerances.data()) > 0) &&
       nlopt_set_ftol_rel(opt.opt, 1e-10) > 0 && nlopt_set_xtol_rel(opt.opt, 1e-8) > 0 &&
       nlopt_set_maxeval(opt.opt, 3000) > 0;
   if (!set_up) throw std::runtime_error("MLIST: NLopt refused the problem's set-up");
-  std::vector<double> x(a_ref_.data(), a_ref_.data() + a_ref_.size());
+  // The start within the bounds (rounding can leave the reference an ulp outside them, which
+  // NLopt refuses).
+  std::vector<double> x(n);
+  for (unsigned k = 0; k < n; ++k) x[k] = std::clamp(x_ref[static_cast<Eigen::Index>(k)], lower[k], upper[k]);
   double f = 0;
-  const nlopt_result result = nlopt_optimize(opt.opt, x.data(), &f);
+  nlopt_result result = nlopt_optimize(opt.opt, x.data(), &f);
+  // With the offsets SLSQP often stops on its tolerance well short of the minimum (the share τ
+  // and the taps are scaled very differently): it starts again from where it stopped while
+  // that still gains, a few times at most.
+  for (int again = 0; offsets && result > 0 && again < 5; ++again) {
+    std::vector<double> y = x;
+    double g = 0;
+    const nlopt_result next = nlopt_optimize(opt.opt, y.data(), &g);
+    if (next < 0 || !(g < f - 1e-9 * std::abs(f))) break;
+    x = std::move(y);
+    f = g;
+    result = next;
+  }
+  if (result == NLOPT_INVALID_ARGS) throw std::logic_error("MLIST: NLopt refused its arguments");
   if (result < 0 && result != NLOPT_ROUNDOFF_LIMITED) {
     // No better point found: stay at the reference.
-    x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
+    x.assign(x_ref.data(), x_ref.data() + x_ref.size());
   }
   // SLSQP may stop a little outside the region (an evaluation limit, rounding): pulled back
-  // towards a_ref onto the region's boundary, x stays a convex combination of two points of the
-  // simplex. Then the impulses below the floor are dropped and the rest renormalised (which can
-  // leave x outside the region by at most the floor's share).
+  // towards the reference onto the region's boundary, x stays a convex combination of two
+  // feasible points. Then, for one shared FIR, the impulses below the floor are dropped and the
+  // rest renormalised (which can leave x outside the region by at most the floor's share); with
+  // the offsets each axis's FIR is floored and renormalised when it is made (taps_of).
+  Eigen::Map<Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(n));
   if (std::isfinite(radius)) {
-    Eigen::Map<Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(n));
-    const double distance = (xv - a_ref_).norm();
-    if (distance > radius) xv = a_ref_ + (radius / distance) * (xv - a_ref_);
+    const double distance = (xv - x_ref).norm();
+    if (distance > radius) xv = x_ref + (radius / distance) * (xv - x_ref);
   }
-  if (family.offsets.empty()) {
+  if (!offsets) {
     double sum = drop_below_floor(x);
     if (!(sum > 0)) {
-      x.assign(a_ref_.data(), a_ref_.data() + a_ref_.size());
+      x.assign(x_ref.data(), x_ref.data() + x_ref.size());
       sum = 1;
     }
     for (double& v : x) v /= sum;
+    t = 0;
   } else {
-    // Within the bounds (the pull-back can leave them by rounding); each axis's FIR is floored
-    // and renormalised when it is made (taps_of).
     for (unsigned k = 0; k < n; ++k) x[k] = std::clamp(x[k], lower[k], upper[k]);
+    // A share within rounding of none or all is that: one shared FIR exactly (the same bits on
+    // every axis), or the standard's offsets.
+    t = x[taps] / offset_scale_;
+    if (t < 1e-9) t = 0;
+    if (t > 1 - 1e-9) t = 1;
+    x[taps] = t * offset_scale_;
   }
-  const Eigen::Map<const Eigen::VectorXd> a(x.data(), static_cast<Eigen::Index>(n));
-  predicted = M_of(c + L_ * a);
+  predicted = M_of(c + L * xv);
+  x.resize(taps);
   return x;
 }
 
 void MlistLearner::propose() {
   double predicted = 0;
-  next_ = minimise(radius_, predicted);
+  next_ = minimise(radius_, predicted, next_t_);
   predicted_M_ = predicted;
   step_ = trials_ == 0 ? MlistStep::kFit : MlistStep::kStep;
   // It ends early only on a model its latest trial bore out, one whose measured M came within
@@ -364,7 +431,12 @@ void MlistLearner::start_from(const shaper::ImpulseSequence& fir) {
 
 void MlistLearner::start_from(const std::vector<shaper::ImpulseSequence>& per_axis) {
   if (trials_ > 0) throw std::invalid_argument("MLIST: a warm start is its first trial; this learner has observed one");
-  std::tie(next_, next_family_) = family_of(per_axis, "the warm start");
+  auto split = split_axes(per_axis, "the warm start");
+  next_ = std::move(split.mean);
+  offsets_ = std::move(split.offsets);
+  offset_scale_ = split.scale;
+  next_t_ = offsets_.empty() ? 0 : 1;
+  standard_.reset();  // the standard trial follows the fit only
   const Eigen::Map<const Eigen::VectorXd> av(next_.data(), static_cast<Eigen::Index>(taps_));
   predicted_M_ = M_of(L_ * av);
   step_ = MlistStep::kStart;
@@ -394,8 +466,8 @@ std::vector<double> MlistLearner::on_grid(const shaper::ImpulseSequence& fir, co
   return a;
 }
 
-std::pair<std::vector<double>, std::size_t> MlistLearner::family_of(
-    const std::vector<shaper::ImpulseSequence>& per_axis, const char* what) {
+MlistLearner::Split MlistLearner::split_axes(const std::vector<shaper::ImpulseSequence>& per_axis,
+                                             const char* what) const {
   if (per_axis.size() != axes_)
     throw std::invalid_argument(std::string("MLIST: ") + what + " for " + std::to_string(per_axis.size()) +
                                 " axes, the learner shapes " + std::to_string(axes_));
@@ -414,68 +486,67 @@ std::pair<std::vector<double>, std::size_t> MlistLearner::family_of(
   for (auto& f : firs) {
     if (f.empty()) f = mean;  // an axis given nothing takes the others' mean
   }
+  Split out;
   bool shared = true;
   for (const auto& f : firs) shared = shared && f == firs.front();
-  if (shared) return {firs.front(), 0};  // one FIR on every axis: the shared family
+  if (shared) {  // one FIR on every axis
+    out.mean = firs.front();
+    return out;
+  }
   // The mean over every axis is the shared part; each axis keeps its offset from it.
   std::fill(mean.begin(), mean.end(), 0.0);
   for (const auto& f : firs) {
     for (std::size_t k = 0; k < taps_; ++k) mean[k] += f[k] / static_cast<double>(axes_);
   }
-  Family family{{},
-                Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_)),
-                Eigen::VectorXd::Ones(static_cast<Eigen::Index>(taps_)),
-                {},
-                {},
-                false};
+  double squares = 0;
   for (const auto& f : firs) {
     std::vector<double> o(taps_);
     for (std::size_t k = 0; k < taps_; ++k) {
       o[k] = f[k] - mean[k];
-      const auto i = static_cast<Eigen::Index>(k);
-      family.lower[i] = std::max(family.lower[i], -o[k]);
-      family.upper[i] = std::min(family.upper[i], 1 - o[k]);
+      squares += o[k] * o[k];
     }
-    family.offsets.push_back(std::move(o));
+    out.offsets.push_back(std::move(o));
   }
-  families_.push_back(std::move(family));
-  return {mean, families_.size() - 1};
+  out.mean = std::move(mean);
+  out.scale = std::sqrt(squares / static_cast<double>(axes_));
+  return out;
 }
 
 void MlistLearner::add_standard(const std::vector<shaper::ImpulseSequence>& per_axis) {
   if (trials_ > 0) throw std::invalid_argument("MLIST: a standard trial is set before the first trial");
-  const std::size_t families = families_.size();
-  auto chosen = family_of(per_axis, "the standard shaper");
-  if (chosen.first.front() == 1.0) {  // every axis unshaped: nothing to try
-    families_.resize(families);
-    return;
-  }
-  standard_ = std::move(chosen);
+  if (step_ == MlistStep::kStart) return;  // the standard trial follows the fit only
+  Split split = split_axes(per_axis, "the standard shaper");
+  if (split.mean.front() == 1.0) return;  // every axis unshaped: nothing to try
+  standard_ = std::move(split);
 }
 
-std::vector<double> MlistLearner::taps_of(const std::vector<double>& a, std::size_t family, std::size_t axis) const {
+std::vector<double> MlistLearner::taps_of(const std::vector<double>& a, double t, std::size_t axis) const {
   if (axis >= axes_) throw std::out_of_range("MLIST: no axis " + std::to_string(axis));
-  const Family& f = families_[family];
-  if (f.offsets.empty()) return a;
+  if (offsets_.empty()) return a;
   std::vector<double> fir = a;
-  for (std::size_t k = 0; k < fir.size(); ++k) fir[k] += f.offsets[axis][k];
+  if (t == 0) {  // one shared FIR: floored as one, the same bits on every axis
+    const double sum = drop_below_floor(fir);
+    for (double& v : fir) v /= sum;
+    return fir;
+  }
+  for (std::size_t k = 0; k < fir.size(); ++k) fir[k] += t * offsets_[axis][k];
   const double sum = drop_below_floor(fir);
   for (double& v : fir) v /= sum;
   return fir;
 }
 
 bool MlistLearner::propose_standard(double first_M) {
-  const Eigen::Map<const Eigen::VectorXd> a(standard_->first.data(), static_cast<Eigen::Index>(taps_));
+  Split standard = std::move(*standard_);
+  standard_.reset();
+  const Eigen::Map<const Eigen::VectorXd> a(standard.mean.data(), static_cast<Eigen::Index>(taps_));
   // The shared model's guess for the axes' mean FIR (each axis's own share of g is unknown so
   // far): a standard shaper guessed beyond the safety bound of a trial against the first is not run.
   const double guess = M_of(L_ * a);
-  if (!(guess <= settings_.standard_within * first_M)) {
-    standard_.reset();
-    return false;
-  }
-  next_ = standard_->first;
-  next_family_ = standard_->second;
-  standard_.reset();
+  if (!(guess <= settings_.standard_within * first_M)) return false;
+  next_ = std::move(standard.mean);
+  offsets_ = std::move(standard.offsets);
+  offset_scale_ = standard.scale;
+  next_t_ = offsets_.empty() ? 0 : 1;
   predicted_M_ = guess;
   step_ = MlistStep::kStandard;
   converged_ = false;
@@ -486,23 +557,23 @@ double MlistLearner::observe(const Signals& nu) {
   const Eigen::VectorXd e = window_of(nu);
   const double M = M_of(e);
   const Eigen::Map<const Eigen::VectorXd> a(next_.data(), static_cast<Eigen::Index>(taps_));
-  const Eigen::VectorXd s = a - a_ref_;
-  const double step_length = s.norm();
-  Family& family = families_[next_family_];
-  if (!family.offsets.empty() && !family.anchored) {
-    family.anchor_a = next_;
-    family.anchor_nu = nu;
-    family.anchored = true;
+  const double dt = (next_t_ - ref_t_) * offset_scale_;
+  const double step_length = std::sqrt((a - a_ref_).squaredNorm() + dt * dt);
+  if (!offsets_.empty() && !anchored_) {  // the standard trial (or a warm start per axis): t = 1
+    anchor_a_ = next_;
+    anchor_nu_ = nu;
+    anchored_ = true;
   }
   observed_a_.push_back(next_);
   observed_nu_.push_back(nu);
-  observed_family_.push_back(next_family_);
+  observed_t_.push_back(next_t_);
   if (observed_a_.size() > settings_.remembered_trials) {
     observed_a_.erase(observed_a_.begin());
     observed_nu_.erase(observed_nu_.begin());
-    observed_family_.erase(observed_family_.begin());
+    observed_t_.erase(observed_t_.begin());
   }
-  agreed_ = std::abs(M - predicted_M_) <= settings_.agreement * predicted_M_;
+  // A standard trial's prediction is a guess no step relies on: it neither bears the model out nor contradicts it.
+  if (step_ != MlistStep::kStandard) agreed_ = std::abs(M - predicted_M_) <= settings_.agreement * predicted_M_;
   const double predicted_gain = M_ref_ - predicted_M_;
   const double ratio = predicted_gain > 0 ? (M_ref_ - M) / predicted_gain : -1;
   const bool first = trials_ == 0;
@@ -515,7 +586,7 @@ double MlistLearner::observe(const Signals& nu) {
     M_ref_ = M;
     best_a_ = next_;
     best_M_ = M;
-    ref_family_ = best_family_ = next_family_;
+    ref_t_ = best_t_ = next_t_;
     // The classic trust-region rule, on how well the model predicted the gain: a good
     // prediction sets the region to twice the step at least (it grows when the step went
     // beyond half of it), a poor one to half the step.
@@ -535,10 +606,11 @@ double MlistLearner::observe(const Signals& nu) {
   if (first) {
     Eigen::VectorXd unshaped = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(taps_));
     unshaped[0] = 1;
-    radius_ = settings_.first_radius * (a - unshaped).norm();
-    if (standard_ && propose_standard(M)) return M;
+    // In the metric of the steps: a per-axis warm start is at τ = offset_scale_.
+    const double tau = next_t_ * offset_scale_;
+    radius_ = settings_.first_radius * std::sqrt((a - unshaped).squaredNorm() + tau * tau);
+    if (standard_ && step_ == MlistStep::kFit && propose_standard(M)) return M;
   }
-  next_family_ = ref_family_;
   propose();
   return M;
 }

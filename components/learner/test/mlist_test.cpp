@@ -3,6 +3,7 @@
 // integrated here with RK4; the learner sees only the resulting tip acceleration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -483,50 +484,92 @@ TEST(Mlist, AWarmStartRunsTheGivenFirOnTheGrid) {
 }
 
 // Two joints each driving its own mode: the standard trial (ZV per joint at its own mode) runs
-// after the fit, each joint its own FIR; measured best, it is where the steps start, and they
-// change only the part the axes share (each keeps its offset, every FIR keeps the rule).
-TEST(Mlist, AStandardTrialGivesEachAxisItsOwnShaperAndTheStepsStartFromIt) {
-  const std::vector<Mode> modes{{2.0, 0.02, 1.0, 1, 0}, {5.0, 0.02, 1.0, 2, 1}};
-  const Signals baseline = run(modes, {{1.0, 0.0}});
+// after the fit, each joint its own FIR. From then on every FIR is a + t o_i, and on this linear
+// machine the model of a step (g's copies for a, what the standard measured beyond its shared
+// part for t) predicts what it measures, per-axis FIRs and all.
+struct StandardRun {
+  double M_fit = 0, M_standard = 0, best_M = 0;
+  bool between = false;  // a step's t strictly between 0 and 1
+  double first_t = -1;   // the first step's
+  int steps = 0;
+};
+
+// The fit, the standard trial (ZV per joint, each designed 10 % off its mode: a standard that
+// leaves something to learn) and up to `steps` steps on two joints each driving its own mode;
+// `noise` on every record. On the noiseless machine each step's prediction is checked against
+// its measurement, and every FIR against a + t o_i.
+StandardRun run_standard(double noise, int max_steps) {
+  const std::vector<Mode> modes{{2.0, 0.02, 1.0, 1, 0}, {5.0, 0.08, 1.0, 2, 1}};
+  const Signals baseline = run(modes, {{1.0, 0.0}}, noise, 1);
   MlistSettings wide = settings(0.3);
   wide.standard_within = 1e9;  // run it whatever the model guesses
+  wide.improvement = 0;        // and step on however little the model predicts
+  wide.min_radius = 1e-12;
   MlistLearner learner(baseline, kDt, kWindow, wide, 2);
-  const std::vector<shaper::ImpulseSequence> zv{shaper::design(shaper::ShaperKind::kZv, 2.0, 0.02),
-                                                shaper::design(shaper::ShaperKind::kZv, 5.0, 0.02)};
+  const std::vector<shaper::ImpulseSequence> zv{shaper::design(shaper::ShaperKind::kZv, 2.2, 0.02),
+                                                shaper::design(shaper::ShaperKind::kZv, 4.5, 0.08)};
   EXPECT_THROW(learner.add_standard({zv[0]}), std::invalid_argument) << "one shaper per shaped axis";
   learner.add_standard(zv);
+  StandardRun out;
   EXPECT_EQ(learner.step(), MlistStep::kFit);
   EXPECT_EQ(learner.next_taps(0), learner.next_taps(1)) << "the fit is one FIR on both";
-  learner.observe(run(modes, learner.impulses(learner.next())));
-  ASSERT_EQ(learner.step(), MlistStep::kStandard);
+  out.M_fit = learner.observe(run(modes, learner.impulses(learner.next()), noise, 2));
+  EXPECT_EQ(learner.step(), MlistStep::kStandard);
+  EXPECT_EQ(learner.next_offset_share(), 1.0);
   const auto s0 = learner.next_taps(0), s1 = learner.next_taps(1);
   EXPECT_NE(s0, s1);
-  EXPECT_NEAR(learner.impulses(s0).back().time_s, 0.25, 0.0051) << "ZV at 2 Hz, within a tap";
-  EXPECT_NEAR(learner.impulses(s1).back().time_s, 0.10, 0.0051) << "ZV at 5 Hz, within a tap";
-  const double M_standard = learner.observe(run(modes, {learner.impulses(s0), learner.impulses(s1)}));
-  ASSERT_EQ(learner.best_M(), M_standard) << "per axis, ZV cancels each joint's own mode: the best so far";
-  EXPECT_EQ(learner.best_taps(0), s0);
-  EXPECT_EQ(learner.best_taps(1), s1);
+  EXPECT_NEAR(learner.impulses(s0).back().time_s, 0.5 / 2.2, 0.0051) << "ZV at 2.2 Hz, within a tap";
+  EXPECT_NEAR(learner.impulses(s1).back().time_s, 0.5 / 4.5, 0.0051) << "ZV at 4.5 Hz, within a tap";
+  out.M_standard = learner.observe(run(modes, {learner.impulses(s0), learner.impulses(s1)}, noise, 3));
   EXPECT_THROW((void)learner.next_taps(2), std::out_of_range);
-  for (int k = 0; k < 3 && !learner.converged(); ++k) {
-    ASSERT_EQ(learner.step(), MlistStep::kStep);
+  for (; out.steps < max_steps && !learner.converged(); ++out.steps) {
+    EXPECT_EQ(learner.step(), MlistStep::kStep);
+    const double t = learner.next_offset_share();
+    EXPECT_GE(t, 0);
+    EXPECT_LE(t, 1);
+    out.between = out.between || (t > 0 && t < 1);
+    if (out.steps == 0) out.first_t = t;
     const auto a0 = learner.next_taps(0), a1 = learner.next_taps(1);
     double sum0 = 0, sum1 = 0;
     for (std::size_t j = 0; j < a0.size(); ++j) {
-      ASSERT_GE(a0[j], 0);
-      ASSERT_GE(a1[j], 0);
+      EXPECT_GE(a0[j], 0);
+      EXPECT_GE(a1[j], 0);
       sum0 += a0[j];
       sum1 += a1[j];
-      // Where neither FIR was floored, their difference is the standard's.
-      if (a0[j] > 1e-6 && a1[j] > 1e-6 && s0[j] > 0 && s1[j] > 0) {
-        EXPECT_NEAR(a0[j] - a1[j], s0[j] - s1[j], 1e-5);
+      // Where neither FIR was floored, the axes differ by t × the standard's difference.
+      if (a0[j] > 1e-5 && a1[j] > 1e-5) {
+        EXPECT_NEAR(a0[j] - a1[j], t * (s0[j] - s1[j]), 1e-5) << "tap " << j << ", t " << t;
       }
     }
     EXPECT_NEAR(sum0, 1, 1e-12);
     EXPECT_NEAR(sum1, 1, 1e-12);
-    learner.observe(run(modes, {learner.impulses(a0), learner.impulses(a1)}));
+    const double predicted = learner.predicted_M();
+    const double M = learner.observe(run(modes, {learner.impulses(a0), learner.impulses(a1)}, noise, 10 + out.steps));
+    if (noise == 0) {
+      EXPECT_NEAR(M, predicted, 0.02 * M) << "step " << out.steps << ", t " << t;
+    }
   }
-  EXPECT_LE(learner.best_M(), M_standard);
+  out.best_M = learner.best_M();
+  return out;
+}
+
+// From the standard trial on, every FIR is a + t o_i: on this linear machine the model of a
+// step (g's copies for a, what the standard measured beyond its shared part for t) predicts what
+// it measures, and the steps find a share between the fit's and the standard's that beats both.
+TEST(Mlist, AStandardTrialGivesEachAxisItsOwnShaperAndTheStepsLearnFromIt) {
+  const StandardRun r = run_standard(0, 4);
+  EXPECT_GE(r.steps, 1);
+  EXPECT_TRUE(r.between) << "no step learned the offsets' share";
+  EXPECT_LT(r.best_M, 0.9 * std::min(r.M_fit, r.M_standard));
+}
+
+// The same with sensor noise on every record: the first step already learns the share, as
+// without noise (SLSQP, stopped short on its tolerance, starts again from where it stopped).
+TEST(Mlist, AStandardTrialsShareIsLearnedThroughNoise) {
+  const StandardRun quiet = run_standard(0, 1), noisy = run_standard(0.01, 1);
+  EXPECT_GT(quiet.first_t, 0.1);
+  EXPECT_NEAR(noisy.first_t, quiet.first_t, 0.1);
+  EXPECT_LT(noisy.best_M, 0.9 * std::min(noisy.M_fit, noisy.M_standard));
 }
 
 // The standard trial runs only where the shared model guesses it within `standard_within` of the

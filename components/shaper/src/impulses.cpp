@@ -1,5 +1,6 @@
 #include "quell/shaper/impulses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>

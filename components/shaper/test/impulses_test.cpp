@@ -14,7 +14,8 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 double worst_in_band(ShaperKind kind, double zeta, double low, double high) {
   const auto seq = design(kind, 3.5, zeta);
   double worst = 0;
-  for (double r = low; r <= high + 1e-12; r += 0.001) worst = std::max(worst, residual_vibration(seq, kTwoPi * 3.5 * r, zeta));
+  for (double r = low; r <= high + 1e-12; r += 0.001)
+    worst = std::max(worst, residual_vibration(seq, kTwoPi * 3.5 * r, zeta));
   return worst;
 }
 

@@ -82,8 +82,9 @@ LaunchConfig resolve_launch(const LaunchFlags& flags, const std::string& default
 // Throws ConfigError naming the problem (nothing is changed then).
 void check_output_folder(const LaunchConfig& config, bool overwrite = false);
 
-// MLIST's warm start from a shaper file (--mlist-start): its one FIR, the same on every axis it
-// shapes, non-negative; a ConfigError naming the file and the problem otherwise.
+// MLIST's warm start from a shaper file (--mlist-start): each axis's FIR (one impulse at 0 where
+// unshaped), non-negative, at least one axis shaped; a ConfigError naming the file and the
+// problem otherwise.
 std::array<shaper::ImpulseSequence, 3> read_mlist_start(const std::string& path);
 
 // What --print-config prints: the resolved launch, one `key = value` per line, its placement

@@ -1,6 +1,7 @@
-// MLIST, multi-mode learning input shaping: one non-negative FIR shaper, shared by every moving
-// axis's reference, learned from one trial to the next from the measured residual vibration
-// alone (docs/learning.md "MLIST").
+// MLIST, multi-mode learning input shaping: a non-negative FIR shaper on every moving axis's
+// reference, shared by the axes (or, after the standard trial, the shared part plus each axis's
+// offset), learned from one trial to the next from the measured residual vibration alone
+// (docs/learning.md "MLIST").
 //
 //   u_i(t) = Σ_k a_k r_i(t − k Δ),   a_k ≥ 0,  Σ_k a_k = 1,  (K − 1) Δ ≤ D    (eq. 15, K impulses)
 //
@@ -65,8 +66,10 @@ class MlistLearner {
   // part every axis shares; axis i's own FIR is next_taps(i) (the same on every axis unless
   // the trial is of a standard shaper's family).
   [[nodiscard]] const std::vector<double>& next() const noexcept { return next_; }
-  [[nodiscard]] std::vector<double> next_taps(std::size_t axis) const { return taps_of(next_, next_family_, axis); }
-  [[nodiscard]] std::vector<double> best_taps(std::size_t axis) const { return taps_of(best_a_, best_family_, axis); }
+  [[nodiscard]] std::vector<double> next_taps(std::size_t axis) const { return taps_of(next_, next_t_, axis); }
+  [[nodiscard]] std::vector<double> best_taps(std::size_t axis) const { return taps_of(best_a_, best_t_, axis); }
+  // How much of the axes' offsets the next trial carries (0: one shared FIR; 1: the standard's).
+  [[nodiscard]] double next_offset_share() const noexcept { return next_t_; }
   [[nodiscard]] MlistStep step() const noexcept { return step_; }
   // M (eq. 18) that the model predicts for next().
   [[nodiscard]] double predicted_M() const noexcept { return predicted_M_; }
@@ -88,14 +91,20 @@ class MlistLearner {
   // shaper, non-negative (std::invalid_argument, nothing changed, otherwise).
   void start_from(const shaper::ImpulseSequence& fir);
   // The same, one shaper per shaped axis (a launch's shaper.toml whose axes differ); an empty
-  // one takes the others' mean. FIRs that differ start a family, as a standard trial's do.
+  // one takes the others' mean. FIRs that differ are their mean plus each axis's offset from it,
+  // as a standard trial's are (below).
   void start_from(const std::vector<shaper::ImpulseSequence>& per_axis);
+  // The amplitudes on this learner's grid of a non-negative shaper, as start_from puts it there
+  // (std::invalid_argument naming `what` when it breaks the rule of a shaper).
+  [[nodiscard]] std::vector<double> on_grid(const shaper::ImpulseSequence& fir, const char* what) const;
 
   // A standard shaper designed per axis (one sequence per shaped axis, each at that axis's mode):
-  // the trial after the first runs it, put on the grid as start_from does. Its FIRs are the
-  // shared part (their mean) plus each axis's offset from it; when it measures best, the steps
-  // after it change the shared part only, which the delayed copies of g predict as they do for
-  // one shared FIR (docs/learning.md "The learning rule"). Only before the first trial.
+  // the trial after the fit runs it, put on the grid as start_from does, where the model guesses
+  // it within `standard_within` of the fit's M. Its FIRs are their mean plus each axis's offset
+  // from it; from then on every trial's FIRs are a + t o_i, and the steps learn both the shared
+  // part a and the offsets' share t (0: one shared FIR, as the fit; 1: the standard's), which
+  // the delayed copies of g and what the standard trial measured predict (docs/learning.md "The
+  // learning rule"). Only before the first trial; not after a warm start.
   void add_standard(const std::vector<shaper::ImpulseSequence>& per_axis);
 
   // The measured ν (whole record, as long as the baseline's, finite) of a trial run with
@@ -114,42 +123,42 @@ class MlistLearner {
 
  private:
   // Minimises the model's M about (a_ref_, e_ref_) within `radius` (infinite: no region).
-  std::vector<double> minimise(double radius, double& predicted) const;
+  // `t` is set to the offsets' share of the minimum.
+  std::vector<double> minimise(double radius, double& predicted, double& t) const;
   // Makes the pending standard trial the next one, if the model's guess for it is within
   // `standard_within` of the first trial's measured M; drops it otherwise.
   bool propose_standard(double first_M);
   void propose();
-  // Per-axis FIRs (an empty one: the others' mean) as a shared part and its family (the shared
-  // family when they are one FIR; a new one otherwise).
-  std::pair<std::vector<double>, std::size_t> family_of(const std::vector<shaper::ImpulseSequence>& per_axis,
-                                                        const char* what);
-  // The amplitudes on the grid of a non-negative shaper (start_from, add_standard).
-  [[nodiscard]] std::vector<double> on_grid(const shaper::ImpulseSequence& fir, const char* what) const;
-  // Axis `axis`'s FIR of shared part `a` in family `family`.
-  [[nodiscard]] std::vector<double> taps_of(const std::vector<double>& a, std::size_t family, std::size_t axis) const;
+  // Per-axis FIRs (an empty one: the others' mean) as their mean and each axis's offset from it
+  // (no offsets when they are one FIR); `scale` the offsets' rms norm over the axes.
+  struct Split {
+    std::vector<double> mean;
+    std::vector<std::vector<double>> offsets;
+    double scale = 1;
+  };
+  [[nodiscard]] Split split_axes(const std::vector<shaper::ImpulseSequence>& per_axis, const char* what) const;
+  // Axis `axis`'s FIR of shared part `a` with the offsets' share `t`.
+  [[nodiscard]] std::vector<double> taps_of(const std::vector<double>& a, double t, std::size_t axis) const;
   // Re-estimates g from the baseline and every observed trial, and L from g.
   void refit_response();
   void build_L();
 
-  // The shared part's family: every axis's FIR is it plus that axis's offset (the shared
-  // family, 0, has none). A family's first trial is its anchor: the later trials' differences
-  // from it are what they teach of g.
-  struct Family {
-    std::vector<std::vector<double>> offsets;  // per axis, summing to 0; empty: the shared family
-    Eigen::VectorXd lower, upper;              // the shared part's bounds that keep every axis's FIR in [0, 1]
-    std::vector<double> anchor_a;
-    Signals anchor_nu;
-    bool anchored = false;
-  };
-
   double dt_;
   MlistSettings settings_;
   std::size_t axes_ = 1;
-  std::vector<Family> families_;
-  std::vector<std::size_t> observed_family_;
-  std::size_t next_family_ = 0, ref_family_ = 0, best_family_ = 0;
-  std::optional<std::pair<std::vector<double>, std::size_t>> standard_;  // the pending standard trial
-  std::size_t first_ = 0, rows_ = 0;                                     // window samples [first_, first_ + rows_)
+  // Axis i's FIR is a + t o_i (o_i summing to 0; none: one shared FIR). The trial at t = 1 (the
+  // standard trial, or a warm start per axis) is the anchor: r, ∂ν/∂t, is what it measured
+  // beyond its shared part's response through g.
+  std::vector<std::vector<double>> offsets_;
+  double offset_scale_ = 1;  // the offsets' rms norm: τ = t × it is t in the trust region's metric
+  bool anchored_ = false;
+  std::vector<double> anchor_a_;
+  Signals anchor_nu_;
+  Eigen::VectorXd r_;
+  std::optional<Split> standard_;  // the pending standard trial
+  std::vector<double> observed_t_;
+  double next_t_ = 0, ref_t_ = 0, best_t_ = 0;
+  std::size_t first_ = 0, rows_ = 0;  // window samples [first_, first_ + rows_)
   std::size_t spacing_ticks_ = 1, taps_ = 1;
   Eigen::VectorXd weights_;  // trapezoidal weights per window sample
   Eigen::MatrixXd L_;        // 3 rows_ × taps_: ∂ν/∂a, g's delayed copies
