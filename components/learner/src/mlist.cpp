@@ -122,6 +122,53 @@ struct Optimiser {
   Optimiser(const Optimiser&) = delete;
   Optimiser& operator=(const Optimiser&) = delete;
 };
+
+// SLSQP on `o` from `x_ref` (clamped into the bounds): Σ of the taps = 1, within `radius` of
+// x_ref (infinite: no region), and with `offsets` every axis's FIR non-negative (x's last entry
+// the offsets' scaled share), started again from where it stopped while that gains. The
+// reference itself where no better point is found.
+std::vector<double> solve(Objective& o, const Eigen::VectorXd& x_ref, double radius, const std::vector<double>& lower,
+                          const std::vector<double>& upper, const Offsets* offsets) {
+  const auto n = static_cast<unsigned>(x_ref.size());
+  const unsigned taps = offsets ? n - 1 : n;
+  Region region{&x_ref, radius};
+  Optimiser opt(n);
+  std::vector<double> tolerances(offsets ? offsets->o->size() * taps : 0, 1e-12);
+  const bool set_up =
+      nlopt_set_lower_bounds(opt.opt, lower.data()) > 0 && nlopt_set_upper_bounds(opt.opt, upper.data()) > 0 &&
+      nlopt_set_min_objective(opt.opt, objective, &o) > 0 &&
+      nlopt_add_equality_constraint(opt.opt, unit_sum, const_cast<unsigned*>(&taps), 1e-12) > 0 &&
+      (!std::isfinite(radius) || nlopt_add_inequality_constraint(opt.opt, inside_region, &region, 1e-12) > 0) &&
+      (!offsets || nlopt_add_inequality_mconstraint(opt.opt, static_cast<unsigned>(tolerances.size()), non_negative,
+                                                    const_cast<Offsets*>(offsets), tolerances.data()) > 0) &&
+      nlopt_set_ftol_rel(opt.opt, 1e-10) > 0 && nlopt_set_xtol_rel(opt.opt, 1e-8) > 0 &&
+      nlopt_set_maxeval(opt.opt, 3000) > 0;
+  if (!set_up) throw std::runtime_error("MLIST: NLopt refused the problem's set-up");
+  // The start within the bounds (rounding can leave the reference an ulp outside them, which
+  // NLopt refuses).
+  std::vector<double> x(n);
+  for (unsigned k = 0; k < n; ++k) x[k] = std::clamp(x_ref[static_cast<Eigen::Index>(k)], lower[k], upper[k]);
+  double f = 0;
+  nlopt_result result = nlopt_optimize(opt.opt, x.data(), &f);
+  // With the offsets SLSQP often stops on its tolerance well short of the minimum (the share τ
+  // and the taps are scaled very differently): it starts again from where it stopped while
+  // that still gains, a few times at most.
+  for (int again = 0; offsets && result > 0 && again < 5; ++again) {
+    std::vector<double> y = x;
+    double g = 0;
+    const nlopt_result next = nlopt_optimize(opt.opt, y.data(), &g);
+    if (next < 0 || !(g < f - 1e-9 * std::abs(f))) break;
+    x = std::move(y);
+    f = g;
+    result = next;
+  }
+  if (result == NLOPT_INVALID_ARGS) throw std::logic_error("MLIST: NLopt refused its arguments");
+  if (result < 0 && result != NLOPT_ROUNDOFF_LIMITED) {
+    // No better point found: stay at the reference.
+    x.assign(x_ref.data(), x_ref.data() + x_ref.size());
+  }
+  return x;
+}
 }  // namespace
 
 const char* mlist_step_name(MlistStep step) {
@@ -343,45 +390,10 @@ std::vector<double> MlistLearner::minimise(double radius, double& predicted, dou
   if (offsets) x_ref[static_cast<Eigen::Index>(taps)] = ref_t_ * offset_scale_;
   const Eigen::VectorXd c = e_ref_ - L * x_ref;
   Objective o{&L, &c, &weights_, smoothing_, {}, {}};
-  Region region{&x_ref, radius};
-  Optimiser opt(n);
   std::vector<double> lower(n, 0.0), upper(n, 1.0);
   if (offsets) upper[taps] = offset_scale_;
-  Offsets offset_data{&offsets_, offset_scale_};
-  std::vector<double> tolerances(offsets ? axes_ * taps_ : 0, 1e-12);
-  const bool set_up =
-      nlopt_set_lower_bounds(opt.opt, lower.data()) > 0 && nlopt_set_upper_bounds(opt.opt, upper.data()) > 0 &&
-      nlopt_set_min_objective(opt.opt, objective, &o) > 0 &&
-      nlopt_add_equality_constraint(opt.opt, unit_sum, const_cast<unsigned*>(&taps), 1e-12) > 0 &&
-      (!std::isfinite(radius) || nlopt_add_inequality_constraint(opt.opt, inside_region, &region, 1e-12) > 0) &&
-      (!offsets || nlopt_add_inequality_mconstraint(opt.opt, static_cast<unsigned>(tolerances.size()), non_negative,
-                                                    &offset_data, tolerances.data()) > 0) &&
-      nlopt_set_ftol_rel(opt.opt, 1e-10) > 0 && nlopt_set_xtol_rel(opt.opt, 1e-8) > 0 &&
-      nlopt_set_maxeval(opt.opt, 3000) > 0;
-  if (!set_up) throw std::runtime_error("MLIST: NLopt refused the problem's set-up");
-  // The start within the bounds (rounding can leave the reference an ulp outside them, which
-  // NLopt refuses).
-  std::vector<double> x(n);
-  for (unsigned k = 0; k < n; ++k) x[k] = std::clamp(x_ref[static_cast<Eigen::Index>(k)], lower[k], upper[k]);
-  double f = 0;
-  nlopt_result result = nlopt_optimize(opt.opt, x.data(), &f);
-  // With the offsets SLSQP often stops on its tolerance well short of the minimum (the share τ
-  // and the taps are scaled very differently): it starts again from where it stopped while
-  // that still gains, a few times at most.
-  for (int again = 0; offsets && result > 0 && again < 5; ++again) {
-    std::vector<double> y = x;
-    double g = 0;
-    const nlopt_result next = nlopt_optimize(opt.opt, y.data(), &g);
-    if (next < 0 || !(g < f - 1e-9 * std::abs(f))) break;
-    x = std::move(y);
-    f = g;
-    result = next;
-  }
-  if (result == NLOPT_INVALID_ARGS) throw std::logic_error("MLIST: NLopt refused its arguments");
-  if (result < 0 && result != NLOPT_ROUNDOFF_LIMITED) {
-    // No better point found: stay at the reference.
-    x.assign(x_ref.data(), x_ref.data() + x_ref.size());
-  }
+  const Offsets offset_data{&offsets_, offset_scale_};
+  std::vector<double> x = solve(o, x_ref, radius, lower, upper, offsets ? &offset_data : nullptr);
   // SLSQP may stop a little outside the region (an evaluation limit, rounding): pulled back
   // towards the reference onto the region's boundary, x stays a convex combination of two
   // feasible points. Then, for one shared FIR, the impulses below the floor are dropped and the
