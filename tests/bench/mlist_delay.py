@@ -8,11 +8,10 @@ draws M against the added delay for every case (DIR/fig-mlist-delay.png). A stud
 """
 import argparse
 import concurrent.futures
-import json
 import os
-import shutil
-import subprocess
 import sys
+
+from single_launch import launch_single
 
 SHAPERS = ["zvd", "ei", "2hump_ei", "3hump_ei"]
 AXES = ("theta1", "theta2", "theta3")
@@ -26,16 +25,11 @@ def launch(args, case, modes, budget=None):
     trajectory, payload = case
     name = f"t{trajectory}-{payload}-" + (budget or "fixed")
     out = os.path.join(args.out, name)
-    shutil.rmtree(out, ignore_errors=True)
-    cmd = [args.launcher, "--deployment", "single", "--trajectory", trajectory, "--payload", payload, "--seed",
-           str(args.seed), "--mode", modes, "--trials", str(args.trials), "--out", out, "--no-plots", "--overwrite"]
+    cmd = ["--trajectory", trajectory, "--payload", payload, "--seed", str(args.seed), "--mode", modes, "--trials",
+           str(args.trials)]
     if budget:
         cmd += ["--set", f"mlist.max_delay={budget}"]
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)}: exit {done.returncode}: {done.stderr.strip()[-400:]}")
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+    return launch_single(args.launcher, out, cmd)
 
 
 def final(summary, mode):

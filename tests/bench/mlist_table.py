@@ -9,10 +9,10 @@ product of --trajectory, --payload and --seed.
 """
 import argparse
 import concurrent.futures
-import json
 import os
-import subprocess
 import sys
+
+from single_launch import launch_single
 
 FIXED = ["ist", "tvist", "zv", "zvd", "mzv", "ei", "2hump_ei", "3hump_ei"]
 # "Never ending worse than its first trial" allows the sensor noise between two runs of one
@@ -33,14 +33,11 @@ def cases(args):
 def run_case(args, case):
     t, kg, seed = case
     out = os.path.join(args.out, f"t{t}-{kg}kg-s{seed}")
-    cmd = [args.launcher, "--deployment", "single", "--trajectory", str(t), "--payload", str(kg), "--seed", str(seed),
-           "--mode", ",".join(["none"] + FIXED + ["list", "mlist"]), "--out", out, "--no-plots", "--overwrite"]
-    # --overwrite: the table's folders are its own, replaced at every run of it.
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        raise SystemExit(f"mlist_table: {' '.join(cmd)}: exit {done.returncode}\n{done.stderr}")
-    with open(os.path.join(out, "summary.json")) as f:
-        return case, json.load(f)
+    try:
+        return case, launch_single(args.launcher, out, ["--trajectory", str(t), "--payload", str(kg), "--seed",
+                                                        str(seed), "--mode", ",".join(["none"] + FIXED + ["list", "mlist"])])
+    except RuntimeError as e:
+        raise SystemExit(f"mlist_table: {e}")
 
 
 def last_impulse_s(run):

@@ -9,24 +9,17 @@ study, not a test.
 """
 import argparse
 import concurrent.futures
-import json
 import os
-import shutil
-import subprocess
 import sys
+
+from single_launch import launch_single
 
 
 def launch(args, name, trajectory, payload, extra=()):
     out = os.path.join(args.out, name)
-    shutil.rmtree(out, ignore_errors=True)
-    cmd = [args.launcher, "--deployment", "single", "--trajectory", trajectory, "--payload", str(payload), "--seed",
-           str(args.seed), "--mode", "none,mlist", "--trials", str(args.trials), "--out", out, "--no-plots",
-           "--overwrite", *extra]
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)}: exit {done.returncode}: {done.stderr.strip()[-400:]}")
-    with open(os.path.join(out, "summary.json")) as f:
-        return out, json.load(f)
+    return out, launch_single(args.launcher, out, ["--trajectory", trajectory, "--payload", str(payload), "--seed",
+                                                   str(args.seed), "--mode", "none,mlist", "--trials", str(args.trials),
+                                                   *extra])
 
 
 def mlist_M(summary):
