@@ -1,5 +1,5 @@
 # The base: what every room uses and no middleware: the strict TOML reader (config.hpp), SHA-256
-# (digest.hpp), units, the rule of a shaper's impulses (impulse_rule.hpp), and the command line's
+# (digest.hpp), units, exit codes, name lists, the rule of a shaper's impulses (impulse_rule.hpp), and the command line's
 # decimal numbers (cli.hpp, over CLI11).
 add_library(quell_base src/config.cpp src/digest.cpp src/impulse_rule.cpp)
 target_include_directories(quell_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -23,3 +23,8 @@ add_library(quell_version STATIC ${QUELL_VERSION_SOURCE})
 add_dependencies(quell_version quell_version_source)
 target_include_directories(quell_version PUBLIC include)
 target_link_libraries(quell_version PRIVATE quell_warnings)
+
+# Every command's command line (command_line.hpp): CLI11 with the version flag.
+add_library(quell_command_line src/command_line.cpp)
+target_link_libraries(quell_command_line PUBLIC quell_base CLI11::CLI11 PRIVATE quell_version quell_warnings)
+quell_assert_no_middleware(quell_command_line)

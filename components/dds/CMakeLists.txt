@@ -23,7 +23,7 @@ add_library(quell_dds
 target_include_directories(quell_dds
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(quell_dds PUBLIC quell_base quell_topics CycloneDDS::ddsc CLI11::CLI11 PRIVATE quell_version quell_warnings)
+target_link_libraries(quell_dds PUBLIC quell_base quell_command_line quell_topics CycloneDDS::ddsc CLI11::CLI11 PRIVATE quell_version quell_warnings)
 
 add_executable(quell_dds_test
   test/qos_test.cpp

@@ -17,7 +17,8 @@
 #include "quell/launch/offline.hpp"
 #include "quell/launch/resources.hpp"
 #include "quell/limits.hpp"
-#include "quell/node.hpp"
+#include "quell/command_line.hpp"
+#include "quell/exit_codes.hpp"
 
 namespace {
 

@@ -67,7 +67,8 @@ target_link_libraries(quell_fastdds_types PUBLIC fastrtps fastcdr)
 # The Fast DDS side of Quell's conventions: loopback participant, QoS profiles, identities.
 add_library(quell_fastdds_peer STATIC fastdds_peer.cpp)
 # Quell's DDS-free headers (quell/identity_tag.hpp): the tag is the same text on both sides.
-target_include_directories(quell_fastdds_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/components/dds/include)
+target_include_directories(quell_fastdds_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/components/dds/include
+                                                  ${PROJECT_SOURCE_DIR}/components/base/include)
 target_link_libraries(quell_fastdds_peer PUBLIC quell_fastdds_types PRIVATE quell_warnings)
 
 add_executable(quell_fastdds_listener fastdds_listener.cpp)

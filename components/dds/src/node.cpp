@@ -1,27 +1,26 @@
 #include "quell/node.hpp"
 
-#include <filesystem>
 #include <iostream>
 
 #include "quell/cli.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/dds/waitset.hpp"
-#include "quell/version.hpp"
+#include "quell/limits.hpp"
 
 namespace quell {
 
 void add_node_options(CLI::App& app, NodeOptions& o) {
   app.add_option("--domain", o.domain, "DDS domain id")
       ->transform(decimal<uint32_t>())
-      ->check(CLI::Range(0U, kMaxDomainId));
+      ->check(CLI::Range(0U, limits::kMaxDomainId));
   app.add_option("--robot", o.robot, "robot id (the topics' key)")->transform(decimal<uint32_t>());
   app.add_option("--coordinator", o.coordinator, "component that runs the trials");
   app.add_option("--stall-timeout-ms", o.stall_timeout_ms, "a peer silent this long has died or stalled [ms]")
       ->transform(decimal<int>())
-      ->check(CLI::Range(kMinStallTimeout_ms, kMaxStallTimeout_ms));
+      ->check(CLI::Range(limits::kMinStallTimeout_ms, limits::kMaxStallTimeout_ms));
   app.add_option("--ready-timeout-ms", o.ready_timeout_ms, "wait for trials, peers and matches [ms]")
       ->transform(decimal<int>())
-      ->check(CLI::Range(kMinReadyTimeout_ms, kMaxReadyTimeout_ms));
+      ->check(CLI::Range(limits::kMinReadyTimeout_ms, limits::kMaxReadyTimeout_ms));
 }
 
 lockstep::SessionParams session_params(const NodeOptions& o, const std::string& component, uint32_t inputs) {
@@ -37,23 +36,6 @@ lockstep::SessionParams session_params(const NodeOptions& o, const std::string& 
   p.liveliness_lease = std::chrono::milliseconds(o.stall_timeout_ms * 2 / 5);
   p.ready_timeout = std::chrono::milliseconds(o.ready_timeout_ms);
   return p;
-}
-
-std::optional<int> parse_command_line(const std::string& program, CLI::App& app, int argc, char** argv) {
-  // Named as the binary is (quell-plant), whatever name the messages use.
-  const std::string binary = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : program;
-  app.set_version_flag("--version", version_text(binary), "print the version and the commit it is built from");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  return std::nullopt;
 }
 
 int run_program(const std::string& program, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

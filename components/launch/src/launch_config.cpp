@@ -16,8 +16,7 @@
 #include "quell/digest.hpp"
 #include "quell/launch/learning_db.hpp"
 #include "quell/limits.hpp"
-#include "quell/lockstep/session.hpp"
-#include "quell/node.hpp"
+#include "quell/names.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/servo/config.hpp"
 #include "quell/shaper/shaper_file.hpp"
@@ -82,10 +81,10 @@ LaunchConfig load_launch_config(const std::string& path, const std::vector<std::
   std::string shaper;
   r.text("run.shaper", shaper, 4096);
   int64_t domain = c.domain, robot = c.campaign.robot;
-  r.integer("dds.domain", domain, 0, kMaxDomainId);
+  r.integer("dds.domain", domain, 0, limits::kMaxDomainId);
   r.integer("dds.robot", robot, 0, 1000000);
   r.boolean("dds.secure", c.secure);
-  r.integer("dds.stall_timeout_ms", c.stall_timeout_ms, kMinStallTimeout_ms, kMaxStallTimeout_ms);
+  r.integer("dds.stall_timeout_ms", c.stall_timeout_ms, limits::kMinStallTimeout_ms, limits::kMaxStallTimeout_ms);
   std::string plant = "plant.toml", servo = "servo.toml", accel = "accel.toml";
   r.text("files.plant", plant, 4096);
   r.text("files.servo", servo, 4096);
@@ -181,7 +180,7 @@ void finalise(LaunchConfig& c) {
     throw ConfigError("--deployment: '" + c.campaign.deployment + "' is not one of processes, single, netns");
   }
   c.external.clear();
-  for (const auto& name : lockstep::split(c.external_list)) {
+  for (const auto& name : split_names(c.external_list)) {
     if (name != "plant" && name != "servo" && name != "shaper" && name != "accel") {
       throw ConfigError("--external: '" + name +
                         "' is not a component the launcher starts (plant, servo, shaper, accel)");

@@ -18,5 +18,10 @@ inline constexpr double kMinWindow_s = 0.2, kMaxWindow_s = 10.0;          // run
 inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
 inline constexpr double kMaxImpulseAmplitude = 2.0;      // |amplitude| of one impulse (negative ones allowed)
 inline constexpr double kImpulseSumTolerance = 1e-9;     // |sum of amplitudes - 1|: the move ends where commanded
+// The common options of every component's command line, and the launch file's dds.domain and
+// dds.stall_timeout_ms.
+inline constexpr uint32_t kMaxDomainId = 230;
+inline constexpr int kMinStallTimeout_ms = 500, kMaxStallTimeout_ms = 600000;
+inline constexpr int kMinReadyTimeout_ms = 1000, kMaxReadyTimeout_ms = 3600000;
 inline constexpr double kMaxAcceleration_m_s2 = 2000.0;  // ~200 g, any accelerometer's range: a topic's, a recording's
 }  // namespace quell::limits

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "quell/names.hpp"
+
 namespace quell {
 
 struct IdentityTag {
@@ -46,27 +48,6 @@ inline IdentityTag parse_identity_tag(std::string_view text) {
     }
   }
   return id;
-}
-
-// "a,b,c" <-> {a, b, c} (empty names are dropped): the component lists of Status texts.
-inline std::string join_names(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) {
-    if (!text.empty()) text += ",";
-    text += name;
-  }
-  return text;
-}
-
-inline std::vector<std::string> split_names(const std::string& text) {
-  std::vector<std::string> names;
-  std::string::size_type start = 0;
-  while (start <= text.size()) {
-    const auto end = std::min(text.find(',', start), text.size());
-    if (end > start) names.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return names;
 }
 
 }  // namespace quell

@@ -8,22 +8,11 @@
 #include <optional>
 #include <string>
 
+#include "quell/command_line.hpp"
+#include "quell/exit_codes.hpp"
 #include "quell/lockstep/session.hpp"
 
 namespace quell {
-
-// Exit codes of every component (docs/architecture.md "Commands and exit codes"): 0 success, 1 a failure during the
-// run, 2 bad input (nothing started), 130 stopped by SIGINT/SIGTERM.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitStopped = 130;
-
-// The ranges of the common options: every component's command line, and the launch file's
-// dds.domain and dds.stall_timeout_ms.
-inline constexpr uint32_t kMaxDomainId = 230;
-inline constexpr int kMinStallTimeout_ms = 500, kMaxStallTimeout_ms = 600000;
-inline constexpr int kMinReadyTimeout_ms = 1000, kMaxReadyTimeout_ms = 3600000;
 
 struct NodeOptions {
   uint32_t domain = 0;
@@ -73,10 +62,6 @@ void enter_trial(lockstep::Session& session, const quell_Trial& trial, Output& o
   session.await_start(trial.number);
   output.await_readers(trial.number);
 }
-
-// Parses the command line: nullopt when the program goes on, else the exit code (help printed:
-// 0; a bad command line, named on stderr after `program`: kExitBadInput).
-std::optional<int> parse_command_line(const std::string& program, CLI::App& app, int argc, char** argv);
 
 // Parses the command line and runs `body`, turning what it throws into an exit code and a
 // message on stderr naming `program` (std::invalid_argument: bad input, exit 2; any other
