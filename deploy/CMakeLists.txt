@@ -14,10 +14,12 @@ target_compile_definitions(quell-launch PRIVATE
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"
   QUELL_ACCEL_BIN="$<TARGET_FILE:quell-accel>"
   QUELL_LEARNER_BIN="$<TARGET_FILE:quell-learner>")
-target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_servo quell_accel quell_analysis quell_plant
+target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_trial_topic quell_servo quell_accel quell_analysis quell_plant
                       quell_dds CLI11::CLI11 quell_warnings)
 add_dependencies(quell-launch quell-plant quell-servo quell-shaper quell-accel quell-learner)
 
 # quell-learn: the learner on recordings made outside Quell (components/launch/src/offline.cpp).
 add_executable(quell-learn launcher/learn.cpp launcher/folder_lock.cpp)
-target_link_libraries(quell-learn PRIVATE quell_launch quell_dds CLI11::CLI11 quell_warnings)
+target_link_libraries(quell-learn PRIVATE quell_launch CLI11::CLI11 quell_warnings)
+# It talks to no DDS participant: it links no middleware either.
+quell_assert_no_middleware(quell-learn)

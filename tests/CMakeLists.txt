@@ -18,6 +18,17 @@ add_test(NAME Rooms.ACoreWithoutMiddlewareConfigures
          COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-clean
                  -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUELL_ROOMS_CLEAN=ON)
 set_tests_properties(Rooms.ACoreWithoutMiddlewareConfigures PROPERTIES LABELS unit)
+# The campaign core's wall: a database linked through another library, or a source that does file
+# I/O, fails the configuration by name; without either it configures.
+foreach(case db io clean)
+  add_test(NAME Rooms.TheCampaignCoreWall_${case}
+           COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rooms -B ${CMAKE_CURRENT_BINARY_DIR}/rooms-campaign-${case}
+                   -DQUELL_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUELL_ROOMS_CLEAN=ON -DQUELL_ROOMS_CAMPAIGN=${case})
+endforeach()
+set_tests_properties(Rooms.TheCampaignCoreWall_db PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "a database or JSON,[ \n]+but it links SQLite::SQLite3")
+set_tests_properties(Rooms.TheCampaignCoreWall_io PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must do no file I/O")
+set_tests_properties(Rooms.TheCampaignCoreWall_clean PROPERTIES LABELS unit)
 
 # cmake --install, find_package(Quell), pkg-config and the .deb, from outside (tests/install/check).
 # Not under the sanitizers: an outside project does not link their runtime.

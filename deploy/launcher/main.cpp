@@ -19,6 +19,7 @@
 #include "quell/launch/launch_config.hpp"
 #include "quell/launch/launch_run.hpp"
 #include "quell/launch/resources.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "report.hpp"
 
@@ -36,9 +37,9 @@ int run(const quell::launch::LaunchConfig& config, const quell::launch::LaunchFl
         throw quell::dds::ShutdownRequested(signal_number);
     };
     const auto chain = quell::launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    quell::launch::Campaign campaign(config.campaign);
-    quell::launch::run_launch(config, campaign, [&](const quell_Trial& trial) {
-      return quell::launcher::run_direct(trial, chain, nullptr, stop);
+    quell::campaign::Campaign campaign(config.campaign);
+    quell::launch::run_launch(config, campaign, [&](const quell::campaign::Trial& trial) {
+      return quell::launcher::run_direct(quell::launch::to_topic(trial), chain, nullptr, stop);
     });
     return quell::kExitOk;
   } catch (const quell::dds::ShutdownRequested& e) {

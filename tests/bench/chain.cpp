@@ -12,8 +12,9 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
-#include "quell/launch/campaign.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 
@@ -25,14 +26,12 @@ int main(int argc, char** argv) {
   return run_program("quell_chain_bench", app, argc, argv, [&] {
     const auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    launch::Campaign campaign(config.campaign);
+    campaign::Campaign campaign(config.campaign);
     std::vector<launcher::DirectTiming> runs;
-    campaign.run(
-        [&](const quell_Trial& t) {
-          runs.emplace_back();
-          return launcher::run_direct(t, chain, &runs.back());
-        },
-        [](const launch::RunRecord&, bool) {});
+    while (const auto trial = campaign.next()) {
+      runs.emplace_back();
+      campaign.observe(launcher::run_direct(launch::to_topic(*trial), chain, &runs.back()));
+    }
     if (runs.size() < 2) {
       std::fprintf(stderr, "quell_chain_bench: a launch of at least 2 runs is needed (run 0 is not timed)\n");
       return kExitBadInput;

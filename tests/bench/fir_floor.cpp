@@ -21,9 +21,10 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/cli.hpp"
-#include "quell/launch/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/shaper/impulses.hpp"
@@ -33,8 +34,8 @@ namespace {
 using namespace quell;
 
 struct Search {
-  launch::Campaign* campaign;
-  std::function<std::vector<Eigen::Vector3d>(const quell_Trial&)> execute;
+  campaign::Campaign* campaign;
+  std::function<std::vector<Eigen::Vector3d>(const campaign::Trial&)> execute;
   std::array<bool, 3> moving{};
   double spacing_s = 0;
   int evaluations = 0;
@@ -51,14 +52,13 @@ struct Search {
       if (k == 0 || a > 0) fir.push_back({a / sum, static_cast<double>(k) * spacing_s});
     }
     if (fir.empty()) fir.push_back({1.0, 0.0});
-    std::array<quell_AxisShaper, 3> shapers{};
+    std::array<campaign::Shaper, 3> shapers{};
     for (int i = 0; i < 3; ++i) {
-      shapers[i] = moving[i] ? launch::from_impulses(quell_SHAPER_MLIST, fir)
-                             : launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}});
+      if (moving[i]) shapers[i] = campaign::Shaper::of(ShaperType::kMlist, fir);
     }
     // One index, so one noise realisation: M depends on the shaper alone.
-    const quell_Trial trial = campaign->make_trial(1000, "mlist", 1, shapers);
-    const double M = campaign->measure_run(1000, "mlist", trial, execute(trial)).M;
+    const campaign::Trial trial = campaign->make_trial(1000, "mlist", 1, shapers);
+    const double M = campaign->measure_run(trial, execute(trial)).M;
     ++evaluations;
     if (M < best) {
       best = M;
@@ -95,43 +95,39 @@ int main(int argc, char** argv) {
     auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"3hump_ei", "mlist"};
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    launch::Campaign campaign(config.campaign);
+    campaign::Campaign campaign(config.campaign);
     Search search;
     search.campaign = &campaign;
-    search.execute = [&](const quell_Trial& t) { return launcher::run_direct(t, chain); };
+    search.execute = [&](const campaign::Trial& t) { return launcher::run_direct(launch::to_topic(t), chain); };
     learner::Signals baseline;
     double M_ei3 = 0;
-    std::vector<launch::RunRecord> mlist;
-    campaign.run(search.execute, [&](const launch::RunRecord& r, bool) {
+    std::vector<campaign::RunRecord> mlist;
+    while (const auto trial = campaign.next()) {
+      const campaign::RunRecord r = campaign.observe(search.execute(*trial));
       if (r.mode == "none") {
         search.M_none = r.M;
         baseline = learner::residual_vibration(r.samples, config.campaign.dt_s);
       }
       if (r.mode == "3hump_ei") M_ei3 = r.M;
       if (r.mode == "mlist") mlist.push_back(r);
-    });
-    if (mlist.empty() || mlist.back().shaper[1].type != "mlist") {
+    }
+    if (mlist.empty() || mlist.back().shaper[1].type != ShaperType::kMlist) {
       std::fprintf(stderr, "quell_fir_floor: needs a trajectory that moves the arm (theta2)\n");
       return kExitBadInput;
     }
     // MLIST's grid, as its learner builds it.
     const learner::MlistLearner grid(baseline, config.campaign.dt_s, campaign.window(), campaign.mlist_settings());
     search.spacing_s = grid.tap_spacing_s();
-    for (int i = 0; i < 3; ++i) search.moving[i] = mlist.back().shaper[i].type == "mlist";
-    const auto& final_shaper = mlist.back().shaper[1];
-    std::vector<double> x(grid.tap_count(), 0.0);
-    for (std::size_t k = 0; k < final_shaper.A.size(); ++k) {
-      const auto tap = static_cast<std::size_t>(std::lround(final_shaper.T[k] / search.spacing_s));
-      x.at(tap) += final_shaper.A[k];
-    }
+    for (int i = 0; i < 3; ++i) search.moving[i] = mlist.back().shaper[i].type == ShaperType::kMlist;
     // The references again with the search's own noise realisation, so that every ratio below
     // compares shapers, not noise.
-    auto on_grid = [&](const launch::AxisShaperRecord& a) {
+    auto on_grid = [&](const campaign::Shaper& a) {
       std::vector<double> y(grid.tap_count(), 0.0);
-      for (std::size_t k = 0; k < a.A.size(); ++k)
-        y.at(static_cast<std::size_t>(std::lround(a.T[k] / search.spacing_s))) += a.A[k];
+      for (const auto& impulse : a.impulses)
+        y.at(static_cast<std::size_t>(std::lround(impulse.time_s / search.spacing_s))) += impulse.amplitude;
       return y;
     };
+    std::vector<double> x = on_grid(mlist.back().shaper[1]);
     search.M_reference = search.measure(on_grid(mlist.back().shaper[1]));
     const double M_fit = search.measure(on_grid(mlist.front().shaper[1]));
     if (warp) {

@@ -22,9 +22,10 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/cli.hpp"
-#include "quell/launch/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 
@@ -32,15 +33,8 @@ namespace {
 
 using namespace quell;
 
-quell_AxisShaper two_impulse(double A1, double T2) {
-  quell_AxisShaper a{};
-  a.type = quell_SHAPER_LIST;
-  a.impulse_count = 2;
-  a.amplitude[0] = A1;
-  a.amplitude[1] = 1 - A1;
-  a.time_s[1] = T2;
-  a.frequency_hz = 0.5 / T2;
-  return a;
+campaign::Shaper two_impulse(double A1, double T2) {
+  return campaign::Shaper::of(ShaperType::kList, {{A1, 0.0}, {1 - A1, T2}}, 0.5 / T2);
 }
 
 struct Point {
@@ -73,14 +67,15 @@ int main(int argc, char** argv) {
     auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    launch::Campaign campaign(config.campaign);
-    auto execute = [&](const quell_Trial& t) { return launcher::run_direct(t, chain); };
+    campaign::Campaign campaign(config.campaign);
+    auto execute = [&](const campaign::Trial& t) { return launcher::run_direct(launch::to_topic(t), chain); };
     double M_none = 0;
-    campaign.run(execute, [&](const launch::RunRecord& r, bool) {
+    while (const auto trial = campaign.next()) {
+      const campaign::RunRecord r = campaign.observe(execute(*trial));
       if (r.mode == "none") M_none = r.M;
       std::printf("%-6s M = %.4f  (M_axis %.3f %.3f %.3f)\n", r.mode.c_str(), r.M, r.M_axis[0], r.M_axis[1],
                   r.M_axis[2]);
-    });
+    }
     const auto& id = campaign.identified();
     if (!id[0] || !id[1]) {
       std::fprintf(stderr, "quell_shaper_floor: needs a trajectory that moves the swing and the arm\n");
@@ -101,10 +96,11 @@ int main(int argc, char** argv) {
         x.p[k + 1] = std::clamp(x.p[k + 1], 0.3 * half, 2.2 * half);
       }
       if (hold_swing_t2_ms > 0) x.p[1] = 1e-3 * hold_swing_t2_ms;
-      const quell_Trial trial =
+      const campaign::Trial trial =
           campaign.make_trial(index, "list", index,
                               {two_impulse(x.p[0], x.p[1]), two_impulse(x.p[2], x.p[3]), two_impulse(x.p[4], x.p[5])});
-      x.M = campaign.measure_run(index++, "list", trial, execute(trial)).M;
+      x.M = campaign.measure_run(trial, execute(trial)).M;
+      ++index;
       ++trials;
     };
     Point best;

@@ -18,16 +18,17 @@
 #include <string>
 
 #include "direct.hpp"
-#include "quell/launch/campaign.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
 #include "quell/launch/output.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/shaper/impulses.hpp"
 
 namespace {
 
 struct Request {
-  std::array<quell_AxisShaper, 3> shapers{};
+  std::array<quell::campaign::Shaper, 3> shapers{};
   std::optional<std::string> csv;
 };
 
@@ -58,8 +59,8 @@ Request parse_request(const std::string& line, int number) {
       const std::string axis = "axis " + std::to_string(i + 1);
       if (auto reason = fir.empty() ? std::nullopt : quell::shaper::invalid_reason(fir, axis, {.non_negative = true}))
         throw std::invalid_argument(*reason);
-      r.shapers[i] = fir.empty() ? quell::launch::from_impulses(quell_SHAPER_NONE, {{1.0, 0.0}})
-                                 : quell::launch::from_impulses(quell_SHAPER_MLIST, fir);
+      r.shapers[i] =
+          fir.empty() ? quell::campaign::Shaper{} : quell::campaign::Shaper::of(quell::ShaperType::kMlist, fir);
     }
     if (req.contains("csv")) r.csv = req["csv"].get<std::string>();
     return r;
@@ -82,12 +83,13 @@ int main(int argc, char** argv) {
     // The campaign runs its baseline first (it sets the window and M_none); one cheap mode after.
     config.campaign.modes = {"zv"};
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
-    launch::Campaign campaign(config.campaign);
-    auto execute = [&](const quell_Trial& t) { return launcher::run_direct(t, chain); };
+    campaign::Campaign campaign(config.campaign);
+    auto execute = [&](const campaign::Trial& t) { return launcher::run_direct(launch::to_topic(t), chain); };
     double M_none = 0;
-    campaign.run(execute, [&](const launch::RunRecord& r, bool) {
+    while (const auto trial = campaign.next()) {
+      const campaign::RunRecord r = campaign.observe(execute(*trial));
       if (r.mode == "none") M_none = r.M;
-    });
+    }
     std::printf("{\"M_none\": %.17g, \"t_i\": %.17g, \"window\": %.17g}\n", M_none, campaign.window().start_s,
                 campaign.window().length_s);
     std::fflush(stdout);
@@ -95,9 +97,9 @@ int main(int argc, char** argv) {
     for (int number = 1; std::getline(std::cin, line); ++number) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       const Request req = parse_request(line, number);
-      const quell_Trial trial = campaign.make_trial(1000, "mlist", 1, req.shapers);
+      const campaign::Trial trial = campaign.make_trial(1000, "mlist", 1, req.shapers);
       const auto samples = execute(trial);
-      const auto rec = campaign.measure_run(1000, "mlist", trial, samples);
+      const auto rec = campaign.measure_run(trial, samples);
       if (req.csv) {
         std::ofstream out(*req.csv);
         out << launch::run_csv(samples, config.campaign.dt_s);  // as a launch writes runs/*.csv

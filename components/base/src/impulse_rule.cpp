@@ -51,4 +51,43 @@ std::optional<std::string> impulse_rule_reason(std::span<const double> amplitude
   return std::nullopt;
 }
 
+ImpulseRule rule_of(ShaperType type) {
+  switch (type) {
+    case ShaperType::kZv:
+    case ShaperType::kIst:
+    case ShaperType::kTvist:
+    case ShaperType::kList:
+      return {.count = 2, .two_impulse = true};
+    case ShaperType::kZvd:
+    case ShaperType::kMzv:
+    case ShaperType::kEi:
+      return {.count = 3};
+    case ShaperType::kEi2Hump:
+      return {.count = 4};
+    case ShaperType::kEi3Hump:
+      return {.count = 5};
+    case ShaperType::kMlist:
+      return {.non_negative = true};
+    default:
+      return {};  // NONE (its impulses are not used), GIVEN
+  }
+}
+
+std::optional<std::string> shaper_reason(ShaperType type, std::span<const double> amplitude,
+                                         std::span<const double> time_s, double frequency_hz, double damping_ratio,
+                                         const std::string& at) {
+  const auto max = static_cast<std::size_t>(limits::kMaxImpulses);
+  if (amplitude.empty() || amplitude.size() > max) {
+    return at + ".impulse_count = " + std::to_string(amplitude.size()) + " is outside [1, " + std::to_string(max) + "]";
+  }
+  const ImpulseRule rule = rule_of(type);
+  if (rule.count > 0 && amplitude.size() != rule.count) {
+    return at + ".impulse_count = " + std::to_string(amplitude.size()) + ": a shaper of type " +
+           std::to_string(static_cast<int32_t>(type)) + " has " + std::to_string(rule.count);
+  }
+  if (auto r = impulse_rule_reason(amplitude, time_s, at, rule)) return r;
+  if (auto r = outside(frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz")) return r;
+  return outside(damping_ratio, 0, 0.99, at + ".damping_ratio", "");
+}
+
 }  // namespace quell

@@ -11,6 +11,12 @@
 namespace quell::lockstep {
 
 static_assert(quell_MAX_POINTS == limits::kMaxPoints, "the IDL's MAX_POINTS and quell/limits.hpp differ");
+static_assert(quell_SHAPER_GIVEN + 1 == kShaperTypeCount && quell_SHAPER_NONE == 0 &&
+                  static_cast<int>(ShaperType::kGiven) == quell_SHAPER_GIVEN &&
+                  static_cast<int>(ShaperType::kMlist) == quell_SHAPER_MLIST &&
+                  static_cast<int>(ShaperType::kIst) == quell_SHAPER_IST &&
+                  static_cast<int>(ShaperType::kEi3Hump) == quell_SHAPER_EI_3HUMP,
+              "quell/impulse_rule.hpp's ShaperType follows idl/Common.idl's order");
 
 namespace {
 
@@ -42,31 +48,6 @@ std::optional<std::string> first_of(const Checks&... checks) {
   return result;
 }
 
-// The one rule of an IDL shaper type's impulses (quell/impulse_rule.hpp): each design's own
-// count (components/shaper/src/impulses.cpp; only MLIST's FIR and a user's shaper have any
-// number), MLIST's FIR non-negative by its definition, the paper's two-impulse form for ZV, IST,
-// TVIST and LIST (eq. 15, eq. 16, eq. 17, eq. 21).
-ImpulseRule rule_of_type(int32_t type) {
-  switch (type) {
-    case quell_SHAPER_ZV:
-    case quell_SHAPER_IST:
-    case quell_SHAPER_TVIST:
-    case quell_SHAPER_LIST:
-      return {.count = 2, .two_impulse = true};
-    case quell_SHAPER_ZVD:
-    case quell_SHAPER_MZV:
-    case quell_SHAPER_EI:
-      return {.count = 3};
-    case quell_SHAPER_EI_2HUMP:
-      return {.count = 4};
-    case quell_SHAPER_EI_3HUMP:
-      return {.count = 5};
-    case quell_SHAPER_MLIST:
-      return {.non_negative = true};
-    default:
-      return {};  // NONE (its impulses are not used), GIVEN
-  }
-}
 }  // namespace
 
 std::optional<std::string> invalid_reason(const quell_AxisShaper& a, int axis) {
@@ -82,15 +63,9 @@ std::optional<std::string> invalid_reason(const quell_AxisShaper& a, int axis) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +
            std::to_string(quell_MAX_IMPULSES) + "]";
   }
-  const ImpulseRule rule = rule_of_type(type);
-  if (rule.count > 0 && a.impulse_count != rule.count) {
-    return at + ".impulse_count = " + std::to_string(a.impulse_count) + ": a shaper of type " + std::to_string(type) +
-           " has " + std::to_string(rule.count);
-  }
   const std::size_t n = a.impulse_count;
-  if (auto r = impulse_rule_reason(std::span(a.amplitude).first(n), std::span(a.time_s).first(n), at, rule)) return r;
-  return first_of(in_range(a.frequency_hz, 0, limits::kMaxFrequency_Hz, at + ".frequency_hz", "Hz"),
-                  in_range(a.damping_ratio, 0, 0.99, at + ".damping_ratio", ""));
+  return shaper_reason(static_cast<ShaperType>(type), std::span(a.amplitude).first(n), std::span(a.time_s).first(n),
+                       a.frequency_hz, a.damping_ratio, at);
 }
 
 std::optional<std::string> invalid_reason(const quell_JointTorque& s) {

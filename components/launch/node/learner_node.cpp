@@ -14,52 +14,13 @@
 #include "quell/launch/launch_run.hpp"
 #include "quell/launch/progress.hpp"
 #include "quell/launch/resources.hpp"
-#include "quell/learner/list.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
 
 namespace {
-
 constexpr int32_t kResultHistory = 64;
-
-using quell::learner::UpdateRule;
-static_assert(static_cast<int>(UpdateRule::kBest) == quell_RULE_BEST &&
-                  static_cast<int>(UpdateRule::kRetrySecant) == quell_RULE_RETRY_SECANT &&
-                  static_cast<int>(UpdateRule::kRetryAverage) == quell_RULE_RETRY_AVERAGE,
-              "UpdateRule follows idl/Common.idl's order");
-
-// What external tools see of a run (idl/TrialResult.idl).
-quell_TrialResult trial_result(uint32_t robot, const quell::launch::RunRecord& r) {
-  quell_TrialResult out{};
-  out.robot = robot;
-  out.trial = r.trial;
-  out.run_index = r.index;
-  quell::lockstep::copy_text(out.mode, r.mode);
-  out.M = r.M;
-  for (int i = 0; i < 3; ++i) {
-    auto& a = out.axis[i];
-    const auto& sh = r.shaper[i];
-    a.type = quell::launch::shaper_type_of(sh.type);
-    a.A1 = sh.A.empty() ? 1.0 : sh.A[0];
-    a.T2_s = sh.T.size() >= 2 ? sh.T[1] : 0.0;
-    a.M_axis = r.M_axis[i];
-    a.phi_rad = r.phi ? (*r.phi)[i] : 0.0;
-    a.phi_valid = r.phi && r.phi_valid[i];
-    a.rule = r.rule ? static_cast<quell_UpdateRule>((*r.rule)[i]) : quell_RULE_NONE;
-    a.clipped = r.clipped[i];
-    // TVIST's T2 varies: the record holds its first impulse's time only, so only that is given.
-    a.impulse_count = static_cast<uint8_t>(std::min({sh.A.size(), sh.T.size(), std::size_t{quell_MAX_IMPULSES}}));
-    for (std::size_t k = 0; k < a.impulse_count; ++k) {
-      a.amplitude[k] = sh.A[k];
-      a.time_s[k] = sh.T[k];
-    }
-  }
-  quell::lockstep::copy_text(out.accel_sha256, r.accel_sha256);
-  out.predicted_M = r.mlist ? r.mlist->predicted_M : 0.0;
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,8 +53,9 @@ int main(int argc, char** argv) {
     const std::vector<std::string> components{"plant", "servo", "shaper", "accel"};
     uint32_t trial_number = 0;
     try {
-      quell::launch::Campaign campaign(config.campaign);
-      const auto execute = [&](const quell_Trial& trial) {
+      quell::campaign::Campaign campaign(config.campaign);
+      const auto execute = [&](const quell::campaign::Trial& planned) {
+        const quell_Trial trial = quell::launch::to_topic(planned);
         trial_number = trial.number;
         accel_in.start_trial(trial.number, trial.tick_count);
         trials.publish(trial);
@@ -126,8 +88,8 @@ int main(int argc, char** argv) {
         return samples;
       };
       quell::launch::check_output_folder(config);
-      quell::launch::run_launch(config, campaign, execute, [&](const quell::launch::RunRecord& r) {
-        results.write(trial_result(config.campaign.robot, r));
+      quell::launch::run_launch(config, campaign, execute, [&](const quell::campaign::RunRecord& r) {
+        results.write(quell::launch::to_topic(config.campaign.robot, r));
       });
       session.report(quell_STATUS_FINISHED, trial_number);
       return quell::kExitOk;

@@ -23,6 +23,8 @@
 
 namespace quell::launch {
 
+using namespace campaign;  // the core this application runs
+
 namespace {
 using limits::kMaxTrials;
 using limits::kMinTrials;

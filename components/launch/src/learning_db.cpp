@@ -9,6 +9,8 @@
 
 namespace quell::launch {
 
+using namespace campaign;  // the core this application runs
+
 namespace {
 
 constexpr int kApplicationId = 0x5155454C;  // "QUEL"
@@ -231,7 +233,7 @@ void LearningDb::append(const RunRecord& r, bool with_samples) {
     sqlite3_bind_double(st.s, 4, r.M);
     for (int i = 0; i < 3; ++i) {
       sqlite3_bind_double(st.s, 5 + i, r.M_axis[i]);
-      const auto& sh = r.shaper[i];
+      const ShaperRecord sh = record_of(r.shaper[i]);
       if (sh.A.size() == 2 && sh.T.size() == 2) {
         sqlite3_bind_double(st.s, 8 + i, sh.A[0]);
         sqlite3_bind_double(st.s, 11 + i, sh.T[1]);

@@ -17,12 +17,9 @@
 
 namespace quell::launch {
 
-namespace {
+using namespace campaign;  // the core this application runs
 
-// The campaign asks for a trial no recording answers yet: that trial's shaper is the answer.
-struct NeedRecording {
-  quell_Trial trial;
-};
+namespace {
 
 // The state's configuration as learning.db's flags keep it.
 struct StateConfig {
@@ -167,11 +164,10 @@ StateConfig state_from(const std::string& flags) {
   return s;
 }
 
-shaper::ImpulseSequence impulses_of(const quell_AxisShaper& a) {
-  if (a.type == quell_SHAPER_NONE) return {{1.0, 0.0}};
-  shaper::ImpulseSequence seq;
-  for (int k = 0; k < a.impulse_count; ++k) seq.push_back({a.amplitude[k], a.time_s[k]});
-  return seq;
+// An axis's impulses as the controller applies them (unshaped: one impulse at 0).
+shaper::ImpulseSequence impulses_of(const Shaper& a) {
+  if (a.type == ShaperType::kNone) return {{1.0, 0.0}};
+  return a.impulses;
 }
 
 bool same_impulses(const shaper::ImpulseSequence& a, const shaper::ImpulseSequence& b) {
@@ -191,9 +187,7 @@ shaper::ShaperFile unshaped() {
 // The shapers of a stored run, as they were applied.
 shaper::ShaperFile shapers_of_record(const RunRecord& r) {
   shaper::ShaperFile f;
-  for (int i = 0; i < 3; ++i) {
-    for (std::size_t k = 0; k < r.shaper[i].A.size(); ++k) f.axes[i].push_back({r.shaper[i].A[k], r.shaper[i].T.at(k)});
-  }
+  for (int i = 0; i < 3; ++i) f.axes[i] = impulses_of(r.shaper[i]);
   return f;
 }
 
@@ -345,43 +339,37 @@ void check_recording(const OfflineRequest& req, Recording& rec, const Campaign& 
     throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
 }
 
-// The campaign run over the recordings, each checked against the shaper its trial carries:
+// The campaign told every recording in turn, each checked against the shaper its trial carries:
 // its runs, and the trial no recording answers yet (none: the learning is finished).
 struct Replayed {
   std::vector<RunRecord> seen;
-  std::optional<quell_Trial> next;
+  std::optional<Trial> next;
 };
 Replayed replay(Campaign& campaign, const std::vector<std::vector<Vector3>>& recordings, bool again,
                 const std::optional<shaper::ShaperFile>& applied, const std::optional<StoredLaunch>& stored,
                 const OfflineRequest& req) {
   const std::size_t fresh = recordings.size() - 1;
   Replayed out;
-  std::size_t asked = 0;
-  try {
-    campaign.run(
-        [&](const quell_Trial& trial) {
-          if (asked == recordings.size()) throw NeedRecording{trial};
-          // Each recording was made with the shaper its trial carries.
-          const bool this_one = !again && asked == fresh;  // the recording of this call
-          const shaper::ShaperFile made =
-              this_one ? applied.value_or(unshaped()) : shapers_of_record(stored->runs[asked]);
-          for (int i = 0; i < 3; ++i) {
-            if (!same_impulses(made.axes[i], impulses_of(trial.shaper[i]))) {
-              throw ConfigError((this_one ? "--applied" : "the state's recording " + std::to_string(asked)) + ": " +
-                                motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
-                                (this_one ? " (apply next-shaper.toml as it is)" : ""));
-            }
-          }
-          return recordings[asked++];
-        },
-        [&](const RunRecord& r, bool) { out.seen.push_back(r); });
-  } catch (const NeedRecording& n) {
-    out.next = n.trial;
+  for (std::size_t k = 0; k < recordings.size(); ++k) {
+    const auto trial = campaign.next();
+    if (!trial) {
+      throw ConfigError(req.recording +
+                        ": the learning finished with the recording before: nothing more to record (--again gives "
+                        "its final shaper)");
+    }
+    // Each recording was made with the shaper its trial carries.
+    const bool this_one = !again && k == fresh;  // the recording of this call
+    const shaper::ShaperFile made = this_one ? applied.value_or(unshaped()) : shapers_of_record(stored->runs[k]);
+    for (int i = 0; i < 3; ++i) {
+      if (!same_impulses(made.axes[i], impulses_of(trial->shapers[i]))) {
+        throw ConfigError((this_one ? "--applied" : "the state's recording " + std::to_string(k)) + ": " +
+                          motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
+                          (this_one ? " (apply next-shaper.toml as it is)" : ""));
+      }
+    }
+    out.seen.push_back(campaign.observe(recordings[k]));
   }
-  if (asked < recordings.size()) {
-    throw ConfigError(req.recording + ": the learning finished with the recording before: nothing more to record (" +
-                      "--again gives its final shaper)");
-  }
+  out.next = campaign.next();
   return out;
 }
 }  // namespace
@@ -448,7 +436,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   out.identified = campaign.identified();
   out.finished = !replayed.next;
   if (replayed.next) {
-    for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(replayed.next->shaper[i]);
+    for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(replayed.next->shapers[i]);
     out.shaper.mode = state.mode;
   } else {
     out.shaper = best_shaper(replayed.seen).value();

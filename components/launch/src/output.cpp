@@ -14,6 +14,8 @@
 
 namespace quell::launch {
 
+using namespace campaign;  // the core this application runs
+
 using namespace learner;  // the core this application runs
 
 namespace {
@@ -54,8 +56,10 @@ nlohmann::json final_shapers(const std::vector<RunRecord>& runs);
 nlohmann::json run_to_json(const RunRecord& r) {
   using nlohmann::json;
   json shaper = json::object();
-  for (int i = 0; i < 3; ++i)
-    shaper[kAxisNames[i]] = {{"type", r.shaper[i].type}, {"A", r.shaper[i].A}, {"T", r.shaper[i].T}};
+  for (int i = 0; i < 3; ++i) {
+    const ShaperRecord record = record_of(r.shaper[i]);
+    shaper[kAxisNames[i]] = {{"type", shaper_type_name(r.shaper[i].type)}, {"A", record.A}, {"T", record.T}};
+  }
   json mlist = nullptr;
   if (r.mlist) {
     mlist = {{"step", mlist_step_name(r.mlist->step)},
@@ -91,9 +95,8 @@ RunRecord run_from_json(const nlohmann::json& j) {
   r.trial = j.at("trial").get<uint32_t>();
   for (int i = 0; i < 3; ++i) {
     const auto& a = j.at("shaper").at(kAxisNames[i]);
-    r.shaper[i].type = a.at("type").get<std::string>();
-    r.shaper[i].A = a.at("A").get<std::vector<double>>();
-    r.shaper[i].T = a.at("T").get<std::vector<double>>();
+    r.shaper[i] = shaper_of_record(shaper_type_of(a.at("type").get<std::string>()),
+                                   {a.at("A").get<std::vector<double>>(), a.at("T").get<std::vector<double>>()});
   }
   r.residual_start_s = j.at("residual_start_s").get<double>();
   r.residual_window_s = j.at("residual_window_s").get<double>();
@@ -140,7 +143,7 @@ CampaignResult result_of(const std::vector<RunRecord>& runs) {
       r.mlist_settling_s = run.settling_s;
       r.mlist_duration_s = 0;
       for (const auto& a : run.shaper) {
-        if (a.type == "mlist" && !a.T.empty()) r.mlist_duration_s = std::max(*r.mlist_duration_s, a.T.back());
+        if (a.type == ShaperType::kMlist) r.mlist_duration_s = std::max(*r.mlist_duration_s, a.impulses.back().time_s);
       }
     }
   }
@@ -169,9 +172,9 @@ nlohmann::json final_shapers(const std::vector<RunRecord>& runs) {
   for (const RunRecord* r : final_runs(runs)) {
     json axes = json::object();
     for (int i = 0; i < 3; ++i) {
-      const auto& a = r->shaper[i];
-      json axis = {{"type", a.type}, {"A", a.A}, {"T", a.T}};
-      if (a.type == "list" && a.A.size() == 2 && a.T.size() == 2) {
+      const ShaperRecord a = record_of(r->shaper[i]);
+      json axis = {{"type", shaper_type_name(r->shaper[i].type)}, {"A", a.A}, {"T", a.T}};
+      if (r->shaper[i].type == ShaperType::kList && a.A.size() == 2 && a.T.size() == 2) {
         axis["A1"] = a.A[0];
         axis["T2_s"] = a.T[1];
       }
@@ -209,8 +212,7 @@ std::optional<shaper::ShaperFile> best_shaper(const std::vector<RunRecord>& runs
   f.M_m_s = best->M;
   if (!runs.empty() && runs.front().mode == "none" && runs.front().M > 0) f.M_over_M_none = best->M / runs.front().M;
   for (int i = 0; i < 3; ++i) {
-    const auto& a = best->shaper[i];
-    for (std::size_t k = 0; k < a.A.size(); ++k) f.axes[i].push_back({a.A[k], a.T.at(k)});
+    f.axes[i] = best->shaper[i].impulses;
   }
   return f;
 }
@@ -294,17 +296,19 @@ void print_run(const RunRecord& r) {
               r.M_axis[1], r.M_axis[2], r.accel_sha256.substr(0, 16).c_str());
   if (r.rule) {
     for (int i = 0; i < 3; ++i) {
-      if (r.shaper[i].type != "list") continue;
-      std::printf("   %s A1 %.4f T2 %.2f ms %s%s", kAxisNames[i], r.shaper[i].A[0], 1e3 * r.shaper[i].T[1],
+      if (r.shaper[i].type != ShaperType::kList) continue;
+      const auto& impulses = r.shaper[i].impulses;
+      std::printf("   %s A1 %.4f T2 %.2f ms %s%s", kAxisNames[i], impulses[0].amplitude, 1e3 * impulses[1].time_s,
                   rule_name((*r.rule)[i]), r.clipped[i] ? " (clipped)" : "");
     }
   }
   if (r.mlist) {
-    const auto& a = r.shaper[0].type == "mlist" ? r.shaper[0] : r.shaper[1].type == "mlist" ? r.shaper[1] : r.shaper[2];
+    const auto is_fir = [](const Shaper& a) { return a.type == ShaperType::kMlist; };
+    const auto& a = is_fir(r.shaper[0]) ? r.shaper[0] : is_fir(r.shaper[1]) ? r.shaper[1] : r.shaper[2];
     bool apart = false;  // a trial of the standard's family: each axis its own FIR
-    for (const auto& other : r.shaper) apart = apart || (other.type == "mlist" && (other.A != a.A || other.T != a.T));
-    std::printf("   %zu impulses over %.1f ms%s, predicted M %.4f, %s", a.A.size(),
-                a.T.empty() ? 0.0 : 1e3 * a.T.back(), apart ? " (each axis its own)" : "", r.mlist->predicted_M,
+    for (const auto& other : r.shaper) apart = apart || (is_fir(other) && other.impulses != a.impulses);
+    std::printf("   %zu impulses over %.1f ms%s, predicted M %.4f, %s", a.impulses.size(),
+                1e3 * a.impulses.back().time_s, apart ? " (each axis its own)" : "", r.mlist->predicted_M,
                 mlist_step_name(r.mlist->step));
   }
   std::printf("\n");

@@ -14,6 +14,8 @@
 
 namespace quell::launch {
 
+using namespace campaign;  // the core this application runs
+
 namespace {
 
 constexpr std::size_t kMinSamples = 100;

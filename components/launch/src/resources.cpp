@@ -9,6 +9,8 @@
 
 namespace quell::launch {
 
+using namespace campaign;  // the core this application runs
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -12,14 +12,17 @@
 
 #include "command_line.hpp"
 #include "process.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/config.hpp"
-#include "quell/launch/campaign.hpp"
+#include "quell/launch/trial_topic.hpp"
 #include "quell/lockstep/validate.hpp"
 #include "quell/shaper/impulses.hpp"
 #include "quell/shaper/shaper_file.hpp"
 
 namespace quell::launch {
 namespace {
+
+using namespace campaign;
 
 std::string write(const std::string& name, const std::string& text) {
   const std::string path = test::test_dir() + "/" + name;
@@ -94,29 +97,14 @@ TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
   }
 }
 
-// One table names the modes: every shaper kind of the library is a fixed mode carrying its own
-// IDL type, names and types are unique, `all` is the table's selection, and the refusal of an
-// unknown mode lists the table.
-TEST(LaunchConfig, OneTableNamesEveryModeAndShaperKind) {
-  std::set<std::string> names;
-  std::set<int> types;
-  for (const auto& m : modes()) {
-    EXPECT_TRUE(names.insert(m.name).second) << m.name;
-    EXPECT_TRUE(types.insert(static_cast<int>(m.type)).second) << m.name;
-    EXPECT_EQ(shaper_type_of(m.name), m.type);
-    EXPECT_STREQ(shaper_type_name(m.type), m.name);
-  }
-  ASSERT_EQ(shaper::shaper_kinds().size(), 7u) << "a new kind: add it here, to kModes and to the IDL";
+// --mode reads the campaign's one table of modes (components/campaign's Modes tests): `all` is
+// its selection, and the refusal of an unknown mode lists the table.
+TEST(LaunchConfig, ModesAreTheCampaignsTable) {
   for (auto kind : shaper::shaper_kinds()) {
     const std::string name = shaper::to_string(kind);
     EXPECT_EQ(shaper::parse_shaper_kind(name), kind) << name;
     EXPECT_TRUE(is_mode(name)) << name;
-    EXPECT_EQ(shaper_type_of(name) == quell_SHAPER_NONE, kind == shaper::ShaperKind::kNone) << name;
-    EXPECT_EQ(is_fixed_mode(name), kind != shaper::ShaperKind::kNone) << name;
   }
-  for (const char* name : {"none", "list", "mlist", "all", "ZV", ""}) EXPECT_FALSE(is_fixed_mode(name)) << name;
-  EXPECT_TRUE(is_fixed_mode("ist"));
-  EXPECT_TRUE(is_fixed_mode("tvist"));
   EXPECT_EQ(expand_modes("all"), (std::vector<std::string>{"none", "ist", "tvist", "list", "mlist"}));
   EXPECT_EQ(expand_modes("mlist,zv,mlist"), (std::vector<std::string>{"none", "mlist", "zv"}));
   EXPECT_EQ(mode_list(), "none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei, given");
@@ -137,7 +125,7 @@ TEST(LaunchConfig, EveryShaperDesignPassesTheTopicValidation) {
         const auto impulses = shaper::design(kind, hz, zeta);
         quell_Trial t = lockstep::hold_trial(0, 1, 100, 0.001, {0, 1, 0});
         auto& a = t.shaper[1];
-        a = from_impulses(shaper_type_of(shaper::to_string(kind)), impulses, hz, zeta);
+        a = to_topic(Shaper::of(shaper_type_of(shaper::to_string(kind)), impulses, hz, zeta));
         const std::string name = std::string(shaper::to_string(kind)) + " at " + std::to_string(hz) + " Hz";
         EXPECT_EQ(lockstep::invalid_reason(t).value_or(""), "") << name;
         a.impulse_count = static_cast<uint8_t>(impulses.size() - 1);

@@ -20,6 +20,8 @@
 namespace quell::launch {
 namespace {
 
+using namespace campaign;
+
 constexpr double kMotionEnd = 1.0, kRecord = 3.0;
 
 // A linear machine: each impulse of the command's shaper starts a copy of the move's ringing,

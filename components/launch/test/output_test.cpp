@@ -14,6 +14,8 @@
 namespace quell::launch {
 namespace {
 
+using namespace campaign;
+
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream in(line);
@@ -67,9 +69,7 @@ TEST(SummaryJson, IsTheWholeTreesDumpWrittenARunAtATime) {
       r.mode = k == 0 ? "none" : "list";
       r.M = 0.1 * static_cast<double>(k + 1);
       r.accel_sha256 = "ab\"c\nd";  // escapes stay on their line
-      r.shaper[1].type = "list";
-      r.shaper[1].A = {0.55, 0.45};
-      r.shaper[1].T = {0.0, 0.087};
+      r.shaper[1] = Shaper::of(ShaperType::kList, {{0.55, 0.0}, {0.45, 0.087}});
       runs.push_back(r);
     }
     nlohmann::json all_runs = nlohmann::json::array();
@@ -96,9 +96,8 @@ TEST(RunJson, AnMlistRunRoundTripsAndTheResultSummarisesIt) {
   }
   for (std::size_t k : {3U, 4U}) {
     for (int i : {1, 2}) {
-      runs[k].shaper[i].type = "mlist";
-      runs[k].shaper[i].A = {0.3, 0.1 + 1e-17, 0.6 - 1e-17};
-      runs[k].shaper[i].T = {0.0, 0.006, 0.348 + 0.01 * static_cast<double>(k)};
+      runs[k].shaper[i] = Shaper::of(
+          ShaperType::kMlist, {{0.3, 0.0}, {0.1 + 1e-17, 0.006}, {0.6 - 1e-17, 0.348 + 0.01 * static_cast<double>(k)}});
     }
   }
   runs[3].mlist = MlistRecord{MlistStep::kFit, 0.1234567890123, std::nullopt};
@@ -132,7 +131,7 @@ TEST(BestShaper, TheLowestFinalRunOfAFixedSequence) {
     RunRecord r;
     r.mode = mode;
     r.M = M;
-    for (auto& a : r.shaper) a = {mode == "none" ? "none" : mode, {a1, 1 - a1}, {0.0, 0.1}};
+    for (auto& a : r.shaper) a = Shaper::of(shaper_type_of(mode), {{a1, 0.0}, {1 - a1, 0.1}});
     return r;
   };
   std::vector<RunRecord> runs{run("none", 1.0, 1.0), run("tvist", 0.05, 0.6), run("zv", 0.3, 0.55),

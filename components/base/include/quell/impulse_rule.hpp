@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -27,5 +28,35 @@ struct ImpulseRule {
 // `at`.amplitude[k], `at`.time_s[k]; nullopt when they keep it.
 std::optional<std::string> impulse_rule_reason(std::span<const double> amplitude, std::span<const double> time_s,
                                                std::string_view at, const ImpulseRule& rule = {});
+
+// Every kind of shaper a trial carries, in idl/Common.idl's ShaperType order (the topics' edge
+// checks it): the standard designs, IST, TVIST, the learners' and the user's own.
+enum class ShaperType : int32_t {
+  kNone,
+  kZv,
+  kZvd,
+  kMzv,
+  kEi,
+  kEi2Hump,
+  kEi3Hump,
+  kIst,
+  kTvist,
+  kList,
+  kMlist,
+  kGiven
+};
+inline constexpr int32_t kShaperTypeCount = 12;
+
+// The rule of a type's impulses: each design's own count (only MLIST's FIR and a user's shaper
+// have any number), MLIST's FIR non-negative by its definition, the paper's two-impulse form for
+// ZV, IST, TVIST and LIST (eq. 15, eq. 16, eq. 17, eq. 21).
+ImpulseRule rule_of(ShaperType type);
+
+// Why an axis's shaper of `type` (its impulses, design frequency and damping ratio) breaks the
+// rule of a shaper, naming the fields after `at` (shaper[1].impulse_count, ...): what the Trial
+// topic refuses and what the campaign checks before it proposes one.
+std::optional<std::string> shaper_reason(ShaperType type, std::span<const double> amplitude,
+                                         std::span<const double> time_s, double frequency_hz, double damping_ratio,
+                                         const std::string& at);
 
 }  // namespace quell

@@ -15,9 +15,10 @@ inline constexpr double kMaxImpulseTime_s = 10.0;                         // a s
 inline constexpr int64_t kMinTrials = 1, kMaxTrials = 1000;               // run.trials, --trials: a learner's budget
 inline constexpr double kMinMlistDelay_s = 0.01, kMaxMlistDelay_s = 2.0;  // mlist.max_delay in seconds
 inline constexpr double kMinWindow_s = 0.2, kMaxWindow_s = 10.0;          // run.residual_window_s, quell-learn --window
+inline constexpr double kMaxFrequency_Hz = 1000.0;                        // a shaper's design frequency
 inline constexpr int kMaxImpulses = 64;                                   // a shaper's impulses; the IDL's MAX_IMPULSES
-inline constexpr double kMaxImpulseAmplitude = 2.0;      // |amplitude| of one impulse (negative ones allowed)
-inline constexpr double kImpulseSumTolerance = 1e-9;     // |sum of amplitudes - 1|: the move ends where commanded
+inline constexpr double kMaxImpulseAmplitude = 2.0;   // |amplitude| of one impulse (negative ones allowed)
+inline constexpr double kImpulseSumTolerance = 1e-9;  // |sum of amplitudes - 1|: the move ends where commanded
 // The common options of every component's command line, and the launch file's dds.domain and
 // dds.stall_timeout_ms.
 inline constexpr uint32_t kMaxDomainId = 230;

@@ -26,7 +26,6 @@ inline constexpr double kMaxAngularAccel_rad_s2 = 1e7;
 inline constexpr double kMaxTorque_Nm = 1e4;     // motor side (Quell's servo limits at 150)
 inline constexpr double kMaxPosition_m = 100.0;  // tip position, world frame
 inline constexpr double kMaxTrialDuration_s = kMaxTime_s;
-inline constexpr double kMaxFrequency_Hz = 1000.0;
 }  // namespace limits
 
 // Why a sample must not be used, or nullopt when it may; the reason names the field and the

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "quell/launch/campaign.hpp"
+#include "quell/campaign/campaign.hpp"
 
 namespace quell::launch {
 
 struct LaunchConfig {
-  CampaignConfig campaign;
+  campaign::CampaignConfig campaign;
   std::string mode = "all";
   std::string out_dir = "out";
   uint32_t domain = 0;

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "quell/launch/campaign.hpp"
+#include "quell/campaign/campaign.hpp"
 
 namespace quell::launch {
 
@@ -33,7 +33,7 @@ class LearningDbError : public std::runtime_error {
 struct StoredLaunch {
   std::string fingerprint, description, flags;
   bool finished = false;
-  std::vector<RunRecord> runs;  // in index order, with samples for MLIST runs only
+  std::vector<campaign::RunRecord> runs;  // in index order, with samples for MLIST runs only
 };
 
 class LearningDb {
@@ -62,19 +62,19 @@ class LearningDb {
   // Stores one run in one transaction (a run stored already is replaced by the same run), with
   // its samples when MLIST's learner needs them again or `with_samples` (quell-learn keeps
   // every recording: it has no plant to run the baseline again).
-  void append(const RunRecord& run, bool with_samples = false);
+  void append(const campaign::RunRecord& run, bool with_samples = false);
   // Marks the launch finished: a new launch into DIR may then replace it.
   void finish();
 
   // The runs stored when the database was opened with resume() (none after create()).
-  [[nodiscard]] const std::vector<RunRecord>& stored_runs() const noexcept { return stored_runs_; }
+  [[nodiscard]] const std::vector<campaign::RunRecord>& stored_runs() const noexcept { return stored_runs_; }
 
  private:
   explicit LearningDb(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
   void exec(const char* sql);
   sqlite3* db_;
   std::string path_;
-  std::vector<RunRecord> stored_runs_;
+  std::vector<campaign::RunRecord> stored_runs_;
 };
 
 }  // namespace quell::launch

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "quell/launch/campaign.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/launch/launch_config.hpp"
 #include "quell/shaper/shaper_file.hpp"
 
@@ -20,7 +20,7 @@ namespace quell::launch {
 
 // A recording: the tip's acceleration in the sensor's frame, evenly sampled.
 struct Recording {
-  std::vector<Vector3> samples;  // [m/s²], ax ay az per sample
+  std::vector<campaign::Vector3> samples;  // [m/s²], ax ay az per sample
   double dt_s = 0;
   double t0_s = 0;  // the first sample's t: --motion-end is in the recording's own time
 };
@@ -79,10 +79,10 @@ struct OfflineRequest {
 };
 
 struct OfflineStep {
-  uint32_t recordings = 0;  // in the state, this one included
-  RunRecord last;           // what the learner made of this recording: M, M_axis, LIST's rule, MLIST's step
-  double M_none = 0;        // the first (unshaped) recording's M
-  std::array<std::optional<IdentifiedMode>, 3> identified;
+  uint32_t recordings = 0;   // in the state, this one included
+  campaign::RunRecord last;  // what the learner made of this recording: M, M_axis, LIST's rule, MLIST's step
+  double M_none = 0;         // the first (unshaped) recording's M
+  std::array<std::optional<campaign::IdentifiedMode>, 3> identified;
   bool finished = false;      // the recording was the final trial's: nothing more to record
   shaper::ShaperFile shaper;  // the shaper to record with next, or (finished) the final one
 };

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "quell/launch/campaign.hpp"
+#include "quell/campaign/campaign.hpp"
 #include "quell/shaper/shaper_file.hpp"
 
 namespace quell::launch {
@@ -21,34 +21,34 @@ struct CampaignResult {
   std::optional<std::string> best_fixed;          // the mode of the lowest M among the fixed shapers
   std::optional<double> M_best_fixed;
 };
-CampaignResult result_of(const std::vector<RunRecord>& runs);
+CampaignResult result_of(const std::vector<campaign::RunRecord>& runs);
 
 // The last run of each mode but the baseline, in the launch's order: each mode's final shaper.
-std::vector<const RunRecord*> final_runs(const std::vector<RunRecord>& runs);
+std::vector<const campaign::RunRecord*> final_runs(const std::vector<campaign::RunRecord>& runs);
 // The launch's best shaper as shaper.toml holds it: the final run of lowest M among the modes
 // whose shaper is a fixed sequence of impulses (not the baseline, not TVIST, whose T2 varies
 // along the move); none before such a run.
-std::optional<shaper::ShaperFile> best_shaper(const std::vector<RunRecord>& runs);
+std::optional<shaper::ShaperFile> best_shaper(const std::vector<campaign::RunRecord>& runs);
 
 // A run as summary.json and learning.db hold it (no samples); doubles round-trip exactly.
-nlohmann::json run_to_json(const RunRecord& run);
-RunRecord run_from_json(const nlohmann::json& json);  // throws nlohmann::json::exception
+nlohmann::json run_to_json(const campaign::RunRecord& run);
+campaign::RunRecord run_from_json(const nlohmann::json& json);  // throws nlohmann::json::exception
 
 // summary.json's text: exactly json::dump(2) of {config, identified, result, runs}, written one
 // run at a time (no tree or string of the whole).
 void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
-                        const nlohmann::json& result, const std::vector<RunRecord>& runs);
+                        const nlohmann::json& result, const std::vector<campaign::RunRecord>& runs);
 // Writes DIR/summary.json, and DIR/shaper.toml once there is a best shaper (each atomically: a
 // temporary file renamed into place).
-void write_summary(const std::string& dir, const CampaignConfig& config, const Campaign& campaign,
-                   const std::vector<RunRecord>& runs);
+void write_summary(const std::string& dir, const campaign::CampaignConfig& config, const campaign::Campaign& campaign,
+                   const std::vector<campaign::RunRecord>& runs);
 // The line printed per run, and the final table (stdout).
-void print_run(const RunRecord& run);
-void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign);
+void print_run(const campaign::RunRecord& run);
+void print_table(const std::vector<campaign::RunRecord>& runs, const campaign::Campaign& campaign);
 
 // A run's CSV text: header t,ax,ay,az, one row per raw sample [m/s²], each value exact.
-std::string run_csv(const std::vector<Vector3>& samples, double dt_s);
+std::string run_csv(const std::vector<campaign::Vector3>& samples, double dt_s);
 // Writes DIR/runs/NNN-MODE.csv (run_csv of the run's samples).
-void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s);
+void write_run_csv(const std::string& dir, const campaign::RunRecord& run, double dt_s);
 
 }  // namespace quell::launch

@@ -1,16 +1,19 @@
-// A launch's campaign of trials (docs/architecture.md "Outputs of a launch"): the unshaped baseline first (run 0: the
-// identification and φ need it), then each requested mode. For every run it builds the Trial,
-// has it executed (over DDS by the learner node, or in one process), and measures the
-// residual vibration of the raw Acceleration samples it gets back.
+// A launch's campaign of trials (docs/architecture.md "The campaign"): the unshaped baseline
+// first (run 0: the identification and φ need it), then each requested mode, LIST and MLIST
+// trial after trial. It asks and is told: next() gives the trial to run, observe() takes the
+// run's raw Acceleration samples and measures them (the residual vibration, eq. 18), and the
+// learners learn from it. Who runs the trial (the learner node over DDS, the single-process
+// chain, a user's machine through quell-learn) and where the runs are kept is its callers'.
+// No middleware, database, JSON or file here.
 #pragma once
 
-#include <functional>
+#include <array>
+#include <memory>
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
-#include "Trial.h"
+#include "quell/campaign/modes.hpp"
 #include "quell/learner/identify.hpp"
 #include "quell/learner/list.hpp"
 #include "quell/learner/measures.hpp"
@@ -19,21 +22,17 @@
 #include "quell/robot/params.hpp"
 #include "quell/servo/servo.hpp"
 
-namespace quell::launch {
+namespace quell::campaign {
 
 // The learner's core, which the campaign runs trial by trial.
-using learner::AxisLearner;
 using learner::AxisVibration;
 using learner::IdentifiedMode;
-using learner::LearnedParameter;
 using learner::ListSettings;
 using learner::Matrix3;
-using learner::Measures;
 using learner::MlistLearner;
 using learner::MlistSettings;
 using learner::MlistStep;
 using learner::ResidualWindow;
-using learner::ShaperParameters;
 using learner::Signals;
 using learner::SpectralPeak;
 using learner::UpdateRule;
@@ -45,7 +44,7 @@ struct MlistDelay {
   shaper::ShaperKind shaper = shaper::ShaperKind::kEi3Hump;
   std::optional<double> seconds;
   [[nodiscard]] bool is_default() const { return !seconds && shaper == shaper::ShaperKind::kEi3Hump; }
-  // "3hump_ei", or the seconds (the shortest text that reads back exactly), as describe() writes it.
+  // "3hump_ei", or the seconds (the shortest text that reads back exactly).
   [[nodiscard]] std::string text() const;
 };
 
@@ -77,10 +76,32 @@ struct CampaignConfig {
   std::optional<std::array<shaper::ImpulseSequence, 3>> given_shaper;
 };
 
-struct AxisShaperRecord {
-  std::string type;
-  std::vector<double> A, T;
+// One trial, everything a chain needs to run it: the move, each axis's shaper, the tick count
+// and the sensor's noise seed.
+struct Trial {
+  uint32_t index = 0;           // the run's place in the launch (its Trial number)
+  std::string mode;             // a name of modes()
+  uint32_t number_in_mode = 0;  // 1, 2, ... within its mode (the baseline: 0)
+  uint32_t robot = 0;
+  uint64_t seed = 0;  // the accelerometer's noise (run_seed)
+  double dt_s = 1e-3;
+  uint32_t tick_count = 0;
+  double payload_kg = 0;
+  motion::TrajectorySpec trajectory;
+  std::array<Shaper, 3> shapers;
+  ResidualWindow window;  // where the residual vibration is measured
 };
+
+// A shaper as a run's record writes it (summary.json, learning.db): its amplitudes and times,
+// except TVIST's, whose T2 varies over the move: A1 and 1 − A1, and the first impulse's time.
+struct ShaperRecord {
+  std::vector<double> A, T;
+  friend bool operator==(const ShaperRecord&, const ShaperRecord&) = default;
+};
+ShaperRecord record_of(const Shaper& shaper);
+// The shaper of a record read back (a replayed run: compared and written, never run; TVIST's
+// impulses are both at its first time).
+Shaper shaper_of_record(ShaperType type, const ShaperRecord& record);
 
 // How an MLIST trial's shaper was found (mlist.hpp).
 struct MlistRecord {
@@ -89,11 +110,18 @@ struct MlistRecord {
   std::optional<double> trust_radius;  // the step's region (none for the fit to the baseline)
 };
 
+// What a learning mode's record says of how a trial was found.
+struct PlannedExtras {
+  std::optional<std::array<UpdateRule, 3>> rule;  // LIST: how each axis's A1, T2 were found
+  std::array<bool, 3> clipped{};                  // LIST: the update left its band and was clipped
+  std::optional<MlistRecord> mlist;               // MLIST: its step and prediction
+};
+
 struct RunRecord {
   uint32_t index = 0;
   std::string mode;
   uint32_t trial = 0;
-  std::array<AxisShaperRecord, 3> shaper;
+  std::array<Shaper, 3> shaper;
   double residual_start_s = 0, residual_window_s = 0;
   double M = 0;
   Vector3 M_axis = Vector3::Zero();
@@ -108,7 +136,7 @@ struct RunRecord {
   // end, t_i + window + 0.5 s, when it never does).
   double settling_s = 0;
   std::string accel_sha256;
-  std::vector<Vector3> samples;  // raw Acceleration, tick order; the campaign keeps only the baseline's after on_run
+  std::vector<Vector3> samples;  // raw Acceleration, tick order
 };
 
 // What the campaign measures against: where the residual window lies, how long a record is,
@@ -124,12 +152,6 @@ struct MachineGeometry {
   std::array<bool, 3> moving{true, true, true};
 };
 
-// Runs one Trial and returns its raw Acceleration samples in tick order (tick_count of them).
-using TrialExecutor = std::function<std::vector<Vector3>(const quell_Trial&)>;
-// Sees each run as it completes; `replayed` runs come from a resumed launch's learning.db and
-// were not executed again.
-using RunObserver = std::function<void(const RunRecord&, bool replayed)>;
-
 class Campaign {
  public:
   explicit Campaign(CampaignConfig config);
@@ -137,12 +159,17 @@ class Campaign {
   // are not read for it.
   Campaign(CampaignConfig config, const MachineGeometry& machine);
 
-  // Runs the baseline and every mode; `on_run` sees each run as it completes. `history` holds
-  // the runs of an interrupted launch (learning.db; samples only for MLIST's learning trials): the baseline is executed
-  // again and must reproduce its digest, the others are replayed, each checked against the
-  // Trial this launch would run, and the launch continues from the first run missing.
-  std::vector<RunRecord> run(const TrialExecutor& execute, const RunObserver& on_run,
-                             const std::vector<RunRecord>& history = {});
+  // The next trial to run, or nothing when every mode has run. It stays the next one (asked
+  // again, the same) until observe() or replay() answers it.
+  std::optional<Trial> next();
+  // The run of next()'s trial from its raw Acceleration samples (tick_count of them, tick
+  // order): measured and learned from; the record holds the samples.
+  RunRecord observe(std::vector<Vector3> samples);
+  // A stored run in place of next()'s trial (a resumed launch): learned from as if observed.
+  // Refused (std::runtime_error) when it is not the run of that trial, or when an MLIST run the
+  // learner learns from comes without its samples. The baseline is always observed (φ needs its
+  // samples).
+  RunRecord replay(RunRecord stored);
 
   [[nodiscard]] const CampaignConfig& config() const noexcept { return config_; }
   // The modes identified from the baseline, per axis (nullopt: the axis does not move, or
@@ -151,28 +178,40 @@ class Campaign {
   // The arm's upper mode in θ3's baseline residual, where it rings clearly (campaign.cpp).
   [[nodiscard]] const std::optional<SpectralPeak>& elbow_upper_mode() const noexcept { return elbow_upper_mode_; }
   [[nodiscard]] const ResidualWindow& window() const noexcept { return window_; }
-  // MLIST's settings for this launch: the configured ones, at most the IDL's MAX_IMPULSES taps,
+  // MLIST's settings for this launch: the configured ones, at most limits::kMaxImpulses taps,
   // and D from mlist_delay: its seconds, or its shaper's last impulse time at the lowest
   // identified mode (needs run 0).
   [[nodiscard]] MlistSettings mlist_settings() const;
   [[nodiscard]] uint32_t tick_count() const noexcept { return tick_count_; }
-  // The Trial of run `index`, the `number_in_mode`th of mode `mode` (the baseline: 0), with
-  // these shapers; its noise seed is run_seed's.
-  [[nodiscard]] quell_Trial make_trial(uint32_t index, const std::string& mode, uint32_t number_in_mode,
-                                       const std::array<quell_AxisShaper, 3>& shapers) const;
-  // Measures a run's samples (run 0 is the baseline: it sets what φ is measured against).
-  RunRecord measure_run(uint32_t index, const std::string& mode, const quell_Trial& trial,
-                        std::vector<Vector3> samples);
+
+  // What the learning modes start from (mode_run.hpp): the axes that move, the baseline's ν in
+  // the sensor frame and its M per axis, and the shapers a mode's designs give each axis (the
+  // fixed modes', IST's and TVIST's).
+  [[nodiscard]] const std::array<bool, 3>& moving() const noexcept { return moving_; }
+  [[nodiscard]] const Signals& baseline_nu() const noexcept { return baseline_nu_; }
+  [[nodiscard]] const Vector3& baseline_M_axis() const noexcept { return baseline_M_axis_; }
+  [[nodiscard]] std::array<Shaper, 3> design_shapers(const std::string& mode) const;
+
+  // For studies outside the campaign's order (tests/bench): the trial of run `index`, the
+  // `number_in_mode`th of `mode`, with these shapers (refused, std::logic_error, where one
+  // breaks the rule of a shaper), and a run's samples measured (run 0 sets the baseline).
+  [[nodiscard]] Trial make_trial(uint32_t index, const std::string& mode, uint32_t number_in_mode,
+                                 const std::array<Shaper, 3>& shapers) const;
+  RunRecord measure_run(const Trial& trial, std::vector<Vector3> samples);
+
+  Campaign(Campaign&&) noexcept;
+  Campaign& operator=(Campaign&&) noexcept;
+  ~Campaign();
 
  private:
-  std::array<quell_AxisShaper, 3> design_shapers(const std::string& mode) const;
-  // Runs `trial` and measures it, or returns history[index] when that is stored.
-  RunRecord run_one(uint32_t index, const std::string& mode, const quell_Trial& trial, const TrialExecutor& execute,
-                    const std::vector<RunRecord>& history);
-  void run_list(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute, const RunObserver& on_run,
-                const std::vector<RunRecord>& history);
-  void run_mlist(uint32_t& index, std::vector<RunRecord>& runs, const TrialExecutor& execute, const RunObserver& on_run,
-                 const std::vector<RunRecord>& history);
+  // The trial next() gave and no run has answered yet, with what its record says.
+  struct Pending {
+    Trial trial;
+    PlannedExtras extras;
+  };
+
+  void identify_baseline();
+  RunRecord learn_from(RunRecord r);
 
   CampaignConfig config_;
   motion::Trajectory trajectory_;
@@ -186,40 +225,15 @@ class Campaign {
   AxisVibration baseline_;
   Signals baseline_nu_;       // the baseline's ν in the sensor frame (MLIST's model)
   double baseline_peak_ = 0;  // the baseline's largest ‖ν‖ in the window (settling_s)
+  Vector3 baseline_M_axis_ = Vector3::Zero();
+
+  uint32_t index_ = 0;         // the next run's
+  std::size_t next_mode_ = 0;  // the next of config_.modes to start
+  std::unique_ptr<ModeRun> running_;
+  std::string running_mode_;
+  uint32_t number_in_mode_ = 0;  // the running mode's trials so far
+  std::optional<Pending> pending_;
 };
-
-// Every mode a launch can run, the one table of their names (the command line, summary.json,
-// learning.db, TrialResult), in the order the command line lists them.
-struct ModeInfo {
-  const char* name;
-  quell_ShaperType type;  // the IDL shaper type its trials carry
-  bool learns;            // LIST and MLIST: trial after trial; the rest are fixed shapers (and none)
-  bool in_all;            // run by --mode all
-};
-std::span<const ModeInfo> modes();
-// "none, ist, tvist, list, mlist, zv, ..." (help texts and errors).
-std::string mode_list();
-// The modes `--mode all` runs: "none, ist, tvist, list, mlist".
-std::vector<std::string> all_modes();
-// A fixed shaper Quell designs: neither the baseline, a learning mode nor the user's `given` one
-// (the best fixed shaper of a launch is the lowest of these).
-bool is_fixed_mode(const std::string& name);
-
-// An axis's shaper of `type` as a Trial carries it (impulses, and the mode it was designed for);
-// a sequence that is empty or beyond the IDL's MAX_IMPULSES is a bug (std::logic_error).
-quell_AxisShaper from_impulses(quell_ShaperType type, const shaper::ImpulseSequence& seq, double frequency_hz = 0,
-                               double damping_ratio = 0);
-
-// The name of an IDL shaper type in summary.json ("zv", "list", ...; "?" for none known), and
-// back (quell_SHAPER_NONE for a name that is none).
-const char* shaper_type_name(quell_ShaperType type);
-quell_ShaperType shaper_type_of(const std::string& name);
-
-// The run record of `trial` before it is measured: index, mode and the shaper of each axis.
-RunRecord describe_shapers(uint32_t index, const std::string& mode, const quell_Trial& trial);
-
-// A name of modes(); anything else is refused.
-bool is_mode(const std::string& name);
 
 // The accelerometer's noise seed of a run: the launch's seed, the run's mode and its number
 // within that mode (1, 2, ...; the baseline's 0: the seed alone). A mode's runs draw the same
@@ -229,4 +243,4 @@ uint64_t run_seed(uint64_t seed, const std::string& mode, uint32_t number_in_mod
 // SHA-256 of the samples as IEEE doubles, little-endian, ax ay az per tick.
 std::string accel_digest(const std::vector<Vector3>& samples);
 
-}  // namespace quell::launch
+}  // namespace quell::campaign
