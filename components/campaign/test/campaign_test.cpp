@@ -140,17 +140,18 @@ TEST(Campaign, ATrialOfABrokenShaperIsNotMade) {
   }
 }
 
-// The table of modes: names and types unique, each type's name its mode's, the learning modes
-// those with a learner, `all` the table's selection.
+// The table of modes: names unique, every shaper type carried by a mode and named after the
+// first that carries it (a learning mode may carry a standard type: its trials' shapers are of
+// it), the learning modes those with a learner, `all` the table's selection.
 TEST(Modes, OneTableNamesEveryModeAndItsShaperType) {
   std::set<std::string> names;
   std::set<ShaperType> types;
   for (const auto& m : modes()) {
     EXPECT_TRUE(names.insert(m.name).second) << m.name;
-    EXPECT_TRUE(types.insert(m.type).second) << m.name;
+    EXPECT_EQ(find_mode(m.name), &m);
+    if (!types.insert(m.type).second) continue;
     EXPECT_EQ(shaper_type_of(m.name), m.type);
     EXPECT_STREQ(shaper_type_name(m.type), m.name);
-    EXPECT_EQ(find_mode(m.name), &m);
   }
   EXPECT_EQ(types.size(), static_cast<std::size_t>(kShaperTypeCount)) << "every shaper type has its mode";
   EXPECT_TRUE(find_mode("list")->learns());

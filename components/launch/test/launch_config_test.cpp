@@ -107,7 +107,10 @@ TEST(LaunchConfig, ModesAreTheCampaignsTable) {
   }
   EXPECT_EQ(expand_modes("all"), (std::vector<std::string>{"none", "ist", "tvist", "list", "mlist"}));
   EXPECT_EQ(expand_modes("mlist,zv,mlist"), (std::vector<std::string>{"none", "mlist", "zv"}));
-  EXPECT_EQ(mode_list(), "none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei, given");
+  std::string names;
+  for (const auto& m : modes()) names += (names.empty() ? "" : ", ") + std::string(m.name);
+  EXPECT_EQ(mode_list(), names);
+  EXPECT_TRUE(mode_list().starts_with("none, ist, tvist, list, mlist, zv, zvd, mzv, ei, 2hump_ei, 3hump_ei, given"));
   EXPECT_FALSE(is_fixed_mode("given")) << "the user's shaper is no standard one to beat";
   LaunchFlags f;
   f.mode = "none,zvv";

@@ -51,8 +51,8 @@ const ModeInfo* find_mode(const std::string& name);
 // A fixed shaper Quell designs: neither the baseline, a learning mode nor the user's `given` one
 // (the best fixed shaper of a launch is the lowest of these).
 bool is_fixed_mode(const std::string& name);
-// The name of a shaper type in summary.json ("zv", "list", ...: its mode's), and back
-// (ShaperType::kNone for a name that is none).
+// The name of a shaper type in summary.json ("zv", "list", ...: the first mode's of the table
+// that carries it), and a mode's type (ShaperType::kNone for a name that is none).
 const char* shaper_type_name(ShaperType type);
 ShaperType shaper_type_of(const std::string& name);
 
