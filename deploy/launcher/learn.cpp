@@ -13,12 +13,12 @@
 
 #include "folder_lock.hpp"
 #include "quell/cli.hpp"
+#include "quell/command_line.hpp"
 #include "quell/config.hpp"
+#include "quell/exit_codes.hpp"
 #include "quell/launch/offline.hpp"
 #include "quell/launch/resources.hpp"
 #include "quell/limits.hpp"
-#include "quell/command_line.hpp"
-#include "quell/exit_codes.hpp"
 
 namespace {
 
@@ -55,7 +55,9 @@ void add_flags(CLI::App& app, Flags& f) {
   app.add_option("--applied", f.applied,
                  "the shaper.toml the recording was made with (the one proposed; none: unshaped)");
   auto& req = f.req;
-  app.add_option("--mode", req.mode, "first recording: list or mlist (default)");
+  app.add_option(
+      "--mode", req.mode,
+      "first recording: the learning mode, " + quell::campaign::learning_mode_list() + " (mlist when not given)");
   app.add_option_function<int64_t>(
          "--trials", [&req](const int64_t& n) { req.trials = n; },
          "first recording: the budget, the final trial included, " + std::to_string(quell::limits::kMinTrials) + "-" +

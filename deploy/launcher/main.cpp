@@ -26,9 +26,9 @@
 namespace {
 
 // The launch itself: its exit code.
-int run(const quell::launch::LaunchConfig& config, const quell::launch::LaunchFlags& flags, const char* argv0) {
+int run(const quell::launch::LaunchConfig& config) {
   try {
-    if (config.campaign.deployment != "single") return quell::launcher::run_processes(config, flags, argv0);
+    if (config.campaign.deployment != "single") return quell::launcher::run_processes(config);
     // SIGINT and SIGTERM stop the launch between two batches of ticks, as the five processes
     // stop: the trial under way is dropped, completed runs and learning.db are kept.
     quell::dds::ShutdownGuard::install();
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   for (const auto& m : config.campaign.modes) std::printf(",%s", m.c_str());
   std::printf(" -> %s\n", config.out_dir.c_str());
   std::fflush(stdout);
-  const int code = run(config, flags, argv[0]);
+  const int code = run(config);
   if (code != quell::kExitOk) return code;
   // The report's command as this install names it (deploy/report, quell-report).
   std::string report = "deploy/report";

@@ -22,6 +22,7 @@
 #include "netns.hpp"
 #include "quell/dds/waitset.hpp"
 #include "quell/launch/learning_db.hpp"
+#include "quell/launch/resolved_launch.hpp"
 #include "quell/launch/resources.hpp"
 #include "quell/node.hpp"
 #include "spawn.hpp"
@@ -152,37 +153,8 @@ void say_if_outputs_complete(const std::string& out_dir) {
   }
 }
 
-// The learner node's flags: the launch to resolve again (or to resume), and its fingerprint.
-std::vector<std::string> learner_flags_of(const launch::LaunchConfig& config, const launch::LaunchFlags& flags) {
-  std::vector<std::string> learner_flags;
-  auto flag = [&](const char* name, const std::string& value) {
-    if (!value.empty()) learner_flags.insert(learner_flags.end(), {name, value});
-  };
-  if (config.resume) {
-    // The learner resolves the stored launch again and checks its fingerprint itself.
-    learner_flags.insert(learner_flags.end(), {"--resume", config.out_dir, "--deployment", config.campaign.deployment});
-  } else {
-    flag("--config", flags.config_file);
-    flag("--out", config.out_dir);
-    flag("--mode", config.mode);
-    flag("--trajectory", config.campaign.trajectory_label);
-    flag("--shaper", config.shaper_file);
-    flag("--mlist-start", config.mlist_start_file);
-    for (const auto& assignment : flags.sets) learner_flags.insert(learner_flags.end(), {"--set", assignment});
-    char payload[40];
-    std::snprintf(payload, sizeof payload, "%.17g", config.campaign.payload_kg);
-    learner_flags.insert(learner_flags.end(),
-                         {"--payload", payload, "--seed", std::to_string(config.campaign.seed), "--trials",
-                          std::to_string(config.list_trials), "--deployment", config.campaign.deployment});
-  }
-  // The learner resolves the launch again from these flags: it must find this one.
-  learner_flags.insert(learner_flags.end(), {"--fingerprint", config.fingerprint});
-  return learner_flags;
-}
-
 // The five processes with their command lines and logs (the learner's output is the launch's).
-std::vector<Component> components_of(const launch::LaunchConfig& config, const launch::LaunchFlags& flags,
-                                     const std::filesystem::path& logs) {
+std::vector<Component> components_of(const launch::LaunchConfig& config, const std::filesystem::path& logs) {
   const std::vector<std::string> node{
       "--domain",           std::to_string(config.domain),          "--robot", std::to_string(config.campaign.robot),
       "--stall-timeout-ms", std::to_string(config.stall_timeout_ms)};
@@ -211,7 +183,8 @@ std::vector<Component> components_of(const launch::LaunchConfig& config, const l
        (logs / "shaper.log").string()},
       {"accel", with({launch::command_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
        (logs / "accel.log").string()},
-      {"learner", with({launch::command_file(QUELL_LEARNER_BIN)}, learner_flags_of(config, flags)), ""},
+      // The launch as resolved here, handed over once: the learner resolves nothing again.
+      {"learner", with({launch::command_file(QUELL_LEARNER_BIN)}, {"--launch", (logs / "launch.json").string()}), ""},
   };
 }
 
@@ -310,14 +283,15 @@ int supervise(std::vector<Component>& components, const launch::LaunchConfig& co
 
 }  // namespace
 
-int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char*) {
+int run_processes(const launch::LaunchConfig& config) {
   dds::ShutdownGuard::install();
   const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
   std::filesystem::create_directories(logs);
   // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
   if (std::getenv("QUELL_DDS_TAG") == nullptr)
     setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
-  std::vector<Component> components = components_of(config, flags, logs);
+  launch::write_resolved_launch((logs / "launch.json").string(), config);
+  std::vector<Component> components = components_of(config, logs);
   std::optional<NetnsTopology> network;
   if (config.campaign.deployment == "netns") {
     if (const auto code = place_on_hosts(components, network)) return *code;

@@ -7,6 +7,6 @@
 
 namespace quell::launcher {
 
-int run_processes(const launch::LaunchConfig& config, const launch::LaunchFlags& flags, const char* argv0);
+int run_processes(const launch::LaunchConfig& config);
 
 }  // namespace quell::launcher

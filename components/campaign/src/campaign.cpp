@@ -71,7 +71,7 @@ uint64_t run_seed(uint64_t seed, const std::string& mode, uint32_t number_in_mod
 
 ShaperRecord record_of(const Shaper& s) {
   ShaperRecord r;
-  if (s.type == ShaperType::kTvist) {
+  if (s.type == ShaperType::kTvist && !s.impulses.empty()) {
     const double a1 = s.impulses.front().amplitude;
     return {{a1, 1 - a1}, {0.0}};  // T2(t) varies: see the trial's design frequency
   }
@@ -84,8 +84,9 @@ ShaperRecord record_of(const Shaper& s) {
 
 Shaper shaper_of_record(ShaperType type, const ShaperRecord& record) {
   Shaper s{type, {}, 0, 0};
+  // Only TVIST's record has fewer times than amplitudes: its later impulses at its first time.
   for (std::size_t k = 0; k < record.A.size(); ++k)
-    s.impulses.push_back({record.A[k], k < record.T.size() ? record.T[k] : record.T.front()});
+    s.impulses.push_back({record.A[k], k < record.T.size() ? record.T[k] : record.T.empty() ? 0.0 : record.T.front()});
   return s;
 }
 
@@ -320,29 +321,33 @@ std::optional<Trial> Campaign::next() {
       running_.reset();
     }
     if (next_mode_ == config_.modes.size()) return std::nullopt;
-    running_mode_ = config_.modes[next_mode_++];
-    if (running_mode_ == "none") continue;  // the baseline, run 0
-    const ModeInfo* info = find_mode(running_mode_);
-    running_ = info->learns() ? info->learner(*this) : fixed_run(design_shapers(running_mode_));
-    number_in_mode_ = 0;
+    const std::string& mode = config_.modes[next_mode_];
+    if (mode != "none") {  // the baseline is run 0
+      const ModeInfo* info = find_mode(mode);
+      running_ = info->learns() ? info->learner(*this) : fixed_run(design_shapers(mode));
+      running_mode_ = mode;
+      number_in_mode_ = 0;
+    }
+    ++next_mode_;  // only once it started: a mode that cannot start is asked for again
   }
 }
 
 RunRecord Campaign::learn_from(RunRecord r) {
-  Pending p = std::move(*pending_);
-  pending_.reset();
-  ++index_;
+  // Nothing changes until the run is taken: a refused one leaves the trial asked for.
+  const PlannedExtras& extras = pending_->extras;
   if (r.index == 0) {
     identify_baseline();
-    return r;
+  } else {
+    if (extras.rule) {
+      r.rule = extras.rule;
+      r.clipped = extras.clipped;
+    }
+    if (extras.mlist) r.mlist = extras.mlist;
+    running_->learn(r);
+    ++number_in_mode_;
   }
-  if (p.extras.rule) {
-    r.rule = p.extras.rule;
-    r.clipped = p.extras.clipped;
-  }
-  if (p.extras.mlist) r.mlist = p.extras.mlist;
-  ++number_in_mode_;
-  running_->learn(r);
+  pending_.reset();
+  ++index_;
   return r;
 }
 
@@ -359,8 +364,8 @@ RunRecord Campaign::replay(RunRecord stored) {
   bool same = stored.mode == trial.mode && stored.index == trial.index;
   for (int i = 0; i < 3 && same; ++i) same = record_of(stored.shaper[i]) == record_of(trial.shapers[i]);
   if (!same) {
-    throw std::runtime_error("run " + std::to_string(trial.index) + " (" + stored.mode +
-                             ") is not the run this launch makes at that point: the configuration or the code changed");
+    throw StoredRunRefused("run " + std::to_string(trial.index) + " (" + stored.mode +
+                           ") is not the run this launch makes at that point: the configuration or the code changed");
   }
   return learn_from(std::move(stored));
 }

@@ -92,14 +92,14 @@ class MlistRun final : public ModeRun {
   }
 
   void learn(const RunRecord& r) override {
+    if (!final_ && r.samples.size() != tick_count_) {
+      throw StoredRunRefused("MLIST run " + std::to_string(r.index) +
+                             " is stored without its samples: its learner cannot be replayed");
+    }
     ++trials_;
     if (final_) {
       done_ = true;  // the best one measured: MLIST is done
       return;
-    }
-    if (r.samples.size() != tick_count_) {
-      throw std::runtime_error("MLIST run " + std::to_string(r.index) +
-                               " is stored without its samples: its learner cannot be replayed");
     }
     learner_.observe(residual_vibration(r.samples, dt_s_));
   }

@@ -9,7 +9,7 @@ constexpr ModeInfo kModes[] = {{"none", ShaperType::kNone, true, nullptr},
                                {"ist", ShaperType::kIst, true, nullptr},
                                {"tvist", ShaperType::kTvist, true, nullptr},
                                {"list", ShaperType::kList, true, start_list},
-                               {"mlist", ShaperType::kMlist, true, start_mlist},
+                               {"mlist", ShaperType::kMlist, true, start_mlist, true},
                                {"zv", ShaperType::kZv, false, nullptr},
                                {"zvd", ShaperType::kZvd, false, nullptr},
                                {"mzv", ShaperType::kMzv, false, nullptr},
@@ -31,6 +31,17 @@ std::span<const ModeInfo> modes() { return kModes; }
 std::string mode_list() {
   std::string out;
   for (const auto& m : kModes) out += (out.empty() ? "" : ", ") + std::string(m.name);
+  return out;
+}
+
+std::string learning_mode_list() {
+  std::vector<std::string> names;
+  for (const auto& m : kModes) {
+    if (m.learns()) names.emplace_back(m.name);
+  }
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    out += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
   return out;
 }
 

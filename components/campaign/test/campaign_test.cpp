@@ -159,6 +159,8 @@ TEST(Modes, OneTableNamesEveryModeAndItsShaperType) {
   EXPECT_FALSE(find_mode("zv")->learns());
   EXPECT_EQ(find_mode("ZV"), nullptr);
   EXPECT_EQ(all_modes(), (std::vector<std::string>{"none", "ist", "tvist", "list", "mlist"}));
+  EXPECT_TRUE(learning_mode_list().starts_with("list, mlist") || learning_mode_list() == "list or mlist")
+      << learning_mode_list();
   for (auto kind : shaper::shaper_kinds()) {
     const std::string name = shaper::to_string(kind);
     EXPECT_EQ(is_fixed_mode(name), kind != shaper::ShaperKind::kNone) << name;

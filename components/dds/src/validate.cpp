@@ -11,12 +11,17 @@
 namespace quell::lockstep {
 
 static_assert(quell_MAX_POINTS == limits::kMaxPoints, "the IDL's MAX_POINTS and quell/limits.hpp differ");
-static_assert(quell_SHAPER_GIVEN + 1 == kShaperTypeCount && quell_SHAPER_NONE == 0 &&
-                  static_cast<int>(ShaperType::kGiven) == quell_SHAPER_GIVEN &&
-                  static_cast<int>(ShaperType::kMlist) == quell_SHAPER_MLIST &&
-                  static_cast<int>(ShaperType::kIst) == quell_SHAPER_IST &&
-                  static_cast<int>(ShaperType::kEi3Hump) == quell_SHAPER_EI_3HUMP,
-              "quell/impulse_rule.hpp's ShaperType follows idl/Common.idl's order");
+namespace {
+constexpr bool same(ShaperType a, quell_ShaperType b) { return static_cast<int>(a) == static_cast<int>(b); }
+}  // namespace
+static_assert(quell_SHAPER_GIVEN + 1 == kShaperTypeCount && same(ShaperType::kNone, quell_SHAPER_NONE) &&
+                  same(ShaperType::kZv, quell_SHAPER_ZV) && same(ShaperType::kZvd, quell_SHAPER_ZVD) &&
+                  same(ShaperType::kMzv, quell_SHAPER_MZV) && same(ShaperType::kEi, quell_SHAPER_EI) &&
+                  same(ShaperType::kEi2Hump, quell_SHAPER_EI_2HUMP) &&
+                  same(ShaperType::kEi3Hump, quell_SHAPER_EI_3HUMP) && same(ShaperType::kIst, quell_SHAPER_IST) &&
+                  same(ShaperType::kTvist, quell_SHAPER_TVIST) && same(ShaperType::kList, quell_SHAPER_LIST) &&
+                  same(ShaperType::kMlist, quell_SHAPER_MLIST) && same(ShaperType::kGiven, quell_SHAPER_GIVEN),
+              "quell/impulse_rule.hpp's ShaperType follows idl/Common.idl's order, every value");
 
 namespace {
 
@@ -57,8 +62,7 @@ std::optional<std::string> invalid_reason(const quell_AxisShaper& a, int axis) {
   int32_t type = 0;
   static_assert(sizeof type == sizeof a.type);
   std::memcpy(&type, &a.type, sizeof type);
-  if (type < quell_SHAPER_NONE || type > quell_SHAPER_GIVEN)
-    return at + ".type = " + std::to_string(type) + " is no known shaper";
+  if (type < 0 || type >= kShaperTypeCount) return at + ".type = " + std::to_string(type) + " is no known shaper";
   if (a.impulse_count < 1 || a.impulse_count > quell_MAX_IMPULSES) {
     return at + ".impulse_count = " + std::to_string(a.impulse_count) + " is outside [1, " +
            std::to_string(quell_MAX_IMPULSES) + "]";

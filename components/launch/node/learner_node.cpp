@@ -2,7 +2,7 @@
 // component's READY, starts it, collects Acceleration tick by tick, waits for every DONE, and
 // measures; writes summary.json and runs/ as each run completes.
 //
-//   quell-learner [--domain D] [--robot R] [launch flags: --config --out --mode --trajectory ...]
+//   quell-learner --launch OUT/logs/launch.json [--domain D] [--robot R]
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -10,10 +10,9 @@
 #include "quell/config.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/dds/qos.hpp"
-#include "quell/launch/launch_config.hpp"
 #include "quell/launch/launch_run.hpp"
 #include "quell/launch/progress.hpp"
-#include "quell/launch/resources.hpp"
+#include "quell/launch/resolved_launch.hpp"
 #include "quell/launch/trial_topic.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
@@ -27,19 +26,10 @@ int main(int argc, char** argv) {
   CLI::App app{"quell-learner: runs the trials of a launch and measures their residual vibration, on DDS"};
   quell::NodeOptions options;
   quell::add_node_options(app, options);
-  quell::launch::LaunchFlags flags;
-  quell::launch::add_launch_flags(app, flags);
-  std::string expected_fingerprint;
-  app.add_option("--fingerprint", expected_fingerprint,
-                 "the launch's fingerprint as the launcher resolved it: refuse to run any other");
+  std::string launch_file;
+  app.add_option("--launch", launch_file, "the launch as quell-launch resolved it (OUT/logs/launch.json)")->required();
   return quell::run_node("learner", app, argc, argv, [&] {
-    quell::launch::LaunchConfig config =
-        quell::launch::resolve_launch(flags, quell::launch::deploy_file("default.toml"));
-    if (!expected_fingerprint.empty() && expected_fingerprint != config.fingerprint) {
-      throw quell::ConfigError("the learner resolved its flags to another launch than the launcher's (fingerprint " +
-                               config.fingerprint.substr(0, 16) + ", expected " + expected_fingerprint.substr(0, 16) +
-                               ")");
-    }
+    quell::launch::LaunchConfig config = quell::launch::read_resolved_launch(launch_file);
     config.campaign.robot = options.robot;
     quell::dds::Participant participant(options.domain, "learner");
     quell::lockstep::Session session(participant, quell::session_params(options, "learner", quell_INPUT_ACCELERATION));

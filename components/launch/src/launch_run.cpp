@@ -17,7 +17,7 @@ RunRecord run_one(Campaign& campaign, const Trial& trial, const TrialExecutor& e
   if (trial.index > 0 && trial.index < history.size()) {
     try {
       return campaign.replay(history[trial.index]);
-    } catch (const std::runtime_error& e) {
+    } catch (const StoredRunRefused& e) {
       throw std::runtime_error(std::string("learning.db: ") + e.what());
     }
   }
@@ -38,8 +38,8 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
                       : LearningDb::create(config.out_dir, config.fingerprint, config.description, config.flags_json);
   const std::vector<RunRecord>& history = db.stored_runs();
   if (config.resume) std::printf("resuming %s: %zu runs stored\n", config.out_dir.c_str(), history.size());
-  // summary.json holds no samples; runs keeps only the baseline's (φ's reference, as written)
-  // so that a long launch's memory stays flat (docs/performance.md).
+  // summary.json holds no samples, and runs keeps none once a run's CSV is written: a long
+  // launch's memory stays flat (docs/performance.md).
   std::vector<RunRecord> runs;
   while (const auto trial = campaign.next()) {
     const bool replayed = trial->index > 0 && trial->index < history.size();

@@ -17,8 +17,13 @@ constexpr int kApplicationId = 0x5155454C;  // "QUEL"
 constexpr int kSchemaVersion = 3;           // 2: each run's record carries M_arm; 3: MLIST runs keep their samples
 constexpr int kBusyTimeoutMs = 2000;
 
-// MLIST's learner reads every trial's signal again on a resume, but for its final one's.
-bool needs_samples(const RunRecord& r) { return r.mode == "mlist" && r.mlist && r.mlist->step != MlistStep::kBest; }
+// A learner that reads its trials' signals again on a resume (the table's learns_from_samples), but for the final
+// one's.
+bool needs_samples(const RunRecord& r) {
+  const ModeInfo* m = find_mode(r.mode);
+  // MLIST's final run (its best shaper measured) is learned from by nothing.
+  return m != nullptr && m->learns_from_samples && !(r.mlist && r.mlist->step == MlistStep::kBest);
+}
 
 std::string path_in(const std::string& dir) { return (std::filesystem::path(dir) / LearningDb::kFileName).string(); }
 

@@ -254,8 +254,8 @@ std::string no_recording_yet(const std::string& state_dir) {
 namespace {
 // The first recording's flags, each checked, and nothing the state would ignore.
 void check_first_flags(const OfflineRequest& req) {
-  if (req.mode != "list" && req.mode != "mlist")
-    throw ConfigError("--mode: quell-learn learns list or mlist, not '" + req.mode + "'");
+  if (const ModeInfo* m = find_mode(req.mode); m == nullptr || !m->learns())
+    throw ConfigError("--mode: quell-learn learns " + learning_mode_list() + ", not '" + req.mode + "'");
   if (req.trials && (*req.trials < limits::kMinTrials || *req.trials > limits::kMaxTrials)) {
     throw ConfigError("--trials must be in " + closed_range(static_cast<double>(limits::kMinTrials),
                                                             static_cast<double>(limits::kMaxTrials), ""));

@@ -95,7 +95,10 @@ RunRecord run_from_json(const nlohmann::json& j) {
   r.trial = j.at("trial").get<uint32_t>();
   for (int i = 0; i < 3; ++i) {
     const auto& a = j.at("shaper").at(kAxisNames[i]);
-    r.shaper[i] = shaper_of_record(shaper_type_of(a.at("type").get<std::string>()),
+    const std::string type = a.at("type").get<std::string>();
+    if (find_mode(type) == nullptr)
+      throw std::invalid_argument("run " + std::to_string(r.index) + ": no shaper type '" + type + "'");
+    r.shaper[i] = shaper_of_record(shaper_type_of(type),
                                    {a.at("A").get<std::vector<double>>(), a.at("T").get<std::vector<double>>()});
   }
   r.residual_start_s = j.at("residual_start_s").get<double>();
@@ -325,8 +328,12 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
     std::printf("  (theta3's upper mode %.3f Hz, %.0f %% as high)", upper->frequency_hz, 100 * upper->relative);
   }
   std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
+  const auto learns = [](const std::string& mode) {
+    const ModeInfo* m = find_mode(mode);
+    return m != nullptr && m->learns();
+  };
   for (const auto& r : runs) {
-    if (r.mode == "list" || r.mode == "mlist") continue;  // the learners: their final trials, below
+    if (learns(r.mode)) continue;  // the learners: their final trials, below
     std::printf("%-10s %10.4f %10.3f\n", r.mode.c_str(), r.M, r.M / runs.front().M);
   }
   const CampaignResult res = result_of(runs);
@@ -344,6 +351,12 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
     if (res.M_best_fixed)
       std::printf(", %.2f x the best fixed (%s)", *res.M_mlist / *res.M_best_fixed, res.best_fixed->c_str());
     std::printf("\n");
+  }
+  // Any other learning mode of the table: its final trial.
+  for (const RunRecord* r : final_runs(runs)) {
+    if (!learns(r->mode) || r->mode == "list" || r->mode == "mlist") continue;
+    const auto trials = std::count_if(runs.begin(), runs.end(), [&](const RunRecord& x) { return x.mode == r->mode; });
+    std::printf("%-10s %10.4f %10.3f   after %td trials\n", r->mode.c_str(), r->M, r->M / runs.front().M, trials);
   }
   std::fflush(stdout);
 }

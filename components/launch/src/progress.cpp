@@ -8,8 +8,6 @@
 
 namespace quell::launch {
 
-using namespace campaign;  // the core this application runs
-
 namespace {
 constexpr int kWidth = 28;
 }

@@ -14,8 +14,6 @@
 
 namespace quell::launch {
 
-using namespace campaign;  // the core this application runs
-
 namespace {
 
 constexpr std::size_t kMinSamples = 100;

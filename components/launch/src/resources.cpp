@@ -9,8 +9,6 @@
 
 namespace quell::launch {
 
-using namespace campaign;  // the core this application runs
-
 namespace {
 
 namespace fs = std::filesystem;

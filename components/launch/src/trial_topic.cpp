@@ -42,6 +42,7 @@ quell_Trial to_topic(const Trial& trial) {
   t.robot = trial.robot;
   t.number = trial.index;
   t.run_index = trial.index;
+  if (trial.mode.size() >= sizeof t.mode) throw std::logic_error("mode '" + trial.mode + "' is too long for a Trial");
   lockstep::copy_text(t.mode, trial.mode);
   t.seed = trial.seed;
   t.dt_s = trial.dt_s;

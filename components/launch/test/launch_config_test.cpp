@@ -14,6 +14,7 @@
 #include "process.hpp"
 #include "quell/campaign/campaign.hpp"
 #include "quell/config.hpp"
+#include "quell/launch/resolved_launch.hpp"
 #include "quell/launch/trial_topic.hpp"
 #include "quell/lockstep/validate.hpp"
 #include "quell/shaper/impulses.hpp"
@@ -337,6 +338,45 @@ TEST(LaunchConfig, AWarmStartIsANonNegativeShaperPerAxisForMlist) {
   EXPECT_NE(apart.fingerprint, warm.fingerprint);
   f.mode = "none,zv";
   EXPECT_EQ(error_of(f), "--mlist-start (mlist.start): MLIST does not run in this launch (--mode none,zv)");
+}
+
+// The launch the launcher hands the learner (resolved_launch.hpp) reads back equal to the one it
+// resolved, field by field, the robot's and the servo's parameters included; anything else in its
+// place is refused by name.
+TEST(ResolvedLaunch, ReadsBackEqualToTheLaunchResolved) {
+  const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
+  LaunchFlags f;
+  f.trajectory = "2";
+  f.payload = 61.25;
+  f.seed = 9223372036854775807LL;
+  f.mode = "none,list,mlist,zvd";
+  f.mlist_start = write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\n" + fir);
+  f.sets = {"list.initial_a1=[0.6, 0.7, 0.8]", "list.fixed_ist_axes=[1]", "run.dt_s=0.0005", "mlist.max_delay=zvd",
+            "run.external=accel"};
+  const LaunchConfig resolved = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  ASSERT_FALSE(resolved.external.empty());
+  const std::string path = test::test_dir() + "/launch.json";
+  write_resolved_launch(path, resolved);
+  const LaunchConfig back = read_resolved_launch(path);
+  EXPECT_TRUE(back == resolved);
+  EXPECT_TRUE(back.campaign.robot_params == resolved.campaign.robot_params);
+  EXPECT_TRUE(back.campaign.servo == resolved.campaign.servo);
+  EXPECT_EQ(back.campaign.seed, 9223372036854775807ULL);
+  EXPECT_EQ(back.fingerprint, resolved.fingerprint);
+  EXPECT_EQ(resolved_launch_text(back), resolved_launch_text(resolved));
+  for (const auto& [text, message] :
+       std::vector<std::pair<std::string, std::string>>{{"{", "launch.json: [json.exception.parse_error"},
+                                                        {"{\"format\": \"other\"}", "is not a resolved launch"},
+                                                        {"{\"format\": \"quell resolved launch 1\", \"launch\": {}}",
+                                                         "launch.json: [json.exception.out_of_range"}}) {
+    std::ofstream(path) << text;
+    try {
+      (void)read_resolved_launch(path);
+      ADD_FAILURE() << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

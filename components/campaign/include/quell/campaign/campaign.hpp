@@ -1,4 +1,4 @@
-// A launch's campaign of trials (docs/architecture.md "The campaign"): the unshaped baseline
+// A launch's campaign of trials (docs/architecture.md "The campaign core"): the unshaped baseline
 // first (run 0: the identification and φ need it), then each requested mode, LIST and MLIST
 // trial after trial. It asks and is told: next() gives the trial to run, observe() takes the
 // run's raw Acceleration samples and measures them (the residual vibration, eq. 18), and the
@@ -10,6 +10,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,7 @@ struct MlistDelay {
   [[nodiscard]] bool is_default() const { return !seconds && shaper == shaper::ShaperKind::kEi3Hump; }
   // "3hump_ei", or the seconds (the shortest text that reads back exactly).
   [[nodiscard]] std::string text() const;
+  bool operator==(const MlistDelay&) const = default;
 };
 
 struct CampaignConfig {
@@ -74,6 +76,7 @@ struct CampaignConfig {
   std::optional<std::array<shaper::ImpulseSequence, 3>> mlist_start;
   // Mode `given`: the user's shaper per axis (--shaper FILE, shaper.toml).
   std::optional<std::array<shaper::ImpulseSequence, 3>> given_shaper;
+  bool operator==(const CampaignConfig&) const = default;
 };
 
 // One trial, everything a chain needs to run it: the move, each axis's shaper, the tick count
@@ -99,8 +102,8 @@ struct ShaperRecord {
   friend bool operator==(const ShaperRecord&, const ShaperRecord&) = default;
 };
 ShaperRecord record_of(const Shaper& shaper);
-// The shaper of a record read back (a replayed run: compared and written, never run; TVIST's
-// impulses are both at its first time).
+// The shaper of a record read back (a replayed run: compared and written, never run: its design
+// frequency and damping are not recorded, and TVIST's impulses are both at its first time).
 Shaper shaper_of_record(ShaperType type, const ShaperRecord& record);
 
 // How an MLIST trial's shaper was found (mlist.hpp).
@@ -152,6 +155,12 @@ struct MachineGeometry {
   std::array<bool, 3> moving{true, true, true};
 };
 
+// A stored run refused in place of the trial asked for: not that trial's run, or without the
+// samples its mode learns from.
+struct StoredRunRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class Campaign {
  public:
   explicit Campaign(CampaignConfig config);
@@ -166,9 +175,9 @@ class Campaign {
   // order): measured and learned from; the record holds the samples.
   RunRecord observe(std::vector<Vector3> samples);
   // A stored run in place of next()'s trial (a resumed launch): learned from as if observed.
-  // Refused (std::runtime_error) when it is not the run of that trial, or when an MLIST run the
-  // learner learns from comes without its samples. The baseline is always observed (φ needs its
-  // samples).
+  // Refused (StoredRunRefused, the trial still asked for) when it is not the run of that trial,
+  // or when a run its mode learns from comes without its samples. The baseline is always
+  // observed (φ needs its samples).
   RunRecord replay(RunRecord stored);
 
   [[nodiscard]] const CampaignConfig& config() const noexcept { return config_; }

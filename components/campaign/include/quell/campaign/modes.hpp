@@ -37,11 +37,16 @@ struct ModeInfo {
   ShaperType type;    // the shaper type its trials carry
   bool in_all;        // run by --mode all
   ModeStart learner;  // a learning mode's trials (LIST, MLIST); none: one trial of its designed shaper
+  // Its learner learns from the runs' samples (MLIST's model), not from their measures alone: a
+  // stored run keeps them, for a resumed launch to replay it.
+  bool learns_from_samples = false;
   [[nodiscard]] bool learns() const { return learner != nullptr; }
 };
 std::span<const ModeInfo> modes();
 // "none, ist, tvist, list, mlist, zv, ..." (help texts and errors).
 std::string mode_list();
+// The learning modes: "list or mlist" (help texts and errors).
+std::string learning_mode_list();
 // The modes `--mode all` runs: "none, ist, tvist, list, mlist".
 std::vector<std::string> all_modes();
 // A name of modes(); anything else is refused.

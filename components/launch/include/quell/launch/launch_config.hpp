@@ -36,6 +36,7 @@ struct LaunchConfig {
   // What fixes a launch's results, one item per line (deployment and domain do not), its
   // SHA-256, and the flags that reproduce it (JSON): learning.db keeps all three.
   std::string description, fingerprint, flags_json;
+  bool operator==(const LaunchConfig&) const = default;
 };
 
 // Reads `path` (strict: unknown keys, types and ranges are ConfigErrors), each of `sets`

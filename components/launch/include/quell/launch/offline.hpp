@@ -60,7 +60,7 @@ struct OfflineRequest {
   std::string recording;               // the CSV; empty: the state's answer again (nothing stored)
   std::optional<std::string> applied;  // the shaper.toml it was recorded with (none: unshaped)
   // The state's configuration, given with the first recording only (the state keeps it):
-  std::string mode = "mlist";  // list or mlist
+  std::string mode = "mlist";  // a learning mode of the campaign's table
   // The budget, the final trial included: given, or the launch's (run.trials) for Quell's
   // robot, 10 for a machine of the user's.
   std::optional<int64_t> trials;

@@ -62,6 +62,7 @@ struct ListSettings {
   double a1_resolution = 0.002;
   int max_phase_trials = 3;   // trials per phase after its starting point
   double improvement = 0.03;  // a phase pair improving the best M_axis less has converged
+  bool operator==(const ListSettings&) const = default;
 };
 
 // What one trial measured for one axis.

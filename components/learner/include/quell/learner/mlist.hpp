@@ -48,6 +48,7 @@ struct MlistSettings {
   int cg_iterations = 300;             // conjugate-gradient iterations of g's normal equations
   std::size_t remembered_trials = 16;  // g from the latest this many trials (memory and time stay bounded)
   double standard_within = 1.5;        // the standard trial runs if the model guesses it within this × the first's M
+  bool operator==(const MlistSettings&) const = default;
 };
 
 // How an MLIST trial's shaper was found.

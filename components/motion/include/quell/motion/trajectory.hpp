@@ -44,6 +44,7 @@ struct TrajectorySpec {
   std::vector<Vector3> points_rad;  // at least two
   std::vector<double> durations_s;  // one per segment
   double ramp_fraction = 0.25;      // t_a / D of every segment, in (0, 0.5]
+  bool operator==(const TrajectorySpec&) const = default;
 };
 
 class Trajectory {

@@ -27,11 +27,13 @@ struct AxisGains {
   double torque_limit_Nm = 0;             // τ_max at the motor [N·m]
   double velocity_feedforward = 1.0;      // k_v [1]
   double acceleration_feedforward = 1.0;  // k_a [1]
+  bool operator==(const AxisGains&) const = default;
 };
 
 struct ServoParams {
   std::array<AxisGains, 3> axes;
   static ServoParams defaults();
+  bool operator==(const ServoParams&) const = default;
 };
 
 struct ServoOutput {
