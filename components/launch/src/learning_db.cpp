@@ -69,44 +69,67 @@ sqlite3* open(const std::string& path, int flags, const std::string& what) {
   return db;
 }
 
-// Checks that `db` is a Quell learning database of this schema and reads it.
-StoredLaunch read_launch(sqlite3* db, const std::string& path) {
+// Checks that `db` is a Quell learning database; its schema version. An older Quell's launch:
+// its runs are not read, but a finished one may be replaced (its launch table is the same in
+// every version); an unfinished one cannot be resumed (`older` says which, nullopt: this schema).
+std::optional<StoredLaunch> older_schema(sqlite3* db, const std::string& path) {
   const int application = pragma_int(db, path, "PRAGMA application_id");
   if (application != kApplicationId) {
     throw LearningDbError(path + ": not a Quell learning database (application_id " + std::to_string(application) +
                           "); it was left untouched: choose another --out");
   }
   const int version = pragma_int(db, path, "PRAGMA user_version");
+  if (version == kSchemaVersion) return std::nullopt;
   const std::string other_version = path + ": schema version " + std::to_string(version) +
                                     ", this Quell reads version " + std::to_string(kSchemaVersion) +
                                     "; it was left untouched: choose another --out";
+  if (!(version > 0 && version < kSchemaVersion)) throw LearningDbError(other_version);
+  if (sqlite3_exec(db, "SELECT key, value FROM launch LIMIT 0", nullptr, nullptr, nullptr) != SQLITE_OK)
+    throw LearningDbError(other_version);
+  Statement st(db, path, "SELECT value FROM launch WHERE key = 'state'");
   StoredLaunch out;
-  if (version > 0 && version < kSchemaVersion) {
-    // An older Quell's launch: its runs are not read, but a finished one may be replaced (its
-    // launch table is the same in every version). An unfinished one cannot be resumed.
-    if (sqlite3_exec(db, "SELECT key, value FROM launch LIMIT 0", nullptr, nullptr, nullptr) != SQLITE_OK)
-      throw LearningDbError(other_version);
-    Statement st(db, path, "SELECT value FROM launch WHERE key = 'state'");
-    out.finished = sqlite3_step(st.s) == SQLITE_ROW && text_column(st.s, 0) == "finished";
-    if (!out.finished)
-      throw LearningDbError(other_version + " (its launch is unfinished: only that version resumes it)");
-    return out;
+  out.finished = sqlite3_step(st.s) == SQLITE_ROW && text_column(st.s, 0) == "finished";
+  if (!out.finished) throw LearningDbError(other_version + " (its launch is unfinished: only that version resumes it)");
+  return out;
+}
+
+// The launch table: fingerprint, description, flags, state.
+void read_launch_table(sqlite3* db, const std::string& path, StoredLaunch& out) {
+  Statement st(db, path, "SELECT key, value FROM launch");
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
+    const std::string key = text_column(st.s, 0), value = text_column(st.s, 1);
+    if (key == "fingerprint") out.fingerprint = value;
+    if (key == "description") out.description = value;
+    if (key == "flags") out.flags = value;
+    if (key == "state") out.finished = value == "finished";
   }
-  if (version != kSchemaVersion) throw LearningDbError(other_version);
-  {
-    Statement st(db, path, "SELECT key, value FROM launch");
-    int rc;
-    while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
-      const std::string key = text_column(st.s, 0), value = text_column(st.s, 1);
-      if (key == "fingerprint") out.fingerprint = value;
-      if (key == "description") out.description = value;
-      if (key == "flags") out.flags = value;
-      if (key == "state") out.finished = value == "finished";
-    }
-    if (rc != SQLITE_DONE) fail(db, path, "cannot read");
-  }
+  if (rc != SQLITE_DONE) fail(db, path, "cannot read");
   if (out.fingerprint.empty())
     throw LearningDbError(path + ": the launch table has no fingerprint: not written by Quell");
+}
+
+// A run's samples from its blob (a learner that reads the signals again needs them), checked
+// against the run's own digest.
+void read_samples(sqlite3_stmt* st, int column, const std::string& path, RunRecord& r) {
+  const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(st, column));
+  const void* blob = sqlite3_column_blob(st, column);
+  if (bytes % sizeof(Vector3) != 0)
+    throw LearningDbError(path + ": run " + std::to_string(r.index) + ": its samples are cut short");
+  r.samples.resize(bytes / sizeof(Vector3));
+  for (std::size_t n = 0; n < r.samples.size(); ++n)
+    std::memcpy(r.samples[n].data(), static_cast<const char*>(blob) + n * sizeof(Vector3), sizeof(Vector3));
+  if (accel_digest(r.samples) != r.accel_sha256) {
+    throw LearningDbError(path + ": run " + std::to_string(r.index) +
+                          ": its samples do not give its digest (the file was altered)");
+  }
+}
+
+// Checks that `db` is a Quell learning database of this schema and reads it.
+StoredLaunch read_launch(sqlite3* db, const std::string& path) {
+  if (auto older = older_schema(db, path)) return *older;
+  StoredLaunch out;
+  read_launch_table(db, path, out);
   Statement st(db, path, "SELECT idx, record, samples FROM runs ORDER BY idx");
   int rc;
   while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
@@ -120,26 +143,12 @@ StoredLaunch read_launch(sqlite3* db, const std::string& path) {
     } catch (const std::exception& e) {
       throw LearningDbError(path + ": run " + std::to_string(idx) + " cannot be read: " + e.what());
     }
-    if (needs_samples(out.runs.back()) && sqlite3_column_type(st.s, 2) != SQLITE_BLOB) {
+    const bool blob = sqlite3_column_type(st.s, 2) == SQLITE_BLOB;
+    if (needs_samples(out.runs.back()) && !blob) {
       throw LearningDbError(path + ": MLIST run " + std::to_string(idx) +
                             " has no samples: its learner cannot be replayed (the file was altered)");
     }
-    if (sqlite3_column_type(st.s, 2) == SQLITE_BLOB) {
-      // MLIST's learner needs every trial's signal again: the samples, checked against the
-      // run's own digest.
-      const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(st.s, 2));
-      const void* blob = sqlite3_column_blob(st.s, 2);
-      RunRecord& r = out.runs.back();
-      if (bytes % sizeof(Vector3) != 0)
-        throw LearningDbError(path + ": run " + std::to_string(idx) + ": its samples are cut short");
-      r.samples.resize(bytes / sizeof(Vector3));
-      for (std::size_t n = 0; n < r.samples.size(); ++n)
-        std::memcpy(r.samples[n].data(), static_cast<const char*>(blob) + n * sizeof(Vector3), sizeof(Vector3));
-      if (accel_digest(r.samples) != r.accel_sha256) {
-        throw LearningDbError(path + ": run " + std::to_string(idx) +
-                              ": its samples do not give its digest (the file was altered)");
-      }
-    }
+    if (blob) read_samples(st.s, 2, path, out.runs.back());
   }
   if (rc != SQLITE_DONE) fail(db, path, "cannot read");
   return out;
