@@ -68,7 +68,7 @@ int run_coordinator(const Options& o) {
       for (const auto& name : components) {
         const auto* peer = session.peers().find(name);
         log_line("trial " + std::to_string(k) + " " + name + " " + peer->text + " ticks " +
-                 std::to_string(peer->ticks_done) + " dropped " + quell::lockstep::describe(peer->dropped));
+                 std::to_string(peer->ticks_done) + " dropped " + quell::lockstep::drop_text(peer->dropped));
       }
     }
     session.report(quell_STATUS_FINISHED, k ? k - 1 : 0);
@@ -162,7 +162,7 @@ int run_half(const Options& o) {
         quell::test::pingpong_plant(state, in.motor_torque_Nm);
       }
       const auto& dropped = is_plant ? torque_in->dropped() : state_in->dropped();
-      log_line(o.role + ": trial " + std::to_string(trial->number) + " dropped " + quell::lockstep::describe(dropped));
+      log_line(o.role + ": trial " + std::to_string(trial->number) + " dropped " + quell::lockstep::drop_text(dropped));
       session.report(quell_STATUS_DONE, trial->number, digest.hex(), tick, dropped);
     }
     return 0;

@@ -47,10 +47,10 @@ class ListRun final : public ModeRun {
 
  private:
   static ListTrials make_trials(const Campaign& c) {
-    const CampaignConfig& k = c.config();
-    return ListTrials(
-        c.identified(), c.elbow_upper_mode(), c.baseline_M_axis(),
-        ListTrialsConfig{k.list_trials, k.list_fixed_ist, k.list_initial_a1, k.list_initial_t2_s, k.list});
+    const CampaignConfig& config = c.config();
+    return ListTrials(c.identified(), c.elbow_upper_mode(), c.baseline_M_axis(),
+                      ListTrialsConfig{config.list_trials, config.list_fixed_ist, config.list_initial_a1,
+                                       config.list_initial_t2_s, config.list});
   }
   static std::array<double, 3> damping_of(const Campaign& c) {
     std::array<double, 3> zeta{};

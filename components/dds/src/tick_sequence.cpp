@@ -4,14 +4,22 @@ namespace quell::lockstep {
 
 const char* to_string(Verdict verdict) noexcept {
   switch (verdict) {
-    case Verdict::kAccept: return "accept";
-    case Verdict::kForeign: return "foreign";
-    case Verdict::kInvalid: return "invalid";
-    case Verdict::kWrongTrial: return "wrong trial";
-    case Verdict::kOutOfRange: return "out of range";
-    case Verdict::kDuplicate: return "duplicate";
-    case Verdict::kStale: return "stale";
-    case Verdict::kGap: return "gap";
+    case Verdict::kAccept:
+      return "accept";
+    case Verdict::kForeign:
+      return "foreign";
+    case Verdict::kInvalid:
+      return "invalid";
+    case Verdict::kWrongTrial:
+      return "wrong trial";
+    case Verdict::kOutOfRange:
+      return "out of range";
+    case Verdict::kDuplicate:
+      return "duplicate";
+    case Verdict::kStale:
+      return "stale";
+    case Verdict::kGap:
+      return "gap";
   }
   return "?";
 }
@@ -54,8 +62,8 @@ Verdict TickSequence::classify(uint32_t robot, uint32_t trial, uint32_t tick, bo
 }
 
 std::string TickSequence::gap_message(uint32_t got_tick) const {
-  return stream_ + ": expected tick " + std::to_string(next_) + " of trial " + std::to_string(trial_) +
-         ", got " + std::to_string(got_tick) + " (" + std::to_string(got_tick - next_) + " missing)";
+  return stream_ + ": expected tick " + std::to_string(next_) + " of trial " + std::to_string(trial_) + ", got " +
+         std::to_string(got_tick) + " (" + std::to_string(got_tick - next_) + " missing)";
 }
 
 void accumulate(quell_DropCounts& a, const quell_DropCounts& b) noexcept {
@@ -67,7 +75,7 @@ void accumulate(quell_DropCounts& a, const quell_DropCounts& b) noexcept {
   a.foreign += b.foreign;
 }
 
-std::string describe(const quell_DropCounts& c) {
+std::string drop_text(const quell_DropCounts& c) {
   std::string text;
   auto add = [&](uint32_t n, const char* what) {
     if (n == 0) return;

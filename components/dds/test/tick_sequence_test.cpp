@@ -35,7 +35,7 @@ TEST(TickSequence, ChecksRobotThenValidityThenTrialThenRange) {
   EXPECT_EQ(d.invalid, 1u);
   EXPECT_EQ(d.wrong_trial, 1u);
   EXPECT_EQ(d.out_of_range, 1u);
-  EXPECT_EQ(describe(d), "1 wrong trial, 1 out of range, 1 invalid, 1 foreign");
+  EXPECT_EQ(drop_text(d), "1 wrong trial, 1 out of range, 1 invalid, 1 foreign");
 }
 
 TEST(TickSequence, ANewTrialRestartsAtZeroAndResetsCounts) {
@@ -51,13 +51,13 @@ TEST(TickSequence, ANewTrialRestartsAtZeroAndResetsCounts) {
 
 TEST(DropCounts, AccumulateAndDescribe) {
   quell_DropCounts total{};
-  EXPECT_EQ(describe(total), "none");
+  EXPECT_EQ(drop_text(total), "none");
   quell_DropCounts a{};
   a.duplicate = 2;
   a.invalid = 3;
   accumulate(total, a);
   accumulate(total, a);
-  EXPECT_EQ(describe(total), "4 duplicate, 6 invalid");
+  EXPECT_EQ(drop_text(total), "4 duplicate, 6 invalid");
 }
 
 }  // namespace

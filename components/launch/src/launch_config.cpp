@@ -177,7 +177,10 @@ std::array<shaper::ImpulseSequence, 3> read_mlist_start(const std::string& path)
   return file.axes;
 }
 
-void finalise(LaunchConfig& c) {
+namespace {
+// Where the launch runs: a deployment Quell knows, and components left to the outside that it
+// starts in that deployment.
+void check_placement(LaunchConfig& c) {
   if (c.campaign.deployment != "processes" && c.campaign.deployment != "single" && c.campaign.deployment != "netns") {
     throw ConfigError("--deployment: '" + c.campaign.deployment + "' is not one of processes, single, netns");
   }
@@ -192,6 +195,11 @@ void finalise(LaunchConfig& c) {
   if (!c.external.empty() && c.campaign.deployment == "single") {
     throw ConfigError("--external: the single-process deployment has no processes to leave out (use processes)");
   }
+}
+
+// What the campaign runs: the trajectory, the modes after the baseline, the given shaper (a
+// shaper file adds mode given; given without one is refused), MLIST's warm start, the budgets.
+void plan_campaign(LaunchConfig& c) {
   c.campaign.trajectory = resolve_trajectory(c.campaign.trajectory_label);
   c.campaign.modes = expand_modes(c.mode);
   const bool given = std::find(c.campaign.modes.begin(), c.campaign.modes.end(), "given") != c.campaign.modes.end();
@@ -211,6 +219,7 @@ void finalise(LaunchConfig& c) {
   c.campaign.list_trials = c.campaign.mlist_trials = static_cast<uint32_t>(c.list_trials);
   c.campaign.modes.erase(c.campaign.modes.begin());  // the baseline always runs first
 }
+}  // namespace
 
 }  // namespace quell::launch
 
@@ -261,46 +270,50 @@ std::string file_digest(const std::string& path) {
   return sha.hex();
 }
 
-std::string g17(double v) {
+// Every digit a double needs to read back the same (the fingerprint is exact).
+std::string exact(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.17g", v);
   return b;
 }
 
-std::string describe(const LaunchConfig& c) {
-  const CampaignConfig& k = c.campaign;
+std::string fingerprint_items(const LaunchConfig& c) {
+  const CampaignConfig& campaign = c.campaign;
   std::string d;
   auto line = [&](const std::string& key, const std::string& value) { d += key + " = " + value + "\n"; };
   std::string points, durations;
-  for (const auto& p : k.trajectory.points_rad) points += "[" + g17(p[0]) + " " + g17(p[1]) + " " + g17(p[2]) + "]";
-  for (double t : k.trajectory.durations_s) durations += g17(t) + " ";
+  for (const auto& p : campaign.trajectory.points_rad)
+    points += "[" + exact(p[0]) + " " + exact(p[1]) + " " + exact(p[2]) + "]";
+  for (double t : campaign.trajectory.durations_s) durations += exact(t) + " ";
   line("trajectory.points_rad", points);
   line("trajectory.durations_s", durations);
-  line("trajectory.ramp_fraction", g17(k.trajectory.ramp_fraction));
-  line("payload_kg", g17(k.payload_kg));
-  line("seed", std::to_string(k.seed));
+  line("trajectory.ramp_fraction", exact(campaign.trajectory.ramp_fraction));
+  line("payload_kg", exact(campaign.payload_kg));
+  line("seed", std::to_string(campaign.seed));
   // The noise rule (run_seed): a launch interrupted under the rule before it is not resumed
   // with other noise.
   line("noise", "the seed, the run's mode and its number within the mode");
-  line("robot", std::to_string(k.robot));
-  line("dt_s", g17(k.dt_s));
-  line("residual_window_s", g17(k.residual_window_s));
-  line("record_after_window_s", g17(k.record_after_window_s));
+  line("robot", std::to_string(campaign.robot));
+  line("dt_s", exact(campaign.dt_s));
+  line("residual_window_s", exact(campaign.residual_window_s));
+  line("record_after_window_s", exact(campaign.record_after_window_s));
   std::string modes;
-  for (const auto& m : k.modes) modes += m + " ";
+  for (const auto& m : campaign.modes) modes += m + " ";
   line("modes", modes);
-  line("list.trials", std::to_string(k.list_trials));
-  line("list.fixed_ist_axes",
-       std::to_string(k.list_fixed_ist[0]) + std::to_string(k.list_fixed_ist[1]) + std::to_string(k.list_fixed_ist[2]));
+  line("list.trials", std::to_string(campaign.list_trials));
+  line("list.fixed_ist_axes", std::to_string(campaign.list_fixed_ist[0]) + std::to_string(campaign.list_fixed_ist[1]) +
+                                  std::to_string(campaign.list_fixed_ist[2]));
   // Only when given, so that the fingerprints of launches without them stay as they were.
   for (int i = 0; i < 3; ++i) {
-    if (k.list_initial_a1[i]) line("list.initial_a1[" + std::to_string(i) + "]", g17(*k.list_initial_a1[i]));
-    if (k.list_initial_t2_s[i]) line("list.initial_t2_s[" + std::to_string(i) + "]", g17(*k.list_initial_t2_s[i]));
+    if (campaign.list_initial_a1[i])
+      line("list.initial_a1[" + std::to_string(i) + "]", exact(*campaign.list_initial_a1[i]));
+    if (campaign.list_initial_t2_s[i])
+      line("list.initial_t2_s[" + std::to_string(i) + "]", exact(*campaign.list_initial_t2_s[i]));
   }
-  line("list.improvement", g17(k.list.improvement));
-  line("list.t2_band", g17(k.list.t2_band));
+  line("list.improvement", exact(campaign.list.improvement));
+  line("list.t2_band", exact(campaign.list.t2_band));
   // Only when not the default, so that the fingerprints of launches without it stay as they were.
-  if (!k.mlist_delay.is_default()) line("mlist.max_delay", k.mlist_delay.text());
+  if (!campaign.mlist_delay.is_default()) line("mlist.max_delay", campaign.mlist_delay.text());
   line("plant file sha256", file_digest(c.plant_config));
   line("servo file sha256", file_digest(c.servo_config));
   line("accel file sha256", file_digest(c.accel_config));
@@ -313,9 +326,9 @@ std::string describe(const LaunchConfig& c) {
     sha.update(shaper::shaper_file_text(impulses));
     return sha.hex();
   };
-  if (k.given_shaper) line("given shaper sha256", impulses_sha(*k.given_shaper));
+  if (campaign.given_shaper) line("given shaper sha256", impulses_sha(*campaign.given_shaper));
   // Only when given, as the given shaper: the warm start's impulses.
-  if (k.mlist_start) line("mlist start sha256", impulses_sha(*k.mlist_start));
+  if (campaign.mlist_start) line("mlist start sha256", impulses_sha(*campaign.mlist_start));
   return d;
 }
 
@@ -425,7 +438,8 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   if (!given.resume.empty()) stored = resumed_flags(given, f);
   LaunchConfig config = load_launch_config(f.config_file.empty() ? default_config : f.config_file, f.sets);
   apply_flags(config, f, given);
-  finalise(config);
+  check_placement(config);
+  plan_campaign(config);
   if (config.secure && config.campaign.deployment == "single") {
     throw ConfigError(
         "--secure (dds.secure): a single-process deployment sends nothing over DDS; use --deployment "
@@ -436,7 +450,7 @@ LaunchConfig resolve_launch(const LaunchFlags& given, const std::string& default
   // Read here only to refuse a bad file before anything starts or any folder is touched; the
   // accelerometer (its process, or the single-process chain) reads it itself.
   (void)accel::load_accel_config(config.accel_config);
-  config.description = describe(config);
+  config.description = fingerprint_items(config);
   Sha256 sha;
   sha.update(config.description);
   config.fingerprint = sha.hex();

@@ -99,7 +99,7 @@ Campaign campaign_of(const StateConfig& s, const std::string& default_config) {
   return Campaign(cc, machine);
 }
 
-std::string describe(const StateConfig& s) {
+std::string fingerprint_items(const StateConfig& s) {
   std::string d = "quell-learn\nmode = " + s.mode + "\ntrials = " + std::to_string(s.trials) + "\n";
   // Only when given, so that the states made without one keep their fingerprints.
   if (s.mlist_start) d += "mlist_start = " + axes_json(*s.mlist_start).dump() + "\n";
@@ -416,7 +416,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   // Accepted: stored (--again stores nothing), then answered.
   if (!(stored && stored->finished)) {
     LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
-      const std::string description = describe(state);
+      const std::string description = fingerprint_items(state);
       Sha256 sha;
       sha.update(description);
       return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());

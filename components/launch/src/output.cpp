@@ -223,9 +223,8 @@ std::optional<shaper::ShaperFile> best_shaper(const std::vector<RunRecord>& runs
 void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
                         const nlohmann::json& result, const std::vector<RunRecord>& runs) {
   // The text of json::dump(2) of {config, identified, result, runs} (keys in that order, as its
-  // sorted objects print them), one run at a time: summary.json is rewritten after every run,
-  // and a tree of every run so far, with its text as one string, fragments the learner's heap
-  // run after run (docs/performance.md).
+  // sorted objects print them), one run at a time: no tree or text of every run so far
+  // (docs/performance.md).
   out << "{\n  \"config\": ";
   write_nested(out, config, 1);
   out << ",\n  \"identified\": ";

@@ -55,20 +55,10 @@ Qos lockstep_stream(std::chrono::milliseconds lease = kDefaultLivelinessLease);
 // subscribes to robot_partition(R) only, and never matches another robot's writer.
 //
 // A lockstep reader's history has no sample limit, and back-pressure is the writers' alone
-// (256 unacknowledged samples, then a block of at most kMaxBlockingTime). Why: Cyclone stores
-// a reliable sample into a full keep-all reader by retrying in the thread that received it,
-// the process's one receive thread, which also handles the acknowledgements for that
-// process's own writers. A process whose main thread blocks on a write (its reader is slow)
-// while its own reader is full could then never see the acknowledgement that would unblock
-// it: a deadlock, broken only by the blocking timeout. Pausing the learner for 300 ms made
-// the accelerometer's Acceleration write block and its PlantState reader fill, and the
-// plant's lockstep stalled for 2 s (test Faults.PausesOfTheLearnerDoNotStallTheLockstep).
-// Without a limit the receive thread never waits on a reader. What can pile up is bounded:
-// no component runs past the trial's last tick, and trial k+1 starts only after every
-// component has taken all of trial k, so a Quell reader holds at most one trial's samples
-// (about 0.3 kB per tick of PlantState: 3 MB for a 10 s trial at 1 kHz, when the reader's
-// process falls behind by the whole trial). A tool that writes a stream in a robot's
-// partition is no longer slowed by a Quell reader; it must follow the tick rule anyway.
+// (256 unacknowledged samples, then a block of at most kMaxBlockingTime): a full keep-all
+// reader would make Cyclone's receive thread wait, the thread that also takes this process's
+// writers' acknowledgements (a deadlock; docs/architecture.md "Topics"). A reader holds at most
+// one trial's samples: no component runs past a trial's last tick.
 std::string robot_partition(uint32_t robot);  // "quell.robot.R"
 //
 // PlantState also goes out as a batched copy (the plant writes each sample twice), in

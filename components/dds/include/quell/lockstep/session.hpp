@@ -65,13 +65,8 @@ class Session {
   [[nodiscard]] const PeerTable& peers() const noexcept { return peers_; }
 
   // Publishes this component's Status. A thread of the session writes it again every half of
-  // the liveliness lease: Cyclone revives a writer whose lease expired (a process paused for a
-  // few hundred ms, on a loaded machine or by SIGSTOP) only when that writer sends data, so
-  // without the restatement a Status written once per trial would stay "lost" on its peers
-  // for longer than their grace (Faults.PausesOf...). A thread, not the node's loop: the
-  // learner computes for a while between trials (IST's frequency map) without waiting. It
-  // asserts no more than Cyclone's AUTOMATIC liveliness already does (also from a thread of
-  // its own): a node whose loop hangs is still caught by its peers' input timeouts.
+  // the liveliness lease, so that a paused process's lost liveliness comes back (Cyclone revives
+  // a writer only when it sends data; docs/architecture.md "The deterministic cycle handshake").
   void report(quell_StatusState state, uint32_t trial, const std::string& text = {}, uint32_t ticks_done = 0,
               const quell_DropCounts& dropped = {});
 

@@ -175,7 +175,7 @@ class TickInput {
   [[nodiscard]] std::string drop_note() const {
     const auto d = dropped();
     if (d.duplicate + d.stale + d.wrong_trial + d.out_of_range + d.invalid + d.foreign == 0) return {};
-    return sequence_.stream() + " dropped " + describe(d) +
+    return sequence_.stream() + " dropped " + drop_text(d) +
            (first_invalid_.empty() ? "" : " (first invalid: " + first_invalid_ + ")");
   }
   [[nodiscard]] const dds::Reader<T>& reader() const noexcept { return reader_; }
@@ -282,11 +282,10 @@ class TickInput {
 enum class Send { kEveryTick, kInBatches };
 
 // Where an output is written from. kListener: also from a data-available listener, in Cyclone's
-// receive thread, which must never wait: that thread takes the acknowledgements a held-back
-// writer waits for (a reader that acknowledges late, as Fast DDS's does, left the plant's
-// listener blocked 2 s, then failed the trial). Such a writer never blocks (max_blocking_time
-// 0): try_write() says when readers hold it back, and the caller hands the sample to a thread,
-// whose write() retries for up to kMaxBlockingTime, as a blocking writer would wait.
+// receive thread, which must never wait (it takes the acknowledgements a held-back writer
+// waits for; docs/performance.md). Such a writer never blocks: try_write() says when readers
+// hold it back, and the caller hands the sample to a thread, whose write() retries for up to
+// kMaxBlockingTime, as a blocking writer would wait.
 enum class WriteFrom { kThread, kListener };
 
 // Two inputs' drop notes in one DONE text.

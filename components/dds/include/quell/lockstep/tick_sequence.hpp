@@ -56,6 +56,6 @@ class TickSequence {
 // Adds the counters of `b` to `a`.
 void accumulate(quell_DropCounts& a, const quell_DropCounts& b) noexcept;
 // "2 duplicate, 3 invalid" (only the non-zero ones), or "none".
-std::string describe(const quell_DropCounts& counts);
+std::string drop_text(const quell_DropCounts& counts);
 
 }  // namespace quell::lockstep

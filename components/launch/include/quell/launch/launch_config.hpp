@@ -50,10 +50,6 @@ std::vector<std::string> expand_modes(const std::string& mode);
 // The trajectory: "1", "2" (Table 3) or a trajectory file (load_trajectory_file).
 motion::TrajectorySpec resolve_trajectory(const std::string& which);
 
-// Fills campaign.trajectory, campaign.modes and campaign.given_shaper from the other fields (a
-// shaper file adds mode given; given without one is a ConfigError); call after overrides.
-void finalise(LaunchConfig& config);
-
 // The command-line flags of a launch (docs/architecture.md), each overriding a key of the file.
 struct LaunchFlags {
   std::string config_file, out, mode, trajectory, deployment;
@@ -70,7 +66,8 @@ struct LaunchFlags {
   int plots = 0;                  // --plots (> 0) / --no-plots (< 0): report.plots; 0 when neither is given
 };
 void add_launch_flags(CLI::App& app, LaunchFlags& flags);
-// Loads the file (flags.config_file, or `default_config`), applies the flags, finalises.
+// Loads the file (flags.config_file, or `default_config`), applies the flags, checks the
+// placement and plans the campaign (its trajectory, modes, given shaper, warm start, budgets).
 // Throws ConfigError (or std::invalid_argument) on bad input.
 // With flags.resume, the launch stored in that folder's learning.db is resolved again from its
 // flags and must have the same fingerprint (a ConfigError names the first item that differs).
