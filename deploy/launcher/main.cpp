@@ -55,6 +55,50 @@ int run(const quell::launch::LaunchConfig& config) {
   }
 }
 
+// The launch's line: what it runs, where its outputs go.
+void print_banner(const quell::launch::LaunchConfig& config) {
+  std::printf("quell: trajectory %s, %.0f kg, seed %llu, deployment %s, modes none",
+              config.campaign.trajectory_label.c_str(), config.campaign.payload_kg,
+              static_cast<unsigned long long>(config.campaign.seed), config.campaign.deployment.c_str());
+  for (const auto& m : config.campaign.modes) std::printf(",%s", m.c_str());
+  std::printf(" -> %s\n", config.out_dir.c_str());
+  std::fflush(stdout);
+}
+
+// After every run: the report drawn (report.plots), or why it was not. A signal after the last
+// run (before the report, or during it) still ends the launch with 130, every result written.
+int draw_report_after(const quell::launch::LaunchConfig& config) {
+  // The report's command as this install names it (deploy/report, quell-report).
+  std::string report = "deploy/report";
+  try {
+    report = quell::launcher::report_script();
+  } catch (const std::exception&) {  // draw_report names what is missing
+  }
+  const auto stopped = [&](const std::string& what) {
+    std::cerr << "quell-launch: " << strsignal(quell::dds::ShutdownGuard::requested()) << ": every run is complete in "
+              << config.out_dir << what << "\n";
+    return quell::kExitStopped;
+  };
+  const std::string redraw = " (" + report + " " + config.out_dir + " draws it)";
+  if (quell::dds::ShutdownGuard::requested() != 0)
+    return stopped(config.plots ? "; the report was not drawn" + redraw : std::string());
+  if (!config.plots) return quell::kExitOk;
+  // The results are complete before the report is drawn: a report that fails loses none of them.
+  const int drawn = quell::launcher::draw_report(config.out_dir);
+  if (quell::dds::ShutdownGuard::requested() != 0) {
+    if (drawn == 0) return stopped(", and its report drawn");
+    return stopped(
+        (drawn == quell::launcher::kReportStopped ? "; the report was stopped" : "; the report was not drawn") +
+        redraw);
+  }
+  if (drawn != 0) {
+    std::cerr << "quell-launch: the report could not be drawn (" << report << " exit " << drawn << "); the results in "
+              << config.out_dir << " are complete: redraw with " << report << " " << config.out_dir << "\n";
+    return quell::kExitFailure;
+  }
+  return quell::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,43 +132,8 @@ int main(int argc, char** argv) {
     return quell::kExitBadInput;
   }
 
-  std::printf("quell: trajectory %s, %.0f kg, seed %llu, deployment %s, modes none",
-              config.campaign.trajectory_label.c_str(), config.campaign.payload_kg,
-              static_cast<unsigned long long>(config.campaign.seed), config.campaign.deployment.c_str());
-  for (const auto& m : config.campaign.modes) std::printf(",%s", m.c_str());
-  std::printf(" -> %s\n", config.out_dir.c_str());
-  std::fflush(stdout);
+  print_banner(config);
   const int code = run(config);
   if (code != quell::kExitOk) return code;
-  // The report's command as this install names it (deploy/report, quell-report).
-  std::string report = "deploy/report";
-  try {
-    report = quell::launcher::report_script();
-  } catch (const std::exception&) {  // draw_report names what is missing
-  }
-  // A signal after the last run (before the report, or during it) still ends the launch with
-  // 130, every result written.
-  const auto stopped = [&](const std::string& what) {
-    std::cerr << "quell-launch: " << strsignal(quell::dds::ShutdownGuard::requested()) << ": every run is complete in "
-              << config.out_dir << what << "\n";
-    return quell::kExitStopped;
-  };
-  const std::string redraw = " (" + report + " " + config.out_dir + " draws it)";
-  if (quell::dds::ShutdownGuard::requested() != 0)
-    return stopped(config.plots ? "; the report was not drawn" + redraw : std::string());
-  if (!config.plots) return quell::kExitOk;
-  // The results are complete before the report is drawn: a report that fails loses none of them.
-  const int drawn = quell::launcher::draw_report(config.out_dir);
-  if (quell::dds::ShutdownGuard::requested() != 0) {
-    if (drawn == 0) return stopped(", and its report drawn");
-    return stopped(
-        (drawn == quell::launcher::kReportStopped ? "; the report was stopped" : "; the report was not drawn") +
-        redraw);
-  }
-  if (drawn != 0) {
-    std::cerr << "quell-launch: the report could not be drawn (" << report << " exit " << drawn << "); the results in "
-              << config.out_dir << " are complete: redraw with " << report << " " << config.out_dir << "\n";
-    return quell::kExitFailure;
-  }
-  return quell::kExitOk;
+  return draw_report_after(config);
 }

@@ -120,58 +120,48 @@ int run_half(const Options& o) {
     torque_out.emplace(session, torque_topic, quell_INPUT_JOINT_TORQUE);
   }
   Jitter jitter(o.jitter);
-  uint32_t trial_number = 0;
-  uint32_t tick = 0;
-  try {
-    while (auto trial = session.await_trial()) {
-      trial_number = trial->number;
-      tick = 0;
-      if (is_plant) {
-        quell::enter_trial(session, *trial, *state_out, *torque_in);
-      } else {
-        quell::enter_trial(session, *trial, *torque_out, *state_in);
-      }
-      log_line(o.role + ": trial " + std::to_string(trial->number) + " started");
-      quell::Sha256 digest;
-      auto state = quell::test::pingpong_initial(trial->seed);
-      for (; !is_plant && tick < trial->tick_count; ++tick) {
-        const uint32_t n = tick;
-        const auto& in = state_in->await(n);
-        jitter.maybe_sleep();
-        quell_JointTorque out{};
-        out.robot = o.robot;
-        out.trial = trial->number;
-        out.tick = static_cast<int64_t>(n) == o.misstamp_tick ? n + 1 : n;
-        quell::test::pingpong_servo(in.link_angle_rad, n, out.motor_torque_Nm);
-        digest.update(in.link_angle_rad);
-        digest.update(out.motor_torque_Nm);
-        torque_out->write(out);
-        if (o.duplicate_every != 0 && n % o.duplicate_every == 0) torque_out->write(out);
-      }
-      for (; is_plant && tick < trial->tick_count; ++tick) {
-        quell_PlantState out{};
-        out.robot = o.robot;
-        out.trial = trial->number;
-        out.tick = static_cast<int64_t>(tick) == o.misstamp_tick ? tick + 1 : tick;
-        out.time_s = tick * trial->dt_s;
-        std::copy(std::begin(state.x), std::end(state.x), out.link_angle_rad);
-        state_out->write(out);
-        const auto& in = torque_in->await(tick);
-        digest.update(state.x);
-        digest.update(in.motor_torque_Nm);
-        quell::test::pingpong_plant(state, in.motor_torque_Nm);
-      }
-      const auto& dropped = is_plant ? torque_in->dropped() : state_in->dropped();
-      log_line(o.role + ": trial " + std::to_string(trial->number) + " dropped " + quell::lockstep::drop_text(dropped));
-      session.report(quell_STATUS_DONE, trial->number, digest.hex(), tick, dropped);
+  // The nodes' own loop (quell/node.hpp): what ends a trial early is reported as ERROR, naming
+  // the tick, and the peer exits 1.
+  return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
+    if (is_plant) {
+      quell::enter_trial(session, trial, *state_out, *torque_in);
+    } else {
+      quell::enter_trial(session, trial, *torque_out, *state_in);
     }
-    return 0;
-  } catch (const quell::dds::LockstepError& e) {
-    const std::string text = "tick " + std::to_string(tick) + ": " + e.what();
-    session.report(quell_STATUS_ERROR, trial_number, text);
-    std::cerr << o.role << ": " << text << std::endl;
-    return 1;
-  }
+    log_line(o.role + ": trial " + std::to_string(trial.number) + " started");
+    quell::Sha256 digest;
+    auto state = quell::test::pingpong_initial(trial.seed);
+    for (; !is_plant && tick < trial.tick_count; ++tick) {
+      const uint32_t n = tick;
+      const auto& in = state_in->await(n);
+      jitter.maybe_sleep();
+      quell_JointTorque out{};
+      out.robot = o.robot;
+      out.trial = trial.number;
+      out.tick = static_cast<int64_t>(n) == o.misstamp_tick ? n + 1 : n;
+      quell::test::pingpong_servo(in.link_angle_rad, n, out.motor_torque_Nm);
+      digest.update(in.link_angle_rad);
+      digest.update(out.motor_torque_Nm);
+      torque_out->write(out);
+      if (o.duplicate_every != 0 && n % o.duplicate_every == 0) torque_out->write(out);
+    }
+    for (; is_plant && tick < trial.tick_count; ++tick) {
+      quell_PlantState out{};
+      out.robot = o.robot;
+      out.trial = trial.number;
+      out.tick = static_cast<int64_t>(tick) == o.misstamp_tick ? tick + 1 : tick;
+      out.time_s = tick * trial.dt_s;
+      std::copy(std::begin(state.x), std::end(state.x), out.link_angle_rad);
+      state_out->write(out);
+      const auto& in = torque_in->await(tick);
+      digest.update(state.x);
+      digest.update(in.motor_torque_Nm);
+      quell::test::pingpong_plant(state, in.motor_torque_Nm);
+    }
+    const auto& dropped = is_plant ? torque_in->dropped() : state_in->dropped();
+    log_line(o.role + ": trial " + std::to_string(trial.number) + " dropped " + quell::lockstep::drop_text(dropped));
+    session.report(quell_STATUS_DONE, trial.number, digest.hex(), tick, dropped);
+  });
 }
 
 // A consumer of PlantState that nobody waits for, as the accelerometer is: digests every

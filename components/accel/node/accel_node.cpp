@@ -14,9 +14,9 @@ int main(int argc, char** argv) {
   return quell::run_node("accel", app, argc, argv, [&] {
     // Bad configuration: refused before anything starts (exit 2).
     const quell::accel::AccelParams params = quell::accel::load_accel_config(config_path);
-    quell::dds::Participant participant(options.domain, "accel");
-    quell::lockstep::Session session(participant,
-                                     quell::session_params(options, "accel", quell_INPUT_PLANT_STATE_BATCHED));
+    quell::NodeSession node(options, "accel", quell_INPUT_PLANT_STATE_BATCHED);
+    auto& participant = node.participant;
+    auto& session = node.session;
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_Acceleration> accel_topic(participant);
     // Off the plant-servo path: reads PlantState's batched copy, is woken once per batch of

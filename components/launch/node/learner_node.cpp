@@ -95,8 +95,9 @@ int main(int argc, char** argv) {
   return quell::run_node("learner", app, argc, argv, [&] {
     quell::launch::LaunchConfig config = quell::launch::read_resolved_launch(launch_file);
     config.campaign.robot = options.robot;
-    quell::dds::Participant participant(options.domain, "learner");
-    quell::lockstep::Session session(participant, quell::session_params(options, "learner", quell_INPUT_ACCELERATION));
+    quell::NodeSession node(options, "learner", quell_INPUT_ACCELERATION);
+    auto& participant = node.participant;
+    auto& session = node.session;
     quell::dds::Topic<quell_TrialResult> result_topic(participant);
     // External tools that join late see the last results of this launch (keep-last depth).
     quell::dds::Writer<quell_TrialResult> results(participant, result_topic, quell::dds::qos::event(kResultHistory));

@@ -372,6 +372,41 @@ Replayed replay(Campaign& campaign, const std::vector<std::vector<Vector3>>& rec
   out.next = campaign.next();
   return out;
 }
+// The state's configuration: a new one from the first recording and its flags, or the stored
+// one, which a later call's flags may only repeat.
+StateConfig state_of(const OfflineRequest& req, const Recording& rec, const std::optional<shaper::ShaperFile>& applied,
+                     const std::optional<StoredLaunch>& stored, const std::string& state_dir,
+                     const std::string& default_config) {
+  const bool again = req.recording.empty();
+  if (again && (!stored || stored->runs.empty())) throw ConfigError(no_recording_yet(state_dir));
+  if (!stored) return first_state(req, rec, applied, default_config);
+  StateConfig state;
+  try {
+    state = state_from(stored->flags);
+  } catch (const std::exception& e) {
+    throw ConfigError(state_dir + ": " + e.what());
+  }
+  check_same_configuration(req, state, again ? 0.0 : rec.t0_s, state_dir);
+  return state;
+}
+
+// An accepted recording into the state (created by the first), and the learning's end.
+void store(const std::string& state_dir, const StateConfig& state, const std::optional<StoredLaunch>& stored,
+           const Recording* rec, const RunRecord& seen, bool finished) {
+  if (stored && stored->finished) return;
+  LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
+    const std::string description = fingerprint_items(state);
+    Sha256 sha;
+    sha.update(description);
+    return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
+  }();
+  if (rec != nullptr) {
+    RunRecord last = seen;
+    last.samples = rec->samples;
+    db.append(last, true);
+  }
+  if (finished) db.finish();
+}
 }  // namespace
 
 OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, const std::string& default_config) {
@@ -387,18 +422,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   } catch (const LearningDbError& e) {
     throw ConfigError(e.what());
   }
-  StateConfig state;
-  if (again && (!stored || stored->runs.empty())) throw ConfigError(no_recording_yet(state_dir));
-  if (!stored) {
-    state = first_state(req, rec, applied, default_config);
-  } else {
-    try {
-      state = state_from(stored->flags);
-    } catch (const std::exception& e) {
-      throw ConfigError(state_dir + ": " + e.what());
-    }
-    check_same_configuration(req, state, again ? 0.0 : rec.t0_s, state_dir);
-  }
+  const StateConfig state = state_of(req, rec, applied, stored, state_dir, default_config);
 
   // Every recording so far and this one, in order; the campaign's trials are answered by them.
   std::vector<std::vector<Vector3>> recordings;
@@ -414,20 +438,7 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   const Replayed replayed = replay(campaign, recordings, again, applied, stored, req);
 
   // Accepted: stored (--again stores nothing), then answered.
-  if (!(stored && stored->finished)) {
-    LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
-      const std::string description = fingerprint_items(state);
-      Sha256 sha;
-      sha.update(description);
-      return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
-    }();
-    if (!again) {
-      RunRecord last = replayed.seen.at(fresh);
-      last.samples = rec.samples;
-      db.append(last, true);
-    }
-    if (!replayed.next) db.finish();
-  }
+  store(state_dir, state, stored, again ? nullptr : &rec, replayed.seen.at(fresh), !replayed.next);
   OfflineStep out;
   out.recordings = static_cast<uint32_t>(recordings.size());
   out.last = replayed.seen.at(fresh);

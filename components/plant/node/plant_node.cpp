@@ -151,8 +151,9 @@ int main(int argc, char** argv) {
   return quell::run_node("plant", app, argc, argv, [&] {
     // Bad configuration: refused before anything starts (exit 2).
     const quell::plant::PlantConfig config = quell::plant::load_plant_config(config_path);
-    quell::dds::Participant participant(options.domain, "plant");
-    quell::lockstep::Session session(participant, quell::session_params(options, "plant", quell_INPUT_JOINT_TORQUE));
+    quell::NodeSession node(options, "plant", quell_INPUT_JOINT_TORQUE);
+    auto& participant = node.participant;
+    auto& session = node.session;
     quell::dds::Topic<quell_JointTorque> torque_topic(participant);
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::lockstep::TickInput<quell_JointTorque> torque_in(session, torque_topic);

@@ -102,9 +102,9 @@ int main(int argc, char** argv) {
   return quell::run_node("servo", app, argc, argv, [&] {
     const quell::plant::PlantConfig plant = quell::plant::load_plant_config(plant_config);
     const quell::servo::ServoParams gains = quell::servo::load_servo_config(servo_config);
-    quell::dds::Participant participant(options.domain, "servo");
-    quell::lockstep::Session session(
-        participant, quell::session_params(options, "servo", quell_INPUT_JOINT_COMMAND | quell_INPUT_PLANT_STATE));
+    quell::NodeSession node(options, "servo", quell_INPUT_JOINT_COMMAND | quell_INPUT_PLANT_STATE);
+    auto& participant = node.participant;
+    auto& session = node.session;
     quell::dds::Topic<quell_JointCommand> command_topic(participant);
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_JointTorque> torque_topic(participant);

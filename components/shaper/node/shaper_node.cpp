@@ -85,9 +85,9 @@ int main(int argc, char** argv) {
   return quell::run_node("shaper", app, argc, argv, [&] {
     const quell::plant::PlantConfig plant = quell::plant::load_plant_config(plant_config);
     const quell::servo::ServoParams gains = quell::servo::load_servo_config(servo_config);
-    quell::dds::Participant participant(options.domain, "shaper");
-    quell::lockstep::Session session(participant,
-                                     quell::session_params(options, "shaper", quell_INPUT_PLANT_STATE_BATCHED));
+    quell::NodeSession node(options, "shaper", quell_INPUT_PLANT_STATE_BATCHED);
+    auto& participant = node.participant;
+    auto& session = node.session;
     quell::dds::Topic<quell_PlantState> state_topic(participant);
     quell::dds::Topic<quell_JointCommand> command_topic(participant);
     // Every trial takes PlantState's batched copy (qos.hpp), a batch of ticks per datagram.

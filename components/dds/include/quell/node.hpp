@@ -26,6 +26,15 @@ void add_node_options(CLI::App& app, NodeOptions& options);
 
 lockstep::SessionParams session_params(const NodeOptions& options, const std::string& component, uint32_t inputs);
 
+// A component on DDS: its participant on the options' domain and its Session, whose Status
+// declares `inputs` (quell_INPUT_* bits). Every node's main starts from one.
+struct NodeSession {
+  NodeSession(const NodeOptions& options, const std::string& component, uint32_t inputs)
+      : participant(options.domain, component), session(participant, session_params(options, component, inputs)) {}
+  dds::Participant participant;
+  lockstep::Session session;
+};
+
 // A component's life: for every Trial the coordinator publishes, `run_trial(trial, tick)`
 // (which reports READY and DONE itself and counts `tick` as it goes), until the coordinator
 // FINISHES. Whatever ends a trial early is reported as ERROR on Status, naming the tick, so
