@@ -15,6 +15,7 @@
 #include "quell/config.hpp"
 #include "quell/digest.hpp"
 #include "quell/launch/learning_db.hpp"
+#include "quell/launch/parameters.hpp"
 #include "quell/limits.hpp"
 #include "quell/names.hpp"
 #include "quell/plant/config.hpp"
@@ -29,108 +30,29 @@ namespace {
 using limits::kMaxTrials;
 using limits::kMinTrials;
 constexpr double kMaxPayload_kg = limits::kMaxPayload_kg;
-// [mlist] max_delay: a standard shaper's name (its duration at the lowest identified mode) or
-// seconds, as a number or as text (--set over the file's text value gives text).
-void read_mlist_delay(ConfigReader& r, MlistDelay& delay) {
-  constexpr std::string_view key = "mlist.max_delay";
-  const std::string range = closed_range(limits::kMinMlistDelay_s, limits::kMaxMlistDelay_s, "s");
-  std::string names;
-  for (auto kind : shaper::shaper_kinds()) {
-    if (kind != shaper::ShaperKind::kNone) names += std::string(names.empty() ? "" : ", ") + shaper::to_string(kind);
-  }
-  if (!r.holds_text(key)) {
-    double seconds = 0;
-    const bool given = r.has(key);
-    r.number(key, seconds, limits::kMinMlistDelay_s, limits::kMaxMlistDelay_s, "s");
-    if (given) delay.seconds = seconds;
-    return;
-  }
-  std::string text;
-  r.text(key, text, 64);
-  for (auto kind : shaper::shaper_kinds()) {
-    if (kind != shaper::ShaperKind::kNone && text == shaper::to_string(kind)) {
-      delay.shaper = kind;
-      return;
-    }
-  }
-  double seconds = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seconds);
-  if (error != std::errc() || end != text.data() + text.size())
-    throw ConfigError(r.origin(key) + ": " + std::string(key) + " = \"" + text + "\": a standard shaper (" + names +
-                      ": its duration at the lowest identified mode) or seconds " + range);
-  if (!std::isfinite(seconds) || seconds < limits::kMinMlistDelay_s || seconds > limits::kMaxMlistDelay_s)
-    throw ConfigError(r.origin(key) + ": " + std::string(key) + " = " + text + " s is out of range: allowed " + range);
-  delay.seconds = seconds;
-}
 }  // namespace
 
 LaunchConfig load_launch_config(const std::string& path, const std::vector<std::string>& sets) {
   LaunchConfig c;
   ConfigReader r(path);
   for (const auto& s : sets) r.set(s);
-  std::string trajectory = c.campaign.trajectory_label;
-  r.text("run.trajectory", trajectory, 4096);
-  r.number("run.payload_kg", c.campaign.payload_kg, 0, kMaxPayload_kg, "kg");
-  int64_t seed = static_cast<int64_t>(c.campaign.seed);
-  r.integer("run.seed", seed, 0, INT64_MAX);
-  r.text("run.mode", c.mode, 256);
-  r.text("run.deployment", c.campaign.deployment, 16);
-  r.integer("run.trials", c.list_trials, kMinTrials, kMaxTrials);
-  r.number("run.dt_s", c.campaign.dt_s, limits::kMinDt_s, limits::kMaxDt_s, "s");
-  r.number("run.residual_window_s", c.campaign.residual_window_s, limits::kMinWindow_s, limits::kMaxWindow_s, "s");
-  r.text("run.out", c.out_dir, 4096);
-  r.text("run.external", c.external_list, 256);
-  std::string shaper;
-  r.text("run.shaper", shaper, 4096);
-  int64_t domain = c.domain, robot = c.campaign.robot;
-  r.integer("dds.domain", domain, 0, limits::kMaxDomainId);
-  r.integer("dds.robot", robot, 0, 1000000);
-  r.boolean("dds.secure", c.secure);
-  r.integer("dds.stall_timeout_ms", c.stall_timeout_ms, limits::kMinStallTimeout_ms, limits::kMaxStallTimeout_ms);
-  std::string plant = "plant.toml", servo = "servo.toml", accel = "accel.toml";
-  r.text("files.plant", plant, 4096);
-  r.text("files.servo", servo, 4096);
-  r.text("files.accel", accel, 4096);
-  std::vector<double> fixed;
-  r.numbers("list.fixed_ist_axes", fixed, 0, 3, 1, 3, "");
-  for (double axis : fixed) {
-    if (axis != std::floor(axis))
-      throw ConfigError(path + ": list.fixed_ist_axes: axis numbers are 1, 2 or 3, got " + std::to_string(axis));
-    c.campaign.list_fixed_ist[static_cast<std::size_t>(axis) - 1] = true;
-  }
-  // A user's own Step 1: one value for every axis, or one per axis.
-  for (auto [key, target, lo, hi, unit] :
-       {std::tuple{"list.initial_a1", &c.campaign.list_initial_a1, 0.5, 1.0, ""},
-        std::tuple{"list.initial_t2_s", &c.campaign.list_initial_t2_s, 0.001, 10.0, "s"}}) {
-    std::vector<double> v;
-    r.numbers(key, v, 1, 3, lo, hi, unit);
-    if (v.size() == 2) throw ConfigError(path + ": " + key + ": one value for every axis, or one per axis (3)");
-    for (std::size_t i = 0; i < v.size() && !v.empty(); ++i) (*target)[i] = v[i];
-    if (v.size() == 1) (*target)[1] = (*target)[2] = v[0];
-  }
-  r.number("list.improvement", c.campaign.list.improvement, 0, 0.5, "");
-  r.number("list.t2_band", c.campaign.list.t2_band, 0.05, 0.9, "");
-  read_mlist_delay(r, c.campaign.mlist_delay);
-  std::string start;
-  r.text("mlist.start", start, 4096);
-  r.boolean("report.plots", c.plots);
+  // The file's own defaults where they are not the launch's: its robot files beside it.
+  c.plant_config = "plant.toml";
+  c.servo_config = "servo.toml";
+  c.accel_config = "accel.toml";
+  for (const Parameter& p : parameters()) p.read(r, p, c);
   r.reject_unknown_keys();
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   auto relative = [&](const std::string& p) {
     return std::filesystem::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
   };
-  c.campaign.trajectory_label = (trajectory == "1" || trajectory == "2") ? trajectory : relative(trajectory);
-  c.campaign.seed = static_cast<uint64_t>(seed);
-  c.domain = static_cast<uint32_t>(domain);
-  c.campaign.robot = static_cast<uint32_t>(robot);
-  c.plant_config = plant.empty() ? "" : relative(plant);
-  c.servo_config = servo.empty() ? "" : relative(servo);
-  c.accel_config = accel.empty() ? "" : relative(accel);
+  const std::string& trajectory = c.campaign.trajectory_label;
+  if (trajectory != "1" && trajectory != "2") c.campaign.trajectory_label = relative(trajectory);
+  for (std::string* file : {&c.plant_config, &c.servo_config, &c.accel_config, &c.shaper_file, &c.mlist_start_file})
+    *file = file->empty() ? "" : relative(*file);
   // Empty: out/ in the working directory (the installed default.toml's: its own folder is the
   // system's, not the user's).
   c.out_dir = c.out_dir.empty() ? (std::filesystem::current_path() / "out").string() : relative(c.out_dir);
-  c.shaper_file = shaper.empty() ? "" : relative(shaper);
-  c.mlist_start_file = start.empty() ? "" : relative(start);
   return c;
 }
 
@@ -225,36 +147,41 @@ void plan_campaign(LaunchConfig& c) {
 
 namespace quell::launch {
 
+namespace {
+// A flag's help: what its key sets, its range and the key (the parameters' table).
+std::string help_of(std::string_view key, const std::string& extra = "") {
+  const Parameter& p = parameter(key);
+  const std::string range = range_text(p);
+  return std::string(p.help) + extra + (range.empty() ? "" : ", " + range) + " (" + std::string(p.key) + ")";
+}
+}  // namespace
+
 void add_launch_flags(CLI::App& app, LaunchFlags& f) {
   app.add_option("--config", f.config_file, "launch configuration (TOML); default deploy/default.toml");
-  app.add_option("--out", f.out, "output folder (summary.json, runs/, ...)");
-  app.add_option("--mode", f.mode, "all, or a comma list of " + mode_list());
-  app.add_option("--trajectory", f.trajectory, "1, 2 or a trajectory file");
+  app.add_option("--out", f.out, help_of("run.out"));
+  app.add_option("--mode", f.mode, help_of("run.mode", ": " + mode_list() + "; all is " + join_names(all_modes())));
+  app.add_option("--trajectory", f.trajectory, help_of("run.trajectory"));
   // Given or not is told apart by the optionals: any value typed, -1 too, is a value to check.
   app.add_option_function<double>(
-         "--payload", [&f](const double& kg) { f.payload = kg; },
-         "payload [kg], 0-" + std::to_string(static_cast<int>(kMaxPayload_kg)))
+         "--payload", [&f](const double& kg) { f.payload = kg; }, help_of("run.payload_kg"))
       ->transform(decimal_number());
   app.add_option_function<int64_t>(
-         "--trials", [&f](const int64_t& n) { f.trials = n; }, "LIST's and MLIST's trial budget, each")
+         "--trials", [&f](const int64_t& n) { f.trials = n; }, help_of("run.trials"))
       ->transform(decimal<int64_t>());
   app.add_option_function<int64_t>(
-         "--seed", [&f](const int64_t& n) { f.seed = n; }, "seed of every random source")
+         "--seed", [&f](const int64_t& n) { f.seed = n; }, help_of("run.seed"))
       ->transform(decimal<int64_t>());
-  app.add_option("--deployment", f.deployment, "processes, single or netns");
-  app.add_flag("--secure", f.secure, "DDS Security (docs/security.md)");
+  app.add_option("--deployment", f.deployment, help_of("run.deployment"));
+  app.add_flag("--secure", f.secure, help_of("dds.secure"));
   app.add_option("--resume", f.resume, "continue the interrupted launch whose outputs are in DIR (learning.db)");
-  app.add_option("--external", f.external,
-                 "components played from outside, not started: comma list of plant, servo, shaper, accel");
+  app.add_option("--external", f.external, help_of("run.external"));
   app.add_option("--set", f.sets, "KEY=VALUE: set a key of the launch file (e.g. run.dt_s=0.002), repeatable")
       ->allow_extra_args(false);
   app.add_flag("--print-config", f.print_config, "print the launch these flags resolve to, and run nothing");
   app.add_flag("--overwrite", f.overwrite, "replace the finished launch in the output folder (else refused)");
-  app.add_option("--shaper", f.shaper, "run the shaper of FILE (shaper.toml) as mode given: run.shaper");
-  app.add_option(
-      "--mlist-start", f.mlist_start,
-      "MLIST's first trial runs the shaper of FILE (a launch's shaper.toml) instead of the fit: mlist.start");
-  app.add_flag("--plots,!--no-plots", f.plots, "draw the report (PNG plots, report.md) after the launch: report.plots");
+  app.add_option("--shaper", f.shaper, help_of("run.shaper"));
+  app.add_option("--mlist-start", f.mlist_start, help_of("mlist.start"));
+  app.add_flag("--plots,!--no-plots", f.plots, help_of("report.plots"));
 }
 
 namespace {

@@ -14,6 +14,7 @@
 #include "process.hpp"
 #include "quell/campaign/campaign.hpp"
 #include "quell/config.hpp"
+#include "quell/launch/parameters.hpp"
 #include "quell/launch/resolved_launch.hpp"
 #include "quell/launch/trial_topic.hpp"
 #include "quell/lockstep/validate.hpp"
@@ -71,13 +72,9 @@ TEST(LaunchConfig, FlagsOverrideTheFile) {
   EXPECT_EQ(c.external, (std::vector<std::string>{"accel", "servo"}));
 }
 
-// Every flag but --config, --resume and --help overrides a key that deploy/default.toml sets
-// (and documents): a new flag without its key fails here.
+// Every flag but --config, --resume and --help overrides a key of the parameters' table that
+// deploy/default.toml sets (and documents): a new flag without its key fails here.
 TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
-  const std::map<std::string, std::string> key_of{
-      {"--out", "out"},           {"--mode", "mode"},   {"--trajectory", "trajectory"}, {"--payload", "payload_kg"},
-      {"--trials", "trials"},     {"--seed", "seed"},   {"--deployment", "deployment"}, {"--secure", "secure"},
-      {"--external", "external"}, {"--plots", "plots"}, {"--shaper", "shaper"},         {"--mlist-start", "start"}};
   std::ifstream in(QUELL_DEFAULT_CONFIG);
   const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CLI::App app;
@@ -88,14 +85,49 @@ TEST(LaunchConfig, EveryFlagOverridesAKeyOfTheDefaults) {
     if (name == "--config" || name == "--resume" || name == "--help" || name == "--set" || name == "--print-config" ||
         name == "--overwrite" || name == "--version")
       continue;  // no setting of the launch: where it comes from, or what to do with it
-    ASSERT_TRUE(key_of.contains(name)) << name << " overrides no key of deploy/default.toml";
-    const std::string line = "\n" + key_of.at(name) + " = ";
+    const Parameter* p = nullptr;
+    for (const auto& q : parameters()) {
+      if (q.flag == name) p = &q;
+    }
+    ASSERT_NE(p, nullptr) << name << " overrides no key of the parameters' table";
+    const std::string leaf(p->key.substr(p->key.find('.') + 1));
+    const std::string line = "\n" + leaf + " = ";
     const auto at = defaults.find(line);
-    ASSERT_NE(at, std::string::npos) << key_of.at(name) << " is not in deploy/default.toml";
+    ASSERT_NE(at, std::string::npos) << p->key << " is not in deploy/default.toml";
     const auto end = defaults.find('\n', at + 1);
     EXPECT_NE(defaults.substr(at, end - at).find("# " + name), std::string::npos)
         << "its comment names " << name << ": " << defaults.substr(at, end - at);
+    EXPECT_NE(option->get_description().find("(" + std::string(p->key) + ")"), std::string::npos)
+        << name << "'s help names its key: " << option->get_description();
   }
+}
+
+// The parameters' table is the launch file's: deploy/default.toml sets each key the table gives
+// a default for, to that default, in its section; the docs' table is the table's (printed here
+// when it is not: paste it into docs/architecture.md).
+TEST(Parameters, DefaultTomlAndTheDocsHoldTheTable) {
+  std::ifstream in(QUELL_DEFAULT_CONFIG);
+  const std::string defaults((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& p : parameters()) {
+    const std::string section = "[" + std::string(p.key.substr(0, p.key.find('.'))) + "]\n";
+    const auto from = defaults.find(section);
+    ASSERT_NE(from, std::string::npos) << p.key;
+    const std::string body = defaults.substr(from, defaults.find("\n[", from + 1) - from);
+    const std::string leaf(p.key.substr(p.key.find('.') + 1));
+    if (p.default_text.empty()) {
+      EXPECT_NE(body.find("# " + leaf + " = "), std::string::npos) << p.key << ": documented, commented out";
+      continue;
+    }
+    EXPECT_NE(body.find("\n" + leaf + " = " + std::string(p.default_text) + " "), std::string::npos)
+        << p.key << " = " << p.default_text << " in deploy/default.toml's " << section;
+  }
+  std::ifstream docs(std::filesystem::path(QUELL_DEFAULT_CONFIG).parent_path().parent_path() / "docs" /
+                     "architecture.md");
+  const std::string text((std::istreambuf_iterator<char>(docs)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(parameters_markdown()), std::string::npos)
+      << "docs/architecture.md's table of the parameters is not the table's:\n"
+      << parameters_markdown();
+  EXPECT_THROW((void)parameter("run.nothing"), std::logic_error);
 }
 
 // --mode reads the campaign's one table of modes (components/campaign's Modes tests): `all` is
