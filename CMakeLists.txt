@@ -47,6 +47,6 @@ include(cmake/QuellRooms.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(components)
-add_subdirectory(deploy)
+add_subdirectory(apps)
 add_subdirectory(tests)
 include(cmake/QuellInstall.cmake)

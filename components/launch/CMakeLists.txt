@@ -4,7 +4,7 @@
 # process's node serves them over DDS.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
-add_library(quell_launch src/learning_db.cpp src/resolved_launch.cpp src/parameters.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
+add_library(quell_launch src/folder_lock.cpp src/learning_db.cpp src/resolved_launch.cpp src/parameters.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
                          src/offline.cpp src/progress.cpp src/recording.cpp src/resources.cpp)
 target_include_directories(quell_launch PUBLIC include)
 # resources.cpp: the build tree's layout, and the installed one's (share/quell seen from bin).
@@ -26,6 +26,3 @@ add_executable(quell_launch_test test/launch_config_test.cpp test/progress_test.
 target_link_libraries(quell_launch_test PRIVATE quell_launch quell_trial_topic quell_test_support quell_warnings)
 target_compile_definitions(quell_launch_test PRIVATE QUELL_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/deploy/default.toml")
 gtest_discover_tests(quell_launch_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
-
-add_executable(quell-learner node/learner_node.cpp)
-target_link_libraries(quell-learner PRIVATE quell_launch quell_trial_topic quell_dds quell_warnings)

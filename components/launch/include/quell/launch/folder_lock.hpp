@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace quell::launcher {
+namespace quell::launch {
 
 // Holds an exclusive flock(2) on DIR/.quell-launch.lock for its life, the file saying who holds
 // it ("pid N, quell-learn"); the kernel drops the lock when the process ends however it ends,
@@ -31,4 +31,4 @@ class FolderLock {
   int fd_ = -1;
 };
 
-}  // namespace quell::launcher
+}  // namespace quell::launch

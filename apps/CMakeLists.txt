@@ -1,14 +1,19 @@
+# The executables (docs/architecture.md "Rooms"): quell-launch, quell-learn, the learner's node
+# and the single-process chain, each a short main over the application (components/launch).
+# The commands stay where the build always put them (build/PRESET/deploy/, the learner in
+# build/PRESET/components/launch/): users, scripts and docs name those paths.
+
 # The chain in one process (--deployment single), shared by the launcher and the studies.
-add_library(quell_direct STATIC launcher/direct.cpp)
-target_include_directories(quell_direct PUBLIC launcher)
+add_library(quell_direct STATIC single-process/direct.cpp)
+target_include_directories(quell_direct PUBLIC single-process)
 target_link_libraries(quell_direct PUBLIC quell_trial_shaper quell_servo quell_accel quell_plant quell_topics PRIVATE quell_warnings)
 
 # The launcher: runs a launch in one process or as five supervised processes.
-add_executable(quell-launch launcher/main.cpp launcher/processes.cpp launcher/report.cpp
-                            launcher/netns.cpp launcher/folder_lock.cpp)
+add_executable(quell-launch quell-launch/main.cpp quell-launch/processes.cpp quell-launch/report.cpp
+                            quell-launch/netns.cpp)
 # The nodes' files in the build tree (installed: beside quell-launch; quell/launch/resources.hpp).
 target_compile_definitions(quell-launch PRIVATE
-  QUELL_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report"
+  QUELL_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/report"
   QUELL_PLANT_BIN="$<TARGET_FILE:quell-plant>"
   QUELL_SERVO_BIN="$<TARGET_FILE:quell-servo>"
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"
@@ -19,7 +24,14 @@ target_link_libraries(quell-launch PRIVATE quell_direct quell_launch quell_trial
 add_dependencies(quell-launch quell-plant quell-servo quell-shaper quell-accel quell-learner)
 
 # quell-learn: the learner on recordings made outside Quell (components/launch/src/offline.cpp).
-add_executable(quell-learn launcher/learn.cpp launcher/folder_lock.cpp)
+add_executable(quell-learn quell-learn/main.cpp)
 target_link_libraries(quell-learn PRIVATE quell_launch CLI11::CLI11 quell_warnings)
 # It talks to no DDS participant: it links no middleware either.
 quell_assert_no_middleware(quell-learn)
+
+set_target_properties(quell-launch quell-learn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/deploy)
+
+# The learner's node: a launch's trials over DDS (the five-process deployment).
+add_executable(quell-learner quell-learner/main.cpp)
+target_link_libraries(quell-learner PRIVATE quell_launch quell_trial_topic quell_dds quell_warnings)
+set_target_properties(quell-learner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/components/launch)

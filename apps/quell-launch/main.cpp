@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "direct.hpp"
-#include "folder_lock.hpp"
+#include "quell/launch/folder_lock.hpp"
 #include "processes.hpp"
 #include "quell/accel/config.hpp"
 #include "quell/config.hpp"
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     return quell::kExitFailure;
   }
   quell::launch::LaunchConfig config;
-  std::optional<quell::launcher::FolderLock> folder_lock;
+  std::optional<quell::launch::FolderLock> folder_lock;
   try {
     if (flags.print_config) {  // resolved and printed; no folder made, locked or touched
       std::fputs(quell::launch::config_text(quell::launch::resolve_launch(flags, default_config)).c_str(), stdout);

@@ -1,4 +1,4 @@
-#include "folder_lock.hpp"
+#include "quell/launch/folder_lock.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -12,7 +12,7 @@
 
 #include "quell/config.hpp"
 
-namespace quell::launcher {
+namespace quell::launch {
 
 namespace {
 
@@ -106,4 +106,4 @@ void FolderLock::remove_made_folders(const std::string& top) {
 
 FolderLock::~FolderLock() { release(); }
 
-}  // namespace quell::launcher
+}  // namespace quell::launch

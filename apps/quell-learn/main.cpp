@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "folder_lock.hpp"
+#include "quell/launch/folder_lock.hpp"
 #include "quell/cli.hpp"
 #include "quell/command_line.hpp"
 #include "quell/config.hpp"
@@ -179,7 +179,7 @@ int main(int argc, char** argv) {
   std::string top_missing;
   if (!find_top_missing(f.state, top_missing)) return quell::kExitBadInput;
   const std::string& state = f.state;
-  std::optional<quell::launcher::FolderLock> lock;
+  std::optional<quell::launch::FolderLock> lock;
   const auto forget_folder = [&] {
     if (lock && !top_missing.empty()) lock->remove_made_folders(top_missing);
   };
