@@ -121,7 +121,7 @@ int run_half(const Options& o) {
   }
   Jitter jitter(o.jitter);
   // The nodes' own loop (quell/node.hpp): what ends a trial early is reported as ERROR, naming
-  // the tick, and the peer exits 1.
+  // the tick; the peer then exits 1 (130 when a signal stopped it).
   return quell::serve_trials(session, [&](const quell_Trial& trial, uint32_t& tick) {
     if (is_plant) {
       quell::enter_trial(session, trial, *state_out, *torque_in);

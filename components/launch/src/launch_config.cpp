@@ -422,14 +422,14 @@ void check_output_folder(const LaunchConfig& config, bool overwrite) {
 }
 
 std::string config_text(const LaunchConfig& c) {
-  std::string out = "# the launch these flags resolve to (fingerprint " + c.fingerprint + "); nothing run\n";
-  out += "out = " + c.out_dir + "\n";
-  out += "deployment = " + c.campaign.deployment + "\n";
-  out += "domain = " + std::to_string(c.domain) + "\n";
-  out += "external = " + c.external_list + "\n";
-  out += "shaper = " + c.shaper_file + "\n";
-  out += "mlist.start = " + c.mlist_start_file + "\n";
-  return out + c.description;
+  // A launch file --config reads back to this launch (its placement included), then what its
+  // fingerprint covers, as comments.
+  std::string out =
+      "# the launch these flags resolve to, as a launch file (--config FILE reads it back); nothing run\n";
+  out += "# fingerprint " + c.fingerprint + "\n\n" + launch_file_text(c) + "\n# what the fingerprint covers:\n";
+  std::istringstream items(c.description);
+  for (std::string line; std::getline(items, line);) out += "#   " + line + "\n";
+  return out;
 }
 
 }  // namespace quell::launch

@@ -128,6 +128,12 @@ TEST(Parameters, DefaultTomlAndTheDocsHoldTheTable) {
       << "docs/architecture.md's table of the parameters is not the table's:\n"
       << parameters_markdown();
   EXPECT_THROW((void)parameter("run.nothing"), std::logic_error);
+  // An axis is 1, 2 or 3: 0 is refused by its range, as a fraction by its own check.
+  LaunchFlags f;
+  f.sets = {"list.fixed_ist_axes=[0]"};
+  EXPECT_NE(error_of(f).find("is out of range: allowed [1, 3]"), std::string::npos) << error_of(f);
+  f.sets = {"list.fixed_ist_axes=[1.5]"};
+  EXPECT_NE(error_of(f).find("axis numbers are 1, 2 or 3"), std::string::npos) << error_of(f);
 }
 
 // --mode reads the campaign's one table of modes (components/campaign's Modes tests): `all` is
@@ -370,6 +376,41 @@ TEST(LaunchConfig, AWarmStartIsANonNegativeShaperPerAxisForMlist) {
   EXPECT_NE(apart.fingerprint, warm.fingerprint);
   f.mode = "none,zv";
   EXPECT_EQ(error_of(f), "--mlist-start (mlist.start): MLIST does not run in this launch (--mode none,zv)");
+}
+
+// --print-config prints a launch file that --config reads back to the same launch: the same
+// fingerprint and campaign, its placement included, whatever the flags and keys set.
+TEST(Parameters, PrintConfigIsALaunchFileThatReadsBackToTheSameLaunch) {
+  const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
+  LaunchFlags f;
+  f.trajectory = "2";
+  f.payload = 61.25;
+  f.seed = 9223372036854775807LL;
+  f.mode = "none,list,mlist,zvd";
+  f.mlist_start = write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\n" + fir);
+  f.sets = {"list.initial_a1=[0.6, 0.7, 0.8]",
+            "list.initial_t2_s=0.09",
+            "list.fixed_ist_axes=[1, 3]",
+            "run.dt_s=0.0005",
+            "mlist.max_delay=0.3",
+            "run.external=accel",
+            "dds.domain=7",
+            "report.plots=false",
+            "list.improvement=0.021"};
+  f.out = std::filesystem::path(f.mlist_start).parent_path().string() + "/with \"quotes\" and \\";
+  const LaunchConfig first = resolve_launch(f, QUELL_DEFAULT_CONFIG);
+  const std::string file = (std::filesystem::path(f.mlist_start).parent_path() / "printed.toml").string();
+  std::ofstream(file) << config_text(first);  // beside the start (write() would make a fresh folder)
+  LaunchFlags again;
+  again.config_file = file;
+  const LaunchConfig back = resolve_launch(again, QUELL_DEFAULT_CONFIG);
+  EXPECT_EQ(back.fingerprint, first.fingerprint) << config_text(first);
+  EXPECT_TRUE(back.campaign == first.campaign);
+  EXPECT_EQ(back.out_dir, first.out_dir);
+  EXPECT_EQ(back.domain, 7u);
+  EXPECT_EQ(back.external, first.external);
+  EXPECT_FALSE(back.plots);
+  EXPECT_EQ(config_text(back), config_text(first));
 }
 
 // The launch the launcher hands the learner (resolved_launch.hpp) reads back equal to the one it

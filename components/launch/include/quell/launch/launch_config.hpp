@@ -85,8 +85,9 @@ void check_output_folder(const LaunchConfig& config, bool overwrite = false);
 // problem otherwise.
 std::array<shaper::ImpulseSequence, 3> read_mlist_start(const std::string& path);
 
-// What --print-config prints: the resolved launch, one `key = value` per line, its placement
-// (out, deployment, domain, external) first, then what fixes its results (the fingerprint's).
+// What --print-config prints: the resolved launch as a launch file (every parameter, paths
+// absolute), which --config reads back to the same launch, then what its fingerprint covers
+// (comments).
 std::string config_text(const LaunchConfig& config);
 
 }  // namespace quell::launch

@@ -27,6 +27,8 @@ struct Parameter {
   std::string_view help;          // what it sets
   // Reads the key, when the file (or --set) holds it, into the launch.
   void (*read)(ConfigReader& reader, const Parameter& p, LaunchConfig& config);
+  // The launch's value as the file writes it (TOML); "" where it holds none (the key unset).
+  std::string (*write)(const LaunchConfig& config);
 };
 
 // Every parameter, in the order the launch file's reader reads them (its first bad key is the
@@ -34,8 +36,11 @@ struct Parameter {
 std::span<const Parameter> parameters();
 // The parameter of `key` (std::logic_error for one that is none: a bug).
 const Parameter& parameter(std::string_view key);
-// Its range as messages write it: "[0, 200] kg", "1-1000" for integers, "" for text and booleans.
+// Its range as the help and the docs write it: "0-200 kg", "1-1000"; "" for text and booleans.
 std::string range_text(const Parameter& p);
+// The launch as a launch file (what --print-config prints, and --config reads back to the same
+// launch): every parameter under its table, paths absolute.
+std::string launch_file_text(const LaunchConfig& config);
 // The docs' table of the parameters (docs/architecture.md holds it verbatim; tested).
 std::string parameters_markdown();
 
