@@ -29,7 +29,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/quell.pc.in ${PROJECT_BINARY_DIR}/que
 install(FILES ${PROJECT_BINARY_DIR}/quell.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # The commands (quell-launch, quell-learn, the report as quell-report) and the nodes quell-launch
-# starts, all in bin; the launch's files in share/quell, where quell/launch/resources.hpp finds
+# starts, all in bin; the launch's files in share/quell, where quell/app/resources.hpp finds
 # them from bin. The installed default.toml writes out/ in the working directory, not beside itself.
 install(TARGETS quell-launch quell-learn quell-plant quell-servo quell-shaper quell-accel quell-learner
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

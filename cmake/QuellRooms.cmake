@@ -2,7 +2,7 @@
 # campaign core no database or JSON either, nor includes a header of file I/O. Checked once every
 # target exists, over everything the core links, directly or through others.
 set(QUELL_MIDDLEWARE_TARGETS quell_dds quell_topics quell_idl_sources CycloneDDS::ddsc)
-set(QUELL_STORAGE_TARGETS SQLite::SQLite3 nlohmann_json::nlohmann_json quell_launch)
+set(QUELL_STORAGE_TARGETS SQLite::SQLite3 nlohmann_json::nlohmann_json quell_app)
 set(QUELL_FILE_HEADERS fstream filesystem cstdio sqlite3.h nlohmann/json.hpp dds/dds.h)
 
 function(quell_assert_no_middleware target)

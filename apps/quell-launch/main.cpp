@@ -10,23 +10,23 @@
 #include <optional>
 
 #include "direct.hpp"
-#include "quell/launch/folder_lock.hpp"
 #include "processes.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/app/folder_lock.hpp"
+#include "quell/app/launch_config.hpp"
+#include "quell/app/launch_run.hpp"
+#include "quell/app/resources.hpp"
+#include "quell/app/trial_topic.hpp"
 #include "quell/config.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/dds/waitset.hpp"
-#include "quell/launch/launch_config.hpp"
-#include "quell/launch/launch_run.hpp"
-#include "quell/launch/resources.hpp"
-#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "report.hpp"
 
 namespace {
 
 // The launch itself: its exit code.
-int run(const quell::launch::LaunchConfig& config) {
+int run(const quell::app::LaunchConfig& config) {
   try {
     if (config.campaign.deployment != "single") return quell::launcher::run_processes(config);
     // SIGINT and SIGTERM stop the launch between two batches of ticks, as the five processes
@@ -38,8 +38,8 @@ int run(const quell::launch::LaunchConfig& config) {
     };
     const auto chain = quell::launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     quell::campaign::Campaign campaign(config.campaign);
-    quell::launch::run_launch(config, campaign, [&](const quell::campaign::Trial& trial) {
-      return quell::launcher::run_direct(quell::launch::to_topic(trial), chain, nullptr, stop);
+    quell::app::run_launch(config, campaign, [&](const quell::campaign::Trial& trial) {
+      return quell::launcher::run_direct(quell::app::to_topic(trial), chain, nullptr, stop);
     });
     return quell::kExitOk;
   } catch (const quell::dds::ShutdownRequested& e) {
@@ -56,7 +56,7 @@ int run(const quell::launch::LaunchConfig& config) {
 }
 
 // The launch's line: what it runs, where its outputs go.
-void print_banner(const quell::launch::LaunchConfig& config) {
+void print_banner(const quell::app::LaunchConfig& config) {
   std::printf("quell: trajectory %s, %.0f kg, seed %llu, deployment %s, modes none",
               config.campaign.trajectory_label.c_str(), config.campaign.payload_kg,
               static_cast<unsigned long long>(config.campaign.seed), config.campaign.deployment.c_str());
@@ -67,7 +67,7 @@ void print_banner(const quell::launch::LaunchConfig& config) {
 
 // After every run: the report drawn (report.plots), or why it was not. A signal after the last
 // run (before the report, or during it) still ends the launch with 130, every result written.
-int draw_report_after(const quell::launch::LaunchConfig& config) {
+int draw_report_after(const quell::app::LaunchConfig& config) {
   // The report's command as this install names it (deploy/report, quell-report).
   std::string report = "deploy/report";
   try {
@@ -103,30 +103,30 @@ int draw_report_after(const quell::launch::LaunchConfig& config) {
 
 int main(int argc, char** argv) {
   CLI::App app{"quell-launch: the baseline, fixed shapers, IST, TVIST, LIST and MLIST on the simulated robot"};
-  quell::launch::LaunchFlags flags;
-  quell::launch::add_launch_flags(app, flags);
+  quell::app::LaunchFlags flags;
+  quell::app::add_launch_flags(app, flags);
   if (const auto code = quell::parse_command_line("quell-launch", app, argc, argv)) return *code;
   std::string default_config;
   try {
-    default_config = quell::launch::deploy_file("default.toml");
+    default_config = quell::app::deploy_file("default.toml");
   } catch (const std::exception& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";
     return quell::kExitFailure;
   }
-  quell::launch::LaunchConfig config;
-  std::optional<quell::launch::FolderLock> folder_lock;
+  quell::app::LaunchConfig config;
+  std::optional<quell::app::FolderLock> folder_lock;
   try {
     if (flags.print_config) {  // resolved and printed; no folder made, locked or touched
-      std::fputs(quell::launch::config_text(quell::launch::resolve_launch(flags, default_config)).c_str(), stdout);
+      std::fputs(quell::app::config_text(quell::app::resolve_launch(flags, default_config)).c_str(), stdout);
       return quell::kExitOk;
     }
     // Before anything in the folder is read or removed: --resume names it, else the
     // configuration does.
     if (!flags.resume.empty() && std::filesystem::is_directory(flags.resume))
       folder_lock.emplace(flags.resume, "--resume", "quell-launch");
-    config = quell::launch::resolve_launch(flags, default_config);
+    config = quell::app::resolve_launch(flags, default_config);
     if (!folder_lock) folder_lock.emplace(config.out_dir, "--out", "quell-launch");
-    quell::launch::check_output_folder(config, flags.overwrite);
+    quell::app::check_output_folder(config, flags.overwrite);
   } catch (const std::invalid_argument& e) {  // ConfigError and the libraries' own checks
     std::cerr << "quell-launch: " << e.what() << "\n";
     return quell::kExitBadInput;

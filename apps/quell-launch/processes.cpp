@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "netns.hpp"
+#include "quell/app/learning_db.hpp"
+#include "quell/app/resolved_launch.hpp"
+#include "quell/app/resources.hpp"
 #include "quell/dds/waitset.hpp"
-#include "quell/launch/learning_db.hpp"
-#include "quell/launch/resolved_launch.hpp"
-#include "quell/launch/resources.hpp"
 #include "quell/node.hpp"
 #include "spawn.hpp"
 
@@ -126,7 +126,7 @@ void stop_all(std::vector<Component>& components, std::chrono::milliseconds grac
 // Runs deploy/security/make-credentials into `dir` for `domain`: "" or why it failed.
 std::string make_credentials(const std::string& dir, uint32_t domain, const std::string& log) {
   Component maker("make-credentials",
-                  {launch::deploy_file("security/make-credentials"), "--force", dir, std::to_string(domain)}, log);
+                  {app::deploy_file("security/make-credentials"), "--force", dir, std::to_string(domain)}, log);
   try {
     spawn(maker);
   } catch (const std::exception& e) {
@@ -144,17 +144,17 @@ std::string make_credentials(const std::string& dir, uint32_t domain, const std:
 // reaches for --resume, which refuses a finished launch.
 void say_if_outputs_complete(const std::string& out_dir) {
   try {
-    const auto stored = launch::LearningDb::inspect(out_dir);
+    const auto stored = app::LearningDb::inspect(out_dir);
     if (stored && stored->finished)
       std::cerr << "quell-launch: the launch had finished before (all " << stored->runs.size()
                 << " runs stored): the outputs in " << out_dir << " are complete; there is nothing to resume\n";
-  } catch (const launch::LearningDbError&) {
+  } catch (const app::LearningDbError&) {
     // Not readable: the learner's own error, already printed, says why.
   }
 }
 
 // The five processes with their command lines and logs (the learner's output is the launch's).
-std::vector<Component> components_of(const launch::LaunchConfig& config, const std::filesystem::path& logs) {
+std::vector<Component> components_of(const app::LaunchConfig& config, const std::filesystem::path& logs) {
   const std::vector<std::string> node{
       "--domain",           std::to_string(config.domain),          "--robot", std::to_string(config.campaign.robot),
       "--stall-timeout-ms", std::to_string(config.stall_timeout_ms)};
@@ -171,20 +171,20 @@ std::vector<Component> components_of(const launch::LaunchConfig& config, const s
     return out;
   };
   return {
-      {"plant", with({launch::command_file(QUELL_PLANT_BIN)}, file_flags({{"--config", config.plant_config}})),
+      {"plant", with({app::command_file(QUELL_PLANT_BIN)}, file_flags({{"--config", config.plant_config}})),
        (logs / "plant.log").string()},
       {"servo",
-       with({launch::command_file(QUELL_SERVO_BIN)},
+       with({app::command_file(QUELL_SERVO_BIN)},
             file_flags({{"--plant-config", config.plant_config}, {"--config", config.servo_config}})),
        (logs / "servo.log").string()},
       {"shaper",
-       with({launch::command_file(QUELL_SHAPER_BIN)},
+       with({app::command_file(QUELL_SHAPER_BIN)},
             file_flags({{"--plant-config", config.plant_config}, {"--servo-config", config.servo_config}})),
        (logs / "shaper.log").string()},
-      {"accel", with({launch::command_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
+      {"accel", with({app::command_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
        (logs / "accel.log").string()},
       // The launch as resolved here, handed over once: the learner resolves nothing again.
-      {"learner", with({launch::command_file(QUELL_LEARNER_BIN)}, {"--launch", (logs / "launch.json").string()}), ""},
+      {"learner", with({app::command_file(QUELL_LEARNER_BIN)}, {"--launch", (logs / "launch.json").string()}), ""},
   };
 }
 
@@ -202,7 +202,7 @@ std::optional<int> place_on_hosts(std::vector<Component>& components, std::optio
     std::cerr << "quell-launch: " << e.what() << "\n";
     return kExitFailure;
   }
-  setenv("CYCLONEDDS_URI", ("file://" + launch::deploy_file("cyclonedds-multihost.xml")).c_str(), 1);
+  setenv("CYCLONEDDS_URI", ("file://" + app::deploy_file("cyclonedds-multihost.xml")).c_str(), 1);
   setenv("QUELL_DDS_INTERFACE", NetnsTopology::kInterface, 1);
   const std::map<std::string, int> host_of{{"plant", 0}, {"servo", 1}, {"shaper", 1}, {"accel", 2}, {"learner", 2}};
   for (auto& c : components) {
@@ -216,7 +216,7 @@ std::optional<int> place_on_hosts(std::vector<Component>& components, std::optio
 // --secure: credentials made for this launch (deploy/security/make-credentials), the security
 // configuration layered over the network's, one identity per process. An exit code when the
 // credentials cannot be made, else nothing.
-std::optional<int> secure(std::vector<Component>& components, const launch::LaunchConfig& config,
+std::optional<int> secure(std::vector<Component>& components, const app::LaunchConfig& config,
                           const std::filesystem::path& logs) {
   const std::string credentials = std::filesystem::absolute(std::filesystem::path(config.out_dir) / "security");
   if (const auto why = make_credentials(credentials, config.domain, (logs / "credentials.log").string());
@@ -227,8 +227,8 @@ std::optional<int> secure(std::vector<Component>& components, const launch::Laun
   const char* network_uri = std::getenv("CYCLONEDDS_URI");
   const std::string base = network_uri != nullptr && *network_uri != '\0'
                                ? std::string(network_uri)
-                               : "file://" + launch::deploy_file("cyclonedds-loopback.xml");
-  setenv("CYCLONEDDS_URI", (base + ",file://" + launch::deploy_file("cyclonedds-security.xml")).c_str(), 1);
+                               : "file://" + app::deploy_file("cyclonedds-loopback.xml");
+  setenv("CYCLONEDDS_URI", (base + ",file://" + app::deploy_file("cyclonedds-security.xml")).c_str(), 1);
   setenv("QUELL_SECURITY_DIR", credentials.c_str(), 1);
   for (auto& c : components) c.env.push_back("QUELL_DDS_IDENTITY=" + c.name);
   std::printf("quell: DDS Security on: credentials of this launch in %s (keys 0600)\n", credentials.c_str());
@@ -237,7 +237,7 @@ std::optional<int> secure(std::vector<Component>& components, const launch::Laun
 
 // Watches the started processes until the learner has finished and the others have ended (0),
 // one of them fails (1: every process stopped), or a signal asks to stop (130).
-int supervise(std::vector<Component>& components, const launch::LaunchConfig& config) {
+int supervise(std::vector<Component>& components, const app::LaunchConfig& config) {
   Component& learner = components.back();
   for (;;) {
     if (const int signal_number = dds::ShutdownGuard::requested(); signal_number != 0) {
@@ -283,14 +283,14 @@ int supervise(std::vector<Component>& components, const launch::LaunchConfig& co
 
 }  // namespace
 
-int run_processes(const launch::LaunchConfig& config) {
+int run_processes(const app::LaunchConfig& config) {
   dds::ShutdownGuard::install();
   const std::filesystem::path logs = std::filesystem::path(config.out_dir) / "logs";
   std::filesystem::create_directories(logs);
   // Concurrent launches on one machine must not meet: a discovery tag of this launch's own.
   if (std::getenv("QUELL_DDS_TAG") == nullptr)
     setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
-  launch::write_resolved_launch((logs / "launch.json").string(), config);
+  app::write_resolved_launch((logs / "launch.json").string(), config);
   std::vector<Component> components = components_of(config, logs);
   std::optional<NetnsTopology> network;
   if (config.campaign.deployment == "netns") {

@@ -3,10 +3,10 @@
 // others are stopped, the failing one is named with the end of its log, and the launch exits 1.
 #pragma once
 
-#include "quell/launch/launch_config.hpp"
+#include "quell/app/launch_config.hpp"
 
 namespace quell::launcher {
 
-int run_processes(const launch::LaunchConfig& config);
+int run_processes(const app::LaunchConfig& config);
 
 }  // namespace quell::launcher

@@ -12,15 +12,15 @@
 #include <thread>
 #include <vector>
 
+#include "quell/app/resources.hpp"
 #include "quell/dds/waitset.hpp"
-#include "quell/launch/resources.hpp"
 #include "spawn.hpp"
 
 extern char** environ;
 
 namespace quell::launcher {
 
-std::string report_script() { return launch::command_file(QUELL_REPORT_SCRIPT, "quell-report"); }
+std::string report_script() { return app::command_file(QUELL_REPORT_SCRIPT, "quell-report"); }
 
 int draw_report(const std::string& out_dir) {
   std::string script;

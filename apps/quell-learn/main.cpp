@@ -11,13 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "quell/launch/folder_lock.hpp"
+#include "quell/app/folder_lock.hpp"
+#include "quell/app/offline.hpp"
+#include "quell/app/resources.hpp"
 #include "quell/cli.hpp"
 #include "quell/command_line.hpp"
 #include "quell/config.hpp"
 #include "quell/exit_codes.hpp"
-#include "quell/launch/offline.hpp"
-#include "quell/launch/resources.hpp"
 #include "quell/limits.hpp"
 
 namespace {
@@ -39,7 +39,7 @@ nlohmann::json shaper_json(const quell::shaper::ShaperFile& f) {
 // configuration (first recording only).
 struct Flags {
   std::string state, recording, applied;
-  quell::launch::OfflineRequest req;
+  quell::app::OfflineRequest req;
   double motion_end = -1;
   bool again = false;
 };
@@ -62,7 +62,7 @@ void add_flags(CLI::App& app, Flags& f) {
          "--trials", [&req](const int64_t& n) { req.trials = n; },
          "first recording: the budget, the final trial included, " + std::to_string(quell::limits::kMinTrials) + "-" +
              std::to_string(quell::limits::kMaxTrials) + " (the launch's run.trials; " +
-             std::to_string(quell::launch::kMachineTrials) + " for a machine of yours)")
+             std::to_string(quell::app::kMachineTrials) + " for a machine of yours)")
       ->transform(quell::decimal<int64_t>());
   app.add_option("--motion-end", f.motion_end,
                  "first recording: when the commanded motion ended [s] (a machine of yours)")
@@ -83,8 +83,8 @@ void add_flags(CLI::App& app, Flags& f) {
       ->allow_extra_args(false);
   // --again answers from the state alone: a flag it would ignore is refused.
   again_flag->excludes("--applied");
-  for (const char* flag : quell::launch::kStateFlags) again_flag->excludes(flag);
-  for (const auto& launch_flag : quell::launch::kLaunchFlags) again_flag->excludes(launch_flag.flag);
+  for (const char* flag : quell::app::kStateFlags) again_flag->excludes(flag);
+  for (const auto& launch_flag : quell::app::kLaunchFlags) again_flag->excludes(launch_flag.flag);
 }
 
 // The outermost of the state's folders missing now (a refused call removes what it made; ""
@@ -127,7 +127,7 @@ void write_shaper(const std::string& file, const quell::shaper::ShaperFile& shap
 
 // The answer on stdout: the recordings, the identified modes, the last recording's measures,
 // and the next (or final) shaper with its file.
-nlohmann::json answer_json(const quell::launch::OfflineStep& step, const std::string& file) {
+nlohmann::json answer_json(const quell::app::OfflineStep& step, const std::string& file) {
   nlohmann::json identified = nlohmann::json::array();
   for (const auto& m : step.identified) {
     identified.push_back(m ? nlohmann::json{{"natural_hz", m->natural_hz}, {"damping_ratio", m->damping_ratio}}
@@ -168,9 +168,9 @@ int main(int argc, char** argv) {
     return quell::kExitBadInput;
   }
   auto& req = f.req;
-  for (const char* flag : quell::launch::kStateFlags)
+  for (const char* flag : quell::app::kStateFlags)
     if (app.count(flag) > 0) req.given.emplace_back(flag);
-  for (const auto& launch_flag : quell::launch::kLaunchFlags)
+  for (const auto& launch_flag : quell::app::kLaunchFlags)
     if (app.count(launch_flag.flag) > 0) req.given.emplace_back(launch_flag.flag);
   req.recording = f.recording;
   if (!f.applied.empty()) req.applied = f.applied;
@@ -179,17 +179,17 @@ int main(int argc, char** argv) {
   std::string top_missing;
   if (!find_top_missing(f.state, top_missing)) return quell::kExitBadInput;
   const std::string& state = f.state;
-  std::optional<quell::launch::FolderLock> lock;
+  std::optional<quell::app::FolderLock> lock;
   const auto forget_folder = [&] {
     if (lock && !top_missing.empty()) lock->remove_made_folders(top_missing);
   };
   try {
     // Before any folder is made: a missing state for --again, the install's launch file.
-    if (f.again && !top_missing.empty()) throw quell::ConfigError(quell::launch::no_recording_yet(state));
-    const std::string default_config = quell::launch::deploy_file("default.toml");
+    if (f.again && !top_missing.empty()) throw quell::ConfigError(quell::app::no_recording_yet(state));
+    const std::string default_config = quell::app::deploy_file("default.toml");
     // One call at a time on a state: a second is refused, naming the first.
     lock.emplace(state, "--state", "quell-learn");
-    const auto step = quell::launch::learn_step(state, req, default_config);
+    const auto step = quell::app::learn_step(state, req, default_config);
     const std::string file =
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
     write_shaper(file, step.shaper);

@@ -7,13 +7,13 @@
 #include <cstdio>
 #include <iostream>
 
+#include "quell/app/launch_run.hpp"
+#include "quell/app/progress.hpp"
+#include "quell/app/resolved_launch.hpp"
+#include "quell/app/trial_topic.hpp"
 #include "quell/config.hpp"
 #include "quell/dds/error.hpp"
 #include "quell/dds/qos.hpp"
-#include "quell/launch/launch_run.hpp"
-#include "quell/launch/progress.hpp"
-#include "quell/launch/resolved_launch.hpp"
-#include "quell/launch/trial_topic.hpp"
 #include "quell/lockstep/session.hpp"
 #include "quell/lockstep/tick_io.hpp"
 #include "quell/node.hpp"
@@ -35,7 +35,7 @@ class DdsTrials {
         accel_in_(session, accel_topic_, quell::lockstep::Wake::kInBatches) {}
 
   std::vector<Eigen::Vector3d> run(const quell::campaign::Trial& planned) {
-    const quell_Trial trial = quell::launch::to_topic(planned);
+    const quell_Trial trial = quell::app::to_topic(planned);
     number_ = trial.number;
     accel_in_.start_trial(trial.number, trial.tick_count);
     trials_.publish(trial);
@@ -44,7 +44,7 @@ class DdsTrials {
     session_.report(quell_STATUS_RUNNING, trial.number, quell::lockstep::join(kComponents));
     std::vector<Eigen::Vector3d> samples;
     samples.reserve(trial.tick_count);
-    auto& bar = quell::launch::ProgressBar::terminal();
+    auto& bar = quell::app::ProgressBar::terminal();
     char label[48];
     std::snprintf(label, sizeof label, "run %3u %-9s", trial.run_index, trial.mode);
     for (uint32_t n = 0; n < trial.tick_count; ++n) {
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   std::string launch_file;
   app.add_option("--launch", launch_file, "the launch as quell-launch resolved it (OUT/logs/launch.json)")->required();
   return quell::run_node("learner", app, argc, argv, [&] {
-    quell::launch::LaunchConfig config = quell::launch::read_resolved_launch(launch_file);
+    quell::app::LaunchConfig config = quell::app::read_resolved_launch(launch_file);
     config.campaign.robot = options.robot;
     quell::NodeSession node(options, "learner", quell_INPUT_ACCELERATION);
     auto& participant = node.participant;
@@ -104,12 +104,10 @@ int main(int argc, char** argv) {
     DdsTrials trials(participant, session);
     try {
       quell::campaign::Campaign campaign(config.campaign);
-      quell::launch::check_output_folder(config);
-      quell::launch::run_launch(
+      quell::app::check_output_folder(config);
+      quell::app::run_launch(
           config, campaign, [&](const quell::campaign::Trial& t) { return trials.run(t); },
-          [&](const quell::campaign::RunRecord& r) {
-            results.write(quell::launch::to_topic(config.campaign.robot, r));
-          });
+          [&](const quell::campaign::RunRecord& r) { results.write(quell::app::to_topic(config.campaign.robot, r)); });
       session.report(quell_STATUS_FINISHED, trials.number());
       return quell::kExitOk;
     } catch (const std::exception& e) {

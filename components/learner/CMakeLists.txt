@@ -1,5 +1,5 @@
 # The learner's core: residual-vibration measures, identification, LIST and MLIST (a pure
-# library, its tests beside it). The application that runs a launch on it is components/launch.
+# library, its tests beside it). The application that runs a launch on it is components/app.
 find_package(NLopt REQUIRED)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)

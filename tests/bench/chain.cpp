@@ -12,25 +12,25 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/app/launch_config.hpp"
+#include "quell/app/trial_topic.hpp"
 #include "quell/campaign/campaign.hpp"
-#include "quell/launch/launch_config.hpp"
-#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 
 int main(int argc, char** argv) {
   using namespace quell;
   CLI::App app{"quell_chain_bench: a launch's trials in one process, the plant's integration timed apart"};
-  launch::LaunchFlags flags;
-  launch::add_launch_flags(app, flags);
+  app::LaunchFlags flags;
+  app::add_launch_flags(app, flags);
   return run_program("quell_chain_bench", app, argc, argv, [&] {
-    const auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    const auto config = app::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     campaign::Campaign campaign(config.campaign);
     std::vector<launcher::DirectTiming> runs;
     while (const auto trial = campaign.next()) {
       runs.emplace_back();
-      campaign.observe(launcher::run_direct(launch::to_topic(*trial), chain, &runs.back()));
+      campaign.observe(launcher::run_direct(app::to_topic(*trial), chain, &runs.back()));
     }
     if (runs.size() < 2) {
       std::fprintf(stderr, "quell_chain_bench: a launch of at least 2 runs is needed (run 0 is not timed)\n");

@@ -21,10 +21,10 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/app/launch_config.hpp"
+#include "quell/app/trial_topic.hpp"
 #include "quell/campaign/campaign.hpp"
 #include "quell/cli.hpp"
-#include "quell/launch/launch_config.hpp"
-#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 #include "quell/shaper/impulses.hpp"
@@ -81,8 +81,8 @@ double objective(unsigned n, const double* x, double*, void* data) {
 
 int main(int argc, char** argv) {
   CLI::App app{"quell_fir_floor: the lowest M of any MLIST-family FIR shaper, found by a search on the plant"};
-  launch::LaunchFlags flags;
-  launch::add_launch_flags(app, flags);
+  app::LaunchFlags flags;
+  app::add_launch_flags(app, flags);
   int evaluations = 3000;
   bool warp = false;
   app.add_option("--evaluations", evaluations, "trials the search may spend")
@@ -92,13 +92,13 @@ int main(int argc, char** argv) {
                "first evaluate MLIST's fit (its first trial's FIR) with its impulse times scaled by 0.85-1 and "
                "smoothed by a moving average of 1-7 impulses: what a frequency and a width learned on top of it give");
   return run_program("quell_fir_floor", app, argc, argv, [&] {
-    auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    auto config = app::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"3hump_ei", "mlist"};
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     campaign::Campaign campaign(config.campaign);
     Search search;
     search.campaign = &campaign;
-    search.execute = [&](const campaign::Trial& t) { return launcher::run_direct(launch::to_topic(t), chain); };
+    search.execute = [&](const campaign::Trial& t) { return launcher::run_direct(app::to_topic(t), chain); };
     learner::Signals baseline;
     double M_ei3 = 0;
     std::vector<campaign::RunRecord> mlist;

@@ -22,10 +22,10 @@
 
 #include "direct.hpp"
 #include "quell/accel/config.hpp"
+#include "quell/app/launch_config.hpp"
+#include "quell/app/trial_topic.hpp"
 #include "quell/campaign/campaign.hpp"
 #include "quell/cli.hpp"
-#include "quell/launch/launch_config.hpp"
-#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/plant/config.hpp"
 
@@ -46,8 +46,8 @@ struct Point {
 
 int main(int argc, char** argv) {
   CLI::App app{"quell_shaper_floor: the lowest M of any per-axis two-impulse shaper, found by search"};
-  launch::LaunchFlags flags;
-  launch::add_launch_flags(app, flags);
+  app::LaunchFlags flags;
+  app::add_launch_flags(app, flags);
   int grid = 6;
   bool separate_arm = false;
   int restarts = 0;
@@ -64,11 +64,11 @@ int main(int argc, char** argv) {
       ->transform(decimal_number())
       ->check(CLI::Range(1.0, 10000.0));
   return run_program("quell_shaper_floor", app, argc, argv, [&] {
-    auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    auto config = app::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     config.campaign.modes = {"ist", "tvist"};
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     campaign::Campaign campaign(config.campaign);
-    auto execute = [&](const campaign::Trial& t) { return launcher::run_direct(launch::to_topic(t), chain); };
+    auto execute = [&](const campaign::Trial& t) { return launcher::run_direct(app::to_topic(t), chain); };
     double M_none = 0;
     while (const auto trial = campaign.next()) {
       const campaign::RunRecord r = campaign.observe(execute(*trial));

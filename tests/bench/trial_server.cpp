@@ -18,10 +18,10 @@
 #include <string>
 
 #include "direct.hpp"
+#include "quell/app/launch_config.hpp"
+#include "quell/app/output.hpp"
+#include "quell/app/trial_topic.hpp"
 #include "quell/campaign/campaign.hpp"
-#include "quell/launch/launch_config.hpp"
-#include "quell/launch/output.hpp"
-#include "quell/launch/trial_topic.hpp"
 #include "quell/node.hpp"
 #include "quell/shaper/impulses.hpp"
 
@@ -76,15 +76,15 @@ Request parse_request(const std::string& line, int number) {
 int main(int argc, char** argv) {
   using namespace quell;
   CLI::App app{"quell_trial_server: trials on the plant, one JSON line each"};
-  launch::LaunchFlags flags;
-  launch::add_launch_flags(app, flags);
+  app::LaunchFlags flags;
+  app::add_launch_flags(app, flags);
   return run_program("quell_trial_server", app, argc, argv, [&] {
-    auto config = launch::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
+    auto config = app::resolve_launch(flags, QUELL_DEFAULT_CONFIG);
     // The campaign runs its baseline first (it sets the window and M_none); one cheap mode after.
     config.campaign.modes = {"zv"};
     const auto chain = launcher::load_chain(config.plant_config, config.campaign.servo, config.accel_config);
     campaign::Campaign campaign(config.campaign);
-    auto execute = [&](const campaign::Trial& t) { return launcher::run_direct(launch::to_topic(t), chain); };
+    auto execute = [&](const campaign::Trial& t) { return launcher::run_direct(app::to_topic(t), chain); };
     double M_none = 0;
     while (const auto trial = campaign.next()) {
       const campaign::RunRecord r = campaign.observe(execute(*trial));
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
       const auto rec = campaign.measure_run(trial, samples);
       if (req.csv) {
         std::ofstream out(*req.csv);
-        out << launch::run_csv(samples, config.campaign.dt_s);  // as a launch writes runs/*.csv
+        out << app::run_csv(samples, config.campaign.dt_s);  // as a launch writes runs/*.csv
         if (!out.flush()) throw std::runtime_error("request " + std::to_string(number) + ": cannot write " + *req.csv);
       }
       std::printf("{\"M\": %.17g, \"M_axis\": [%.17g, %.17g, %.17g]}\n", rec.M, rec.M_axis[0], rec.M_axis[1],

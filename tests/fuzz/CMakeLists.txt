@@ -8,7 +8,7 @@ set(quell_fuzzed_sources
   components/base/src/config.cpp components/dds/src/validate.cpp components/dds/src/tick_sequence.cpp
   components/plant/src/config.cpp components/robot/src/params.cpp components/accel/src/config.cpp
   components/motion/src/trajectory.cpp components/motion/src/trajectory_file.cpp components/shaper/src/shaper_file.cpp
-  components/launch/src/recording.cpp)
+  components/app/src/recording.cpp)
 foreach(source ${quell_fuzzed_sources})
   get_filename_component(directory ${PROJECT_SOURCE_DIR}/${source} DIRECTORY)
   get_filename_component(directory ${directory} DIRECTORY)  # the component's folder
@@ -21,7 +21,7 @@ target_link_libraries(config_fuzzer PRIVATE quell_plant quell_accel quell_motion
 add_executable(sample_fuzzer sample_fuzzer.cpp)
 target_link_libraries(sample_fuzzer PRIVATE quell_dds quell_warnings)
 add_executable(recording_fuzzer recording_fuzzer.cpp)
-target_link_libraries(recording_fuzzer PRIVATE quell_launch quell_warnings)
+target_link_libraries(recording_fuzzer PRIVATE quell_app quell_warnings)
 foreach(fuzzer config_fuzzer sample_fuzzer recording_fuzzer)
   target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)

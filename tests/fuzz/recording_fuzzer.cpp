@@ -9,19 +9,18 @@
 #include <string>
 
 #include "memfd_input.hpp"
+#include "quell/app/offline.hpp"
 #include "quell/config.hpp"
-#include "quell/launch/offline.hpp"
 #include "quell/limits.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   const std::string& path = quell::fuzz::input_file(data, size);
   try {
-    const auto r = quell::launch::read_recording(path);
+    const auto r = quell::app::read_recording(path);
     // (Even sampling, which a Recording does not show, is the unit tests'.)
     const double rate_Hz = 1 / r.dt_s;
-    if (!(r.dt_s > 0) || !(rate_Hz >= quell::launch::kMinRecordingRate_Hz - 1e-9) ||
-        !(rate_Hz <= quell::launch::kMaxRecordingRate_Hz * (1 + 1e-9)) || !std::isfinite(r.t0_s) ||
-        r.samples.size() < 100)
+    if (!(r.dt_s > 0) || !(rate_Hz >= quell::app::kMinRecordingRate_Hz - 1e-9) ||
+        !(rate_Hz <= quell::app::kMaxRecordingRate_Hz * (1 + 1e-9)) || !std::isfinite(r.t0_s) || r.samples.size() < 100)
       std::abort();
     for (const auto& s : r.samples) {
       for (int i = 0; i < 3; ++i) {
