@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <stdexcept>
-#include <tuple>
+#include <type_traits>
 
 #include "quell/app/launch_config.hpp"
 #include "quell/limits.hpp"
@@ -16,44 +16,35 @@ using namespace campaign;
 
 namespace {
 
-// Readers by type: into a field of the launch.
-template <auto Field>
-void read_text(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  r.text(p.key, c.*Field, static_cast<std::size_t>(p.max));
+// A field of the launch by its member path (&LaunchConfig::campaign, &CampaignConfig::dt_s): a fold of .* over it.
+template <auto... Path>
+auto& field(LaunchConfig& c) {
+  return (c.*....*Path);
 }
-void read_number_into(ConfigReader& r, const Parameter& p, double& v) { r.number(p.key, v, p.min, p.max, p.unit); }
-template <class Target>
-void read_integer_into(ConfigReader& r, const Parameter& p, Target& v) {
-  int64_t value = static_cast<int64_t>(v);
-  r.integer(p.key, value, static_cast<int64_t>(p.min), p.max >= 9.2e18 ? INT64_MAX : static_cast<int64_t>(p.max));
-  v = static_cast<Target>(value);
+template <auto... Path>
+const auto& field(const LaunchConfig& c) {
+  return (c.*....*Path);
 }
 
-void read_trajectory(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  r.text(p.key, c.campaign.trajectory_label, static_cast<std::size_t>(p.max));
+// Readers by type, into the field of their path.
+template <auto... Path>
+void read_text(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
+  r.text(p.key, field<Path...>(c), static_cast<std::size_t>(p.max));
 }
-void read_payload(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  read_number_into(r, p, c.campaign.payload_kg);
+template <auto... Path>
+void read_number(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
+  r.number(p.key, field<Path...>(c), p.min, p.max, p.unit);
 }
-void read_seed(ConfigReader& r, const Parameter& p, LaunchConfig& c) { read_integer_into(r, p, c.campaign.seed); }
-void read_deployment(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  r.text(p.key, c.campaign.deployment, static_cast<std::size_t>(p.max));
+template <auto... Path>
+void read_integer(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
+  auto& target = field<Path...>(c);
+  int64_t value = static_cast<int64_t>(target);
+  r.integer(p.key, value, static_cast<int64_t>(p.min), p.max >= 9.2e18 ? INT64_MAX : static_cast<int64_t>(p.max));
+  target = static_cast<std::remove_reference_t<decltype(target)>>(value);
 }
-void read_trials(ConfigReader& r, const Parameter& p, LaunchConfig& c) { read_integer_into(r, p, c.list_trials); }
-void read_dt(ConfigReader& r, const Parameter& p, LaunchConfig& c) { read_number_into(r, p, c.campaign.dt_s); }
-void read_window(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  read_number_into(r, p, c.campaign.residual_window_s);
-}
-void read_domain(ConfigReader& r, const Parameter& p, LaunchConfig& c) { read_integer_into(r, p, c.domain); }
-void read_robot(ConfigReader& r, const Parameter& p, LaunchConfig& c) { read_integer_into(r, p, c.campaign.robot); }
-void read_secure(ConfigReader& r, const Parameter& p, LaunchConfig& c) { r.boolean(p.key, c.secure); }
-void read_stall(ConfigReader& r, const Parameter& p, LaunchConfig& c) { read_integer_into(r, p, c.stall_timeout_ms); }
-void read_plots(ConfigReader& r, const Parameter& p, LaunchConfig& c) { r.boolean(p.key, c.plots); }
-void read_improvement(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  read_number_into(r, p, c.campaign.list.improvement);
-}
-void read_t2_band(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  read_number_into(r, p, c.campaign.list.t2_band);
+template <auto... Path>
+void read_boolean(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
+  r.boolean(p.key, field<Path...>(c));
 }
 
 void read_fixed_ist(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
@@ -76,11 +67,9 @@ void read_per_axis(ConfigReader& r, const Parameter& p, std::array<std::optional
   for (std::size_t i = 0; i < v.size() && !v.empty(); ++i) target[i] = v[i];
   if (v.size() == 1) target[1] = target[2] = v[0];
 }
-void read_initial_a1(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  read_per_axis(r, p, c.campaign.list_initial_a1);
-}
-void read_initial_t2(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
-  read_per_axis(r, p, c.campaign.list_initial_t2_s);
+template <auto... Path>
+void read_initial(ConfigReader& r, const Parameter& p, LaunchConfig& c) {
+  read_per_axis(r, p, field<Path...>(c));
 }
 
 // [mlist] max_delay: a standard shaper's name (its duration at the lowest identified mode) or
@@ -136,10 +125,7 @@ std::string toml_text(const std::string& text) {
 }
 std::string shortest(double v) {
   char b[40];
-  const auto end = std::to_chars(b, b + sizeof b, v).ptr;
-  std::string text(b, end);
-  // A whole number stays a float for TOML (120.0): the key reads numbers, integers too.
-  return text;
+  return {b, std::to_chars(b, b + sizeof b, v).ptr};
 }
 std::string toml_bool(bool v) { return v ? "true" : "false"; }
 std::string per_axis(const std::array<std::optional<double>, 3>& v) {
@@ -155,87 +141,117 @@ std::string fixed_axes(const std::array<bool, 3>& fixed) {
   }
   return out + "]";
 }
-std::string delay_of(const MlistDelay& d) {
-  return d.seconds ? shortest(*d.seconds) : toml_text(shaper::to_string(d.shaper));
+// Seconds as a number, a shaper's name as text.
+std::string delay_of(const MlistDelay& d) { return d.seconds ? d.text() : toml_text(d.text()); }
+
+// Writers by type, from the field of their path.
+template <auto... Path>
+std::string write_text(const LaunchConfig& c) {
+  return toml_text(field<Path...>(c));
 }
+template <auto... Path>
+std::string write_number(const LaunchConfig& c) {
+  return shortest(field<Path...>(c));
+}
+template <auto... Path>
+std::string write_integer(const LaunchConfig& c) {
+  return std::to_string(field<Path...>(c));
+}
+template <auto... Path>
+std::string write_boolean(const LaunchConfig& c) {
+  return toml_bool(field<Path...>(c));
+}
+
+// A row of each plain type: its field's path once, its reader and writer from it.
+template <auto... Path>
+constexpr Parameter text_row(std::string_view key, double max_length, std::string_view flag, std::string_view def,
+                             std::string_view help) {
+  return {key, ParameterType::kText, "", 0, max_length, flag, def, help, read_text<Path...>, write_text<Path...>};
+}
+template <auto... Path>
+constexpr Parameter number_row(std::string_view key, std::string_view unit, double min, double max,
+                               std::string_view flag, std::string_view def, std::string_view help) {
+  return {key, ParameterType::kNumber, unit, min, max, flag, def, help, read_number<Path...>, write_number<Path...>};
+}
+template <auto... Path>
+constexpr Parameter integer_row(std::string_view key, std::string_view unit, double min, double max,
+                                std::string_view flag, std::string_view def, std::string_view help) {
+  return {key, ParameterType::kInteger, unit, min, max, flag, def, help, read_integer<Path...>, write_integer<Path...>};
+}
+template <auto... Path>
+constexpr Parameter boolean_row(std::string_view key, std::string_view flag, std::string_view def,
+                                std::string_view help) {
+  return {key, ParameterType::kBoolean, "", 0, 0, flag, def, help, read_boolean<Path...>, write_boolean<Path...>};
+}
+
+constexpr auto kCampaign = &LaunchConfig::campaign;
 
 constexpr double kPath = 4096;  // a path's longest text
 
 const Parameter kParameters[] = {
-    {"run.trajectory", ParameterType::kText, "", 0, kPath, "--trajectory", "\"1\"",
-     "1 or 2 (the paper's Table 3), or a trajectory file", read_trajectory,
-     [](const LaunchConfig& c) { return toml_text(c.campaign.trajectory_label); }},
-    {"run.payload_kg", ParameterType::kNumber, "kg", 0, limits::kMaxPayload_kg, "--payload", "120.0",
-     "payload at the tip (the robot is rated for 120)", read_payload,
-     [](const LaunchConfig& c) { return shortest(c.campaign.payload_kg); }},
-    {"run.seed", ParameterType::kInteger, "", 0, 9223372036854775807.0, "--seed", "1",
-     "fixes every random source (the accelerometer's noise)", read_seed,
-     [](const LaunchConfig& c) { return std::to_string(c.campaign.seed); }},
-    {"run.mode", ParameterType::kText, "", 0, 256, "--mode", "\"all\"",
-     "all, or a comma list of modes (the baseline none always runs first)", read_text<&LaunchConfig::mode>,
-     [](const LaunchConfig& c) { return toml_text(c.mode); }},
-    {"run.deployment", ParameterType::kText, "", 0, 16, "--deployment", "\"processes\"",
-     "processes (five on loopback), single (one process, no DDS), netns (three network namespaces; root)",
-     read_deployment, [](const LaunchConfig& c) { return toml_text(c.campaign.deployment); }},
-    {"run.trials", ParameterType::kInteger, "", static_cast<double>(limits::kMinTrials),
-     static_cast<double>(limits::kMaxTrials), "--trials", "10",
-     "LIST's and MLIST's trial budget each, the final trial on the best shaper included", read_trials,
-     [](const LaunchConfig& c) { return std::to_string(c.list_trials); }},
-    {"run.dt_s", ParameterType::kNumber, "s", limits::kMinDt_s, limits::kMaxDt_s, "", "0.001", "control period",
-     read_dt, [](const LaunchConfig& c) { return shortest(c.campaign.dt_s); }},
-    {"run.residual_window_s", ParameterType::kNumber, "s", limits::kMinWindow_s, limits::kMaxWindow_s, "", "1.5",
-     "t_f - t_i; t_i is the end of the unshaped reference motion", read_window,
-     [](const LaunchConfig& c) { return shortest(c.campaign.residual_window_s); }},
-    {"run.out", ParameterType::kText, "", 0, kPath, "--out", "\"../out\"",
-     "output folder (the key's value relative to the launch file, the flag's to the working directory)",
-     read_text<&LaunchConfig::out_dir>, [](const LaunchConfig& c) { return toml_text(c.out_dir); }},
-    {"run.external", ParameterType::kText, "", 0, 256, "--external", "\"\"",
-     "processes deployment: components played from outside, not started (plant, servo, shaper, accel)",
-     read_text<&LaunchConfig::external_list>, [](const LaunchConfig& c) { return toml_text(c.external_list); }},
-    {"run.shaper", ParameterType::kText, "", 0, kPath, "--shaper", "\"\"",
-     "a shaper file (shaper.toml) run as mode given, after the other modes", read_text<&LaunchConfig::shaper_file>,
-     [](const LaunchConfig& c) { return toml_text(c.shaper_file); }},
-    {"dds.domain", ParameterType::kInteger, "", 0, limits::kMaxDomainId, "", "0", "DDS domain id", read_domain,
-     [](const LaunchConfig& c) { return std::to_string(c.domain); }},
-    {"dds.robot", ParameterType::kInteger, "", 0, 1000000, "", "0", "the topics' key", read_robot,
-     [](const LaunchConfig& c) { return std::to_string(c.campaign.robot); }},
-    {"dds.secure", ParameterType::kBoolean, "", 0, 0, "--secure", "false",
-     "DDS Security (docs/security.md); not with single", read_secure,
-     [](const LaunchConfig& c) { return toml_bool(c.secure); }},
-    {"dds.stall_timeout_ms", ParameterType::kInteger, "ms", limits::kMinStallTimeout_ms, limits::kMaxStallTimeout_ms,
-     "", "1000", "a peer silent this long has stalled or died", read_stall,
-     [](const LaunchConfig& c) { return std::to_string(c.stall_timeout_ms); }},
-    {"files.plant", ParameterType::kText, "", 0, kPath, "", "\"plant.toml\"",
-     "the robot model's parameters, relative to the file", read_text<&LaunchConfig::plant_config>,
-     [](const LaunchConfig& c) { return toml_text(c.plant_config); }},
-    {"files.servo", ParameterType::kText, "", 0, kPath, "", "\"servo.toml\"", "the servo's gains",
-     read_text<&LaunchConfig::servo_config>, [](const LaunchConfig& c) { return toml_text(c.servo_config); }},
-    {"files.accel", ParameterType::kText, "", 0, kPath, "", "\"accel.toml\"", "the accelerometer emulator",
-     read_text<&LaunchConfig::accel_config>, [](const LaunchConfig& c) { return toml_text(c.accel_config); }},
+    text_row<kCampaign, &CampaignConfig::trajectory_label>("run.trajectory", kPath, "--trajectory", "\"1\"",
+                                                           "1 or 2 (the paper's Table 3), or a trajectory file"),
+    number_row<kCampaign, &CampaignConfig::payload_kg>("run.payload_kg", "kg", 0, limits::kMaxPayload_kg, "--payload",
+                                                       "120.0", "payload at the tip (the robot is rated for 120)"),
+    integer_row<kCampaign, &CampaignConfig::seed>("run.seed", "", 0, 9223372036854775807.0, "--seed", "1",
+                                                  "fixes every random source (the accelerometer's noise)"),
+    text_row<&LaunchConfig::mode>("run.mode", 256, "--mode", "\"all\"",
+                                  "all, or a comma list of modes (the baseline none always runs first)"),
+    text_row<kCampaign, &CampaignConfig::deployment>(
+        "run.deployment", 16, "--deployment", "\"processes\"",
+        "processes (five on loopback), single (one process, no DDS), netns (three network namespaces; root)"),
+    integer_row<&LaunchConfig::list_trials>(
+        "run.trials", "", static_cast<double>(limits::kMinTrials), static_cast<double>(limits::kMaxTrials), "--trials",
+        "10", "LIST's and MLIST's trial budget each, the final trial on the best shaper included"),
+    number_row<kCampaign, &CampaignConfig::dt_s>("run.dt_s", "s", limits::kMinDt_s, limits::kMaxDt_s, "", "0.001",
+                                                 "control period"),
+    number_row<kCampaign, &CampaignConfig::residual_window_s>(
+        "run.residual_window_s", "s", limits::kMinWindow_s, limits::kMaxWindow_s, "", "1.5",
+        "t_f - t_i; t_i is the end of the unshaped reference motion"),
+    text_row<&LaunchConfig::out_dir>(
+        "run.out", kPath, "--out", "\"../out\"",
+        "output folder (the key's value relative to the launch file, the flag's to the working directory)"),
+    text_row<&LaunchConfig::external_list>(
+        "run.external", 256, "--external", "\"\"",
+        "processes deployment: components played from outside, not started (plant, servo, shaper, accel)"),
+    text_row<&LaunchConfig::shaper_file>("run.shaper", kPath, "--shaper", "\"\"",
+                                         "a shaper file (shaper.toml) run as mode given, after the other modes"),
+    integer_row<&LaunchConfig::domain>("dds.domain", "", 0, limits::kMaxDomainId, "", "0", "DDS domain id"),
+    integer_row<kCampaign, &CampaignConfig::robot>("dds.robot", "", 0, 1000000, "", "0", "the topics' key"),
+    boolean_row<&LaunchConfig::secure>("dds.secure", "--secure", "false",
+                                       "DDS Security (docs/security.md); not with single"),
+    integer_row<&LaunchConfig::stall_timeout_ms>("dds.stall_timeout_ms", "ms", limits::kMinStallTimeout_ms,
+                                                 limits::kMaxStallTimeout_ms, "", "1000",
+                                                 "a peer silent this long has stalled or died"),
+    text_row<&LaunchConfig::plant_config>("files.plant", kPath, "", "\"plant.toml\"",
+                                          "the robot model's parameters, relative to the file"),
+    text_row<&LaunchConfig::servo_config>("files.servo", kPath, "", "\"servo.toml\"", "the servo's gains"),
+    text_row<&LaunchConfig::accel_config>("files.accel", kPath, "", "\"accel.toml\"", "the accelerometer emulator"),
     {"list.fixed_ist_axes", ParameterType::kNumbers, "", 1, 3, "", "[]",
      "axes (1-3) held at conventional IST while the others learn", read_fixed_ist,
      [](const LaunchConfig& c) { return fixed_axes(c.campaign.list_fixed_ist); }},
     {"list.initial_a1", ParameterType::kNumbers, "", 0.5, 1.0, "", "",
-     "a user's own Step 1 instead of eq. 16: A1 for every axis, or one per axis", read_initial_a1,
+     "a user's own Step 1 instead of eq. 16: A1 for every axis, or one per axis",
+     read_initial<kCampaign, &CampaignConfig::list_initial_a1>,
      [](const LaunchConfig& c) { return per_axis(c.campaign.list_initial_a1); }},
     {"list.initial_t2_s", ParameterType::kNumbers, "s", 0.001, 10.0, "", "",
-     "and instead of eq. 17: T2, for every axis or one per axis", read_initial_t2,
+     "and instead of eq. 17: T2, for every axis or one per axis",
+     read_initial<kCampaign, &CampaignConfig::list_initial_t2_s>,
      [](const LaunchConfig& c) { return per_axis(c.campaign.list_initial_t2_s); }},
-    {"list.improvement", ParameterType::kNumber, "", 0, 0.5, "", "0.03",
-     "LIST has converged when a T2 and an A1 phase improve M_axis less (relative)", read_improvement,
-     [](const LaunchConfig& c) { return shortest(c.campaign.list.improvement); }},
-    {"list.t2_band", ParameterType::kNumber, "", 0.05, 0.9, "", "0.4", "T2 stays within (1 +- band) x its eq. 17 value",
-     read_t2_band, [](const LaunchConfig& c) { return shortest(c.campaign.list.t2_band); }},
+    number_row<kCampaign, &CampaignConfig::list, &ListSettings::improvement>(
+        "list.improvement", "", 0, 0.5, "", "0.03",
+        "LIST has converged when a T2 and an A1 phase improve M_axis less (relative)"),
+    number_row<kCampaign, &CampaignConfig::list, &ListSettings::t2_band>(
+        "list.t2_band", "", 0.05, 0.9, "", "0.4", "T2 stays within (1 +- band) x its eq. 17 value"),
     {"mlist.max_delay", ParameterType::kShaperOrSeconds, "s", limits::kMinMlistDelay_s, limits::kMaxMlistDelay_s, "",
      "\"3hump_ei\"",
      "the delay MLIST's shaper may add: a standard shaper (its duration at the lowest identified mode) or seconds",
      read_mlist_delay, [](const LaunchConfig& c) { return delay_of(c.campaign.mlist_delay); }},
-    {"mlist.start", ParameterType::kText, "", 0, kPath, "--mlist-start", "\"\"",
-     "MLIST's warm start: a shaper file whose FIRs its first trial runs instead of the fit",
-     read_text<&LaunchConfig::mlist_start_file>, [](const LaunchConfig& c) { return toml_text(c.mlist_start_file); }},
-    {"report.plots", ParameterType::kBoolean, "", 0, 0, "--plots", "true",
-     "draw the report (PNG plots, report.md) after the launch", read_plots,
-     [](const LaunchConfig& c) { return toml_bool(c.plots); }},
+    text_row<&LaunchConfig::mlist_start_file>(
+        "mlist.start", kPath, "--mlist-start", "\"\"",
+        "MLIST's warm start: a shaper file whose FIRs its first trial runs instead of the fit"),
+    boolean_row<&LaunchConfig::plots>("report.plots", "--plots", "true",
+                                      "draw the report (PNG plots, report.md) after the launch"),
 };
 
 std::string number_or_integer(double v) {
@@ -278,9 +294,6 @@ std::string range_text(const Parameter& p) {
     case ParameterType::kText:
     case ParameterType::kBoolean:
       return "";
-    case ParameterType::kInteger:
-      return number_or_integer(p.min) + "-" + number_or_integer(p.max) +
-             (p.unit.empty() ? "" : " " + std::string(p.unit));
     default:
       return number_or_integer(p.min) + "-" + number_or_integer(p.max) +
              (p.unit.empty() ? "" : " " + std::string(p.unit));
