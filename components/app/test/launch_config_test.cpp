@@ -378,9 +378,9 @@ TEST(LaunchConfig, AWarmStartIsANonNegativeShaperPerAxisForMlist) {
   EXPECT_EQ(error_of(f), "--mlist-start (mlist.start): MLIST does not run in this launch (--mode none,zv)");
 }
 
-// --print-config prints a launch file that --config reads back to the same launch: the same
-// fingerprint and campaign, its placement included, whatever the flags and keys set.
-TEST(Parameters, PrintConfigIsALaunchFileThatReadsBackToTheSameLaunch) {
+// Flags far from the defaults: trajectory 2, a payload and the largest seed, LIST, MLIST and ZVD,
+// and a warm start (a file in the test's folder).
+LaunchFlags far_from_the_defaults() {
   const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
   LaunchFlags f;
   f.trajectory = "2";
@@ -388,6 +388,13 @@ TEST(Parameters, PrintConfigIsALaunchFileThatReadsBackToTheSameLaunch) {
   f.seed = 9223372036854775807LL;
   f.mode = "none,list,mlist,zvd";
   f.mlist_start = write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\n" + fir);
+  return f;
+}
+
+// --print-config prints a launch file that --config reads back to the same launch: the same
+// fingerprint and campaign, its placement included, whatever the flags and keys set.
+TEST(Parameters, PrintConfigIsALaunchFileThatReadsBackToTheSameLaunch) {
+  LaunchFlags f = far_from_the_defaults();
   f.sets = {"list.initial_a1=[0.6, 0.7, 0.8]",
             "list.initial_t2_s=0.09",
             "list.fixed_ist_axes=[1, 3]",
@@ -417,13 +424,7 @@ TEST(Parameters, PrintConfigIsALaunchFileThatReadsBackToTheSameLaunch) {
 // resolved, field by field, the robot's and the servo's parameters included; anything else in its
 // place is refused by name.
 TEST(ResolvedLaunch, ReadsBackEqualToTheLaunchResolved) {
-  const std::string fir = "amplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
-  LaunchFlags f;
-  f.trajectory = "2";
-  f.payload = 61.25;
-  f.seed = 9223372036854775807LL;
-  f.mode = "none,list,mlist,zvd";
-  f.mlist_start = write("start.toml", "[theta1]\n" + fir + "[theta2]\n" + fir + "[theta3]\n" + fir);
+  LaunchFlags f = far_from_the_defaults();
   f.sets = {"list.initial_a1=[0.6, 0.7, 0.8]", "list.fixed_ist_axes=[1]", "run.dt_s=0.0005", "mlist.max_delay=zvd",
             "run.external=accel"};
   const LaunchConfig resolved = resolve_launch(f, QUELL_DEFAULT_CONFIG);
