@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "quell/app/atomic_file.hpp"
 #include "quell/app/folder_lock.hpp"
 #include "quell/app/offline.hpp"
 #include "quell/app/resources.hpp"
@@ -117,12 +117,7 @@ bool find_top_missing(std::string& state, std::string& top_missing) {
 // The step's shaper into `file`, whole or not at all (an answer lost after the state took the
 // recording: --again answers again).
 void write_shaper(const std::string& file, const quell::shaper::ShaperFile& shaper) {
-  {
-    std::ofstream out(file + ".tmp", std::ios::trunc);
-    out << quell::shaper::shaper_file_text(shaper);
-    if (!out.flush()) throw std::runtime_error("cannot write " + file + ".tmp");
-  }
-  std::filesystem::rename(file + ".tmp", file);
+  quell::app::write_atomically(file, quell::shaper::shaper_file_text(shaper));
 }
 
 // The answer on stdout: the recordings, the identified modes, the last recording's measures,

@@ -4,7 +4,7 @@
 # process's node serves them over DDS.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
-add_library(quell_app src/folder_lock.cpp src/learning_db.cpp src/resolved_launch.cpp src/parameters.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
+add_library(quell_app src/atomic_file.cpp src/folder_lock.cpp src/learning_db.cpp src/resolved_launch.cpp src/parameters.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
                          src/offline.cpp src/progress.cpp src/recording.cpp src/resources.cpp)
 target_include_directories(quell_app PUBLIC include)
 # resources.cpp: the build tree's layout, and the installed one's (share/quell seen from bin).

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "quell/app/atomic_file.hpp"
 #include "quell/version.hpp"
 
 namespace quell::app {
@@ -19,20 +20,6 @@ using namespace campaign;  // the core this application runs
 using namespace learner;  // the core this application runs
 
 namespace {
-// Writes `path` through a temporary file and a rename, so that a reader never sees half of it.
-void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    write(out);
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
-}
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  write_atomically(path, [&](std::ostream& out) { out << text; });
-}
 // `value` as json::dump(2) prints it `depth` levels down: every line after the first indented
 // by 2 × depth more spaces (JSON strings hold no raw newline, so lines are the printer's own).
 void write_nested(std::ostream& out, const nlohmann::json& value, int depth) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "quell/app/atomic_file.hpp"
 #include "quell/config.hpp"
 
 // The fields of each configuration, one list per type, for nlohmann's (de)serialisation; every
@@ -102,13 +103,7 @@ LaunchConfig read_resolved_launch(const std::string& path) {
 }
 
 void write_resolved_launch(const std::string& path, const LaunchConfig& config) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << resolved_launch_text(config);
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  write_atomically(path, resolved_launch_text(config));
 }
 
 }  // namespace quell::app
