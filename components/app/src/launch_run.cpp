@@ -10,11 +10,17 @@ namespace quell::app {
 using namespace campaign;  // the core this application runs
 
 namespace {
+// Run `trial.index` of an interrupted launch is stored: it is replayed, not executed (the
+// baseline, run 0, is always executed: φ needs its signals).
+bool is_stored(const Trial& trial, const std::vector<RunRecord>& history) {
+  return trial.index > 0 && trial.index < history.size();
+}
+
 // The run of `trial`: the stored one of an interrupted launch (replayed), or executed. The
 // baseline is always executed (φ needs its samples) and must reproduce its stored digest.
 RunRecord run_one(Campaign& campaign, const Trial& trial, const TrialExecutor& execute,
                   const std::vector<RunRecord>& history) {
-  if (trial.index > 0 && trial.index < history.size()) {
+  if (is_stored(trial, history)) {
     try {
       return campaign.replay(history[trial.index]);
     } catch (const StoredRunRefused& e) {
@@ -42,7 +48,7 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
   // launch's memory stays flat (docs/performance.md).
   std::vector<RunRecord> runs;
   while (const auto trial = campaign.next()) {
-    const bool replayed = trial->index > 0 && trial->index < history.size();
+    const bool replayed = is_stored(*trial, history);
     RunRecord r = run_one(campaign, *trial, execute, history);
     if (!replayed) {
       write_run_csv(config.out_dir, r, config.campaign.dt_s);
@@ -56,7 +62,6 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
     write_summary(config.out_dir, config.campaign, campaign, runs);
     if (published) published(runs.back());
   }
-  write_summary(config.out_dir, config.campaign, campaign, runs);
   db.finish();
   print_table(runs, campaign);
   return runs;
