@@ -184,13 +184,6 @@ shaper::ShaperFile unshaped() {
   return f;
 }
 
-// The shapers of a stored run, as they were applied.
-shaper::ShaperFile shapers_of_record(const RunRecord& r) {
-  shaper::ShaperFile f;
-  for (int i = 0; i < 3; ++i) f.axes[i] = impulses_of(r.shaper[i]);
-  return f;
-}
-
 // A launch flag's stored part as the command line gives it ("--set a=1 --set b=2"), or that it
 // was not given.
 std::string flag_text(const std::string& flag, const nlohmann::json& part) {
@@ -339,35 +332,42 @@ void check_recording(const OfflineRequest& req, Recording& rec, const Campaign& 
     throw ConfigError(state_dir + ": the learning is finished: its final shaper is in shaper.toml");
 }
 
-// The campaign told every recording in turn, each checked against the shaper its trial carries:
-// its runs, and the trial no recording answers yet (none: the learning is finished).
+// The state restored and this call's recording told: the baseline is measured again (φ needs
+// its samples), every later stored run is taken as stored (Campaign::replay, as a resumed
+// launch's), and the new recording, checked against the shaper its trial carries, is measured.
+// Gives every run, and the trial no recording answers yet (none: the learning is finished).
 struct Replayed {
   std::vector<RunRecord> seen;
   std::optional<Trial> next;
 };
-Replayed replay(Campaign& campaign, const std::vector<std::vector<Vector3>>& recordings, bool again,
-                const std::optional<shaper::ShaperFile>& applied, const std::optional<StoredLaunch>& stored,
-                const OfflineRequest& req) {
-  const std::size_t fresh = recordings.size() - 1;
+Replayed replay(Campaign& campaign, const std::optional<StoredLaunch>& stored, const Recording* fresh,
+                const std::optional<shaper::ShaperFile>& applied, const OfflineRequest& req) {
   Replayed out;
-  for (std::size_t k = 0; k < recordings.size(); ++k) {
+  const std::size_t stored_runs = stored ? stored->runs.size() : 0;
+  for (std::size_t k = 0; k < stored_runs; ++k) {
+    if (!campaign.next()) throw ConfigError("the state's recording " + std::to_string(k) + " is one too many");
+    try {
+      out.seen.push_back(k == 0 ? campaign.observe(stored->runs[k].samples) : campaign.replay(stored->runs[k]));
+    } catch (const StoredRunRefused& e) {
+      throw ConfigError("the state's recording " + std::to_string(k) + ": " + e.what());
+    }
+  }
+  if (fresh != nullptr) {
     const auto trial = campaign.next();
     if (!trial) {
       throw ConfigError(req.recording +
                         ": the learning finished with the recording before: nothing more to record (--again gives "
                         "its final shaper)");
     }
-    // Each recording was made with the shaper its trial carries.
-    const bool this_one = !again && k == fresh;  // the recording of this call
-    const shaper::ShaperFile made = this_one ? applied.value_or(unshaped()) : shapers_of_record(stored->runs[k]);
+    // The recording was made with the shaper its trial carries.
+    const shaper::ShaperFile made = applied.value_or(unshaped());
     for (int i = 0; i < 3; ++i) {
       if (!same_impulses(made.axes[i], impulses_of(trial->shapers[i]))) {
-        throw ConfigError((this_one ? "--applied" : "the state's recording " + std::to_string(k)) + ": " +
-                          motion::kAxisNames[i] + " was not recorded with the shaper proposed for it" +
-                          (this_one ? " (apply next-shaper.toml as it is)" : ""));
+        throw ConfigError(std::string("--applied: ") + motion::kAxisNames[i] +
+                          " was not recorded with the shaper proposed for it (apply next-shaper.toml as it is)");
       }
     }
-    out.seen.push_back(campaign.observe(recordings[k]));
+    out.seen.push_back(campaign.observe(fresh->samples));
   }
   out.next = campaign.next();
   return out;
@@ -424,23 +424,15 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   }
   const StateConfig state = state_of(req, rec, applied, stored, state_dir, default_config);
 
-  // Every recording so far and this one, in order; the campaign's trials are answered by them.
-  std::vector<std::vector<Vector3>> recordings;
-  if (stored) {
-    for (const auto& r : stored->runs) recordings.push_back(r.samples);
-  }
   Campaign campaign = campaign_of(state, default_config);
-  if (!again) {
-    check_recording(req, rec, campaign, stored, state_dir);
-    recordings.push_back(rec.samples);
-  }
-  const std::size_t fresh = recordings.size() - 1;
-  const Replayed replayed = replay(campaign, recordings, again, applied, stored, req);
+  if (!again) check_recording(req, rec, campaign, stored, state_dir);
+  const Replayed replayed = replay(campaign, stored, again ? nullptr : &rec, applied, req);
+  const std::size_t fresh = replayed.seen.size() - 1;
 
   // Accepted: stored (--again stores nothing), then answered.
   store(state_dir, state, stored, again ? nullptr : &rec, replayed.seen.at(fresh), !replayed.next);
   OfflineStep out;
-  out.recordings = static_cast<uint32_t>(recordings.size());
+  out.recordings = static_cast<uint32_t>(replayed.seen.size());
   out.last = replayed.seen.at(fresh);
   out.last.samples.clear();
   out.M_none = replayed.seen.front().M;

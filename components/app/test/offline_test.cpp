@@ -3,6 +3,7 @@
 #include "quell/app/offline.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
 #include <cstdio>
@@ -256,6 +257,52 @@ TEST(Offline, ALaterCallRepeatsTheConfigurationOrIsRefused) {
   later.window_s = 1.5;
   later.given = {"--mode", "--window"};  // as the state holds them: accepted
   EXPECT_EQ(error_of(later), "(accepted)");
+}
+
+// A call restores the state from its stored runs (Campaign::replay): a stored run that is not
+// the run its trial asks for (here its mode rewritten) is refused by number, and nothing is
+// stored.
+TEST(Offline, AStoredRunThatIsNotItsTrialsIsRefusedAndNothingStored) {
+  const std::string state = test::test_dir() + "/state-tampered";
+  std::filesystem::remove_all(state);
+  OfflineRequest first;
+  first.mode = "list";
+  first.trials = 10;
+  first.motion_end_s = kMotionEnd;
+  first.recording = record(state + "-0.csv", 500, unshaped());
+  auto step = learn_step(state, first, QUELL_DEFAULT_CONFIG);
+  const std::string applied = state + "-applied.toml";
+  for (int k = 1; k <= 2; ++k) {
+    std::ofstream(applied) << shaper::shaper_file_text(step.shaper);
+    OfflineRequest next;
+    next.recording = record(state + "-" + std::to_string(k) + ".csv", 500, step.shaper);
+    next.applied = applied;
+    step = learn_step(state, next, QUELL_DEFAULT_CONFIG);
+  }
+  ASSERT_FALSE(step.finished);
+  OfflineRequest again;  // restored from the stored runs alone: the same answer
+  EXPECT_EQ(learn_step(state, again, QUELL_DEFAULT_CONFIG).shaper.axes, step.shaper.axes);
+
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((state + "/learning.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, R"(UPDATE runs SET record = replace(record, '"list"', '"mlist"') WHERE idx = 1)", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  EXPECT_EQ(sqlite3_changes(db), 1);
+  sqlite3_close(db);
+  const auto before = std::filesystem::last_write_time(state + "/learning.db");
+  std::ofstream(applied) << shaper::shaper_file_text(step.shaper);
+  OfflineRequest next;
+  next.recording = record(state + "-3.csv", 500, step.shaper);
+  next.applied = applied;
+  try {
+    (void)learn_step(state, next, QUELL_DEFAULT_CONFIG);
+    ADD_FAILURE() << "a tampered state was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the state's recording 1: run 1 (mlist) is not the run"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(std::filesystem::last_write_time(state + "/learning.db"), before);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // quell-learn: the launch's learner on recordings made outside Quell, one at a time
 // (docs/architecture.md "quell-learn"). The state is a folder holding a learning.db that the
-// first, unshaped recording creates; every call adds one recording, replays the campaign's own
-// code (Campaign: identification, LIST, MLIST) over every recording so far, and answers with the
-// shaper to apply for the next one, or, when the learning is done, the final shaper. So a
+// first, unshaped recording creates; every call restores the campaign (Campaign: identification,
+// LIST, MLIST) from the stored runs as a resumed launch does, measures one new recording, and
+// answers with the shaper to apply for the next one, or, when the learning is done, the final shaper. So a
 // launch's CSVs, fed in order, give that launch's shapers exactly.
 #pragma once
 
