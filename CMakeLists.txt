@@ -41,6 +41,13 @@ target_compile_options(quell_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual $<$<BOOL:${QUELL_WERROR}>:-Werror>>)
 
+# The install's layout as seen from bin (one definition: resources.cpp finds the launch's files
+# and the nodes by it, cmake/QuellInstall.cmake puts them there): the launch's files and the
+# report's Python in share/quell, the nodes off PATH in libexec/quell.
+include(GNUInstallDirs)
+file(RELATIVE_PATH QUELL_DATA_FROM_BIN "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_DATADIR}/quell")
+file(RELATIVE_PATH QUELL_NODES_FROM_BIN "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_LIBEXECDIR}/quell")
+
 enable_testing()
 include(GoogleTest)
 include(cmake/QuellRooms.cmake)

@@ -14,7 +14,7 @@ add_executable(quell-launch quell-launch/main.cpp quell-launch/processes.cpp que
                             quell-launch/netns.cpp)
 # The nodes' files in the build tree (installed: beside quell-launch; quell/app/resources.hpp).
 target_compile_definitions(quell-launch PRIVATE
-  QUELL_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/report"
+  QUELL_REPORT_SCRIPT="${PROJECT_BINARY_DIR}/deploy/quell-report"
   QUELL_PLANT_BIN="$<TARGET_FILE:quell-plant>"
   QUELL_SERVO_BIN="$<TARGET_FILE:quell-servo>"
   QUELL_SHAPER_BIN="$<TARGET_FILE:quell-shaper>"
@@ -36,3 +36,9 @@ set_target_properties(quell-launch quell-learn PROPERTIES RUNTIME_OUTPUT_DIRECTO
 add_executable(quell-learner quell-learner/main.cpp)
 target_link_libraries(quell-learner PRIVATE quell_app quell_trial_topic quell_dds quell_warnings)
 set_target_properties(quell-learner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/components/learner)
+
+# The report (apps/quell-report, Python): its launcher beside quell-launch in the build tree,
+# running the sources in place; the installed one is made by cmake/QuellInstall.cmake.
+set(QUELL_REPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/quell-report)
+configure_file(quell-report/quell-report.in ${PROJECT_BINARY_DIR}/deploy/quell-report @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -28,12 +28,20 @@ file(RELATIVE_PATH QUELL_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig
 configure_file(${PROJECT_SOURCE_DIR}/cmake/quell.pc.in ${PROJECT_BINARY_DIR}/quell.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/quell.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-# The commands (quell-launch, quell-learn, the report as quell-report) and the nodes quell-launch
-# starts, all in bin; the launch's files in share/quell, where quell/app/resources.hpp finds
-# them from bin. The installed default.toml writes out/ in the working directory, not beside itself.
-install(TARGETS quell-launch quell-learn quell-plant quell-servo quell-shaper quell-accel quell-learner
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/report DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME quell-report)
+# The commands (quell-launch, quell-learn, quell-report) in bin; the nodes quell-launch starts
+# in libexec/quell, off the user's PATH; the launch's files in share/quell: where
+# quell/app/resources.hpp finds them from bin (the top level's QUELL_*_FROM_BIN). The installed
+# default.toml writes out/ in the working directory, not beside itself.
+install(TARGETS quell-launch quell-learn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS quell-plant quell-servo quell-shaper quell-accel quell-learner
+        RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/quell)
+# The report: its Python in share/quell/report, run by bin/quell-report.
+set(QUELL_REPORT_DIR "$here/${QUELL_DATA_FROM_BIN}/report")
+configure_file(${PROJECT_SOURCE_DIR}/apps/quell-report/quell-report.in ${PROJECT_BINARY_DIR}/installed/quell-report @ONLY)
+install(PROGRAMS ${PROJECT_BINARY_DIR}/installed/quell-report DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/apps/quell-report/main.py ${PROJECT_SOURCE_DIR}/apps/quell-report/outputs.py
+              ${PROJECT_SOURCE_DIR}/apps/quell-report/figures.py ${PROJECT_SOURCE_DIR}/apps/quell-report/markdown.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/quell/report)
 file(READ ${PROJECT_SOURCE_DIR}/deploy/default.toml quell_default_toml)
 string(REGEX REPLACE "\nout = \"[^\"]*\"" "\nout = \"\"" quell_installed_toml "${quell_default_toml}")
 if(quell_installed_toml STREQUAL quell_default_toml)

@@ -171,20 +171,20 @@ std::vector<Component> components_of(const app::LaunchConfig& config, const std:
     return out;
   };
   return {
-      {"plant", with({app::command_file(QUELL_PLANT_BIN)}, file_flags({{"--config", config.plant_config}})),
+      {"plant", with({app::node_file(QUELL_PLANT_BIN)}, file_flags({{"--config", config.plant_config}})),
        (logs / "plant.log").string()},
       {"servo",
-       with({app::command_file(QUELL_SERVO_BIN)},
+       with({app::node_file(QUELL_SERVO_BIN)},
             file_flags({{"--plant-config", config.plant_config}, {"--config", config.servo_config}})),
        (logs / "servo.log").string()},
       {"shaper",
-       with({app::command_file(QUELL_SHAPER_BIN)},
+       with({app::node_file(QUELL_SHAPER_BIN)},
             file_flags({{"--plant-config", config.plant_config}, {"--servo-config", config.servo_config}})),
        (logs / "shaper.log").string()},
-      {"accel", with({app::command_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
+      {"accel", with({app::node_file(QUELL_ACCEL_BIN)}, file_flags({{"--config", config.accel_config}})),
        (logs / "accel.log").string()},
       // The launch as resolved here, handed over once: the learner resolves nothing again.
-      {"learner", with({app::command_file(QUELL_LEARNER_BIN)}, {"--launch", (logs / "launch.json").string()}), ""},
+      {"learner", with({app::node_file(QUELL_LEARNER_BIN)}, {"--launch", (logs / "launch.json").string()}), ""},
   };
 }
 

@@ -7,11 +7,10 @@ find_package(SQLite3 REQUIRED)
 add_library(quell_app src/atomic_file.cpp src/folder_lock.cpp src/learning_db.cpp src/resolved_launch.cpp src/parameters.cpp src/launch_run.cpp src/output.cpp src/launch_config.cpp
                          src/offline.cpp src/progress.cpp src/recording.cpp src/resources.cpp)
 target_include_directories(quell_app PUBLIC include)
-# resources.cpp: the build tree's layout, and the installed one's (share/quell seen from bin).
-include(GNUInstallDirs)
-file(RELATIVE_PATH QUELL_DATA_FROM_BIN "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_DATADIR}/quell")
+# resources.cpp: the build tree's layout, and the installed one's (the top level's, from bin).
 target_compile_definitions(quell_app PRIVATE QUELL_BUILD_ROOT="${PROJECT_BINARY_DIR}"
-                           QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy" QUELL_INSTALL_DATA_FROM_BIN="${QUELL_DATA_FROM_BIN}")
+                           QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy" QUELL_INSTALL_DATA_FROM_BIN="${QUELL_DATA_FROM_BIN}"
+                           QUELL_INSTALL_NODES_FROM_BIN="${QUELL_NODES_FROM_BIN}")
 target_link_libraries(quell_app PUBLIC quell_campaign quell_base quell_command_line quell_impulses quell_motion quell_servo
                                           quell_robot quell_plant quell_accel CLI11::CLI11
                                           nlohmann_json::nlohmann_json SQLite::SQLite3 PRIVATE quell_version quell_warnings)

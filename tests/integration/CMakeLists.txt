@@ -14,6 +14,7 @@ target_link_libraries(launch_test PRIVATE quell_test_support nlohmann_json::nloh
 target_compile_definitions(launch_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
   QUELL_LEARN_BIN="$<TARGET_FILE:quell-learn>"
+  QUELL_REPORT_BIN="${PROJECT_BINARY_DIR}/deploy/quell-report"
   QUELL_NODE_BINS="$<TARGET_FILE:quell-plant>,$<TARGET_FILE:quell-servo>,$<TARGET_FILE:quell-shaper>,$<TARGET_FILE:quell-accel>,$<TARGET_FILE:quell-learner>"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   QUELL_CHECK_M_PY="${CMAKE_CURRENT_SOURCE_DIR}/check_m.py"
@@ -31,12 +32,12 @@ target_compile_definitions(list_test PRIVATE
 add_dependencies(list_test quell-launch)
 gtest_discover_tests(list_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 600)
 
-# The report: plots and report.md after a launch, deploy/report redraws them.
+# The report: plots and report.md after a launch, the report command redraws them.
 add_executable(report_test report_test.cpp)
 target_link_libraries(report_test PRIVATE quell_test_support nlohmann_json::nlohmann_json quell_warnings)
 target_compile_definitions(report_test PRIVATE
   QUELL_LAUNCH_BIN="$<TARGET_FILE:quell-launch>"
-  QUELL_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/deploy/report"
+  QUELL_REPORT_BIN="${PROJECT_BINARY_DIR}/deploy/quell-report"
   QUELL_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(report_test quell-launch)
 gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)

@@ -374,7 +374,7 @@ TEST_F(Launch, ThreeNetworkNamespacesGiveTheLoopbackDigests) {
 
 // Every command says its version and the commit it is built from, as summary.json does.
 TEST_F(Launch, EveryCommandSaysItsVersionAndCommit) {
-  std::vector<std::string> commands{QUELL_LAUNCH_BIN, QUELL_LEARN_BIN, std::string(QUELL_DEPLOY_DIR) + "/report"};
+  std::vector<std::string> commands{QUELL_LAUNCH_BIN, QUELL_LEARN_BIN, QUELL_REPORT_BIN};
   std::stringstream nodes(QUELL_NODE_BINS);
   for (std::string bin; std::getline(nodes, bin, ',');) commands.push_back(bin);
   ASSERT_EQ(commands.size(), 8u);

@@ -1,4 +1,4 @@
-// The report: deploy/report draws PNG plots and report.md from a launch's outputs; the
+// The report: quell-report (deploy/report) draws PNG plots and report.md from a launch's outputs; the
 // launcher draws it after every launch; bad folders are refused with a clear message.
 #include <gtest/gtest.h>
 
@@ -7,6 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
+
+#include <csignal>
 
 #include "process.hpp"
 
@@ -49,7 +52,7 @@ class Report : public ::testing::Test {
   std::string dir = test_dir();
 
   std::pair<int, std::string> report(const std::vector<std::string>& args, const std::string& name) {
-    std::vector<std::string> argv{QUELL_REPORT_SCRIPT};
+    std::vector<std::string> argv{QUELL_REPORT_BIN};
     argv.insert(argv.end(), args.begin(), args.end());
     Child child(argv, {}, dir + "/" + name + ".log");
     return {child.wait_for(120s).value_or(-1), child.log()};
@@ -94,19 +97,31 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
   EXPECT_GT(clipped, 0u) << "the launch no longer clips an update: choose one that does";
   EXPECT_EQ(said, clipped) << md;
 
-  // deploy/report redraws from the outputs alone.
+  // The report command redraws from the outputs alone.
   for (const char* figure : kFigures) std::filesystem::remove(out + "/" + figure);
   std::filesystem::remove(out + "/report.md");
   const auto [code, log] = report({out}, "redraw");
   ASSERT_EQ(code, 0) << log;
   for (const char* figure : kFigures) EXPECT_GE(png_size(out + "/" + figure).first, 600u) << figure;
   EXPECT_EQ(read_file(out + "/report.md"), md) << "the same outputs give the same report";
+
+  // A Ctrl-C while it draws: one line, exit 130, no traceback; the figures drawn are kept.
+  std::filesystem::remove(out + "/fig-compare.png");
+  Child stopped({QUELL_REPORT_BIN, out}, {}, dir + "/stopped.log");
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!std::filesystem::exists(out + "/fig-compare.png") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
+  stopped.signal(SIGINT);
+  ASSERT_EQ(stopped.wait_for(60s).value_or(-1), 130) << stopped.log();
+  EXPECT_NE(stopped.log().find("quell-report: stopped by SIGINT"), std::string::npos) << stopped.log();
+  EXPECT_EQ(stopped.log().find("Traceback"), std::string::npos) << stopped.log();
+  EXPECT_GE(png_size(out + "/fig-compare.png").first, 600u);
 }
 
 TEST_F(Report, AFolderThatIsNoLaunchOutputIsRefusedByName) {
   const auto [usage_code, usage] = report({}, "usage");
   EXPECT_EQ(usage_code, 2);
-  EXPECT_NE(usage.find("usage: deploy/report DIR"), std::string::npos) << usage;
+  EXPECT_NE(usage.find("usage: quell-report DIR"), std::string::npos) << usage;
 
   const std::string empty = dir + "/empty";
   std::filesystem::create_directories(empty);

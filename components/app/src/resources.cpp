@@ -64,9 +64,14 @@ std::string deploy_file(const std::string& name) {
 }
 
 std::string command_file(const std::string& build_path, const std::string& installed_name) {
-  const fs::path name = installed_name.empty() ? fs::path(build_path).filename() : fs::path(installed_name);
-  return existing(installed() ? executable_dir() / name : fs::path(build_path), "the command",
+  return existing(installed() ? executable_dir() / installed_name : fs::path(build_path), "the command",
                   "its commands beside it");
+}
+
+std::string node_file(const std::string& build_path) {
+  const fs::path installed_path = executable_dir() / QUELL_INSTALL_NODES_FROM_BIN / fs::path(build_path).filename();
+  return existing(installed() ? installed_path.lexically_normal() : fs::path(build_path), "the node",
+                  "its nodes in " QUELL_INSTALL_NODES_FROM_BIN " from its own folder");
 }
 
 }  // namespace quell::app

@@ -1,6 +1,7 @@
 // Where a command finds the launch's files and the other commands: in the build tree, the
 // source tree's deploy/ folder and the build's own executables; installed (cmake --install,
-// the .deb), beside the command: PREFIX/share/quell and PREFIX/bin. Which one is decided by
+// the .deb), from the command's own folder: PREFIX/share/quell, PREFIX/bin and, for the nodes,
+// PREFIX/libexec/quell. Which one is decided by
 // where the running executable lies, never by a search (docs/architecture.md "Install").
 #pragma once
 
@@ -17,9 +18,11 @@ bool installed();
 // std::runtime_error naming the path when it is missing.
 std::string deploy_file(const std::string& name);
 
-// Another command (quell-plant, ...): BUILD_PATH (its target's file) in the build tree,
-// INSTALLED_NAME (default: BUILD_PATH's file name) beside the running executable installed.
-// Throws when it is missing.
-std::string command_file(const std::string& build_path, const std::string& installed_name = "");
+// Another command (quell-report): BUILD_PATH in the build tree, INSTALLED_NAME beside the
+// running executable installed. Throws when it is missing.
+std::string command_file(const std::string& build_path, const std::string& installed_name);
+// A node quell-launch starts (quell-plant, ...): BUILD_PATH (its target's file) in the build
+// tree, its file name in PREFIX/libexec/quell installed. Throws when it is missing.
+std::string node_file(const std::string& build_path);
 
 }  // namespace quell::app

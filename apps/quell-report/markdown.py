@@ -1,0 +1,130 @@
+"""report.md for one launch, and launches.md with fig-launches.png comparing several."""
+import os
+
+from outputs import AXES, final_run, load_summary, save, write_atomically
+
+
+def write_text(path, text):
+    def write(tmp):
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+
+    write_atomically(path, write)
+
+
+def fmt(value, digits=4):
+    return "–" if value is None else f"{value:.{digits}f}"
+
+
+def write_markdown(out_dir, summary, figures):
+    c, result = summary["config"], summary["result"]
+    M_none = result.get("M_none")
+    lines = [
+        "# Quell report",
+        "",
+        f"Trajectory {c['trajectory']} ({c.get('trajectory_name', '')}), payload {c['payload_kg']:g} kg, seed {c['seed']}, "
+        f"deployment {c['deployment']}, control period {1e3 * c['dt_s']:g} ms.",
+        "",
+        "## Result",
+        "",
+        "| mode | M [m/s] | M / M_none |",
+        "|---|---|---|",
+    ]
+    for key, label in (("M_none", "none"), ("M_ist", "IST"), ("M_tvist", "TVIST"), ("M_best_fixed", "best fixed"),
+                       ("M_list", "LIST"), ("M_mlist", "MLIST")):
+        value = result.get(key)
+        if value is None:
+            continue
+        ratio = value / M_none if M_none else None
+        extra = f" (after {result['list_trials']} trials)" if key == "M_list" else ""
+        if key == "M_best_fixed":
+            extra = f" ({result['best_fixed']})"
+        if key == "M_mlist":
+            extra = (f" (after {result['mlist_trials']} trials, {1e3 * (result.get('mlist_duration_s') or 0):.0f} ms of "
+                     f"delay, settled {result.get('mlist_settling_s') or 0:.2f} s after t_i)")
+        lines.append(f"| {label}{extra} | {fmt(value)} | {fmt(ratio, 3)} |")
+    lines += ["", "## Identified from the unshaped run", "", "| axis | f [Hz] | f_n [Hz] | ζ |", "|---|---|---|---|"]
+    for axis, mode_id in zip(AXES, summary["identified"]):
+        if mode_id:
+            lines.append(f"| {axis} | {mode_id['frequency_hz']:.3f} | {mode_id['natural_hz']:.3f} | {mode_id['damping_ratio']:.4f} |")
+        else:
+            lines.append(f"| {axis} | – | – | – (does not move, or no clear mode) |")
+    lines += ["", "## Runs", "", "| run | mode | M | M_axis θ1 θ2 θ3 | shapers (A1, T2 [ms], rule) | digest |",
+              "|---|---|---|---|---|---|"]
+    for run in summary["runs"]:
+        parts = []
+        for i, axis in enumerate(AXES):
+            s = run["shaper"][axis]
+            if s["type"] == "none":
+                continue
+            text = f"{axis} {s['type']}"
+            if s["type"] == "mlist":
+                text += f" {len(s['A'])} impulses over {1e3 * s['T'][-1]:.1f} ms"
+                if i == next(j for j, a in enumerate(AXES) if run["shaper"][a]["type"] == "mlist") and run.get("mlist"):
+                    text += f", {run['mlist']['step']}, predicted M {run['mlist']['predicted_M']:.4f}"
+            elif len(s["A"]) >= 2 and len(s["T"]) >= 2:
+                text += f" {s['A'][0]:.3f}, {1e3 * s['T'][1]:.1f}"
+            if run.get("rule"):
+                text += f", {run['rule'][i]}"
+                if (run.get("clipped") or [False] * 3)[i]:
+                    text += " (clipped)"  # as the launcher's run lines say
+            parts.append(text)
+        m_axis = " ".join(f"{v:.3f}" for v in run["M_axis"])
+        lines.append(f"| {run['index']} | {run['mode']} | {run['M']:.4f} | {m_axis} | {'; '.join(parts) or '–'} | "
+                     f"`{run['accel_sha256'][:16]}` |")
+    lines += ["", "## Plots", ""]
+    captions = {
+        "fig-compare.png": "Residual vibration of each mode (the paper's Figs. 8, 11, 13).",
+        "fig-window.png": "The residual window alone: every mode's final run, log scale.",
+        "fig-list-trials.png": "LIST's residual vibration trial by trial (Fig. 9).",
+        "fig-list-parameters.png": "LIST's learned A1 and T2 per trial.",
+        "fig-m-per-trial.png": "M per LIST trial (Figs. 10, 12).",
+        "fig-spectrum.png": "Residual spectrum of the baseline and of each mode's final run, and the shapers' "
+                            "residual-vibration curves.",
+        "fig-mlist-shaper.png": "MLIST's learned FIR shaper, trial by trial.",
+        "fig-delay.png": "M against the delay each mode's shaper adds, and MLIST's delay budget.",
+    }
+    for name in figures:
+        lines += [f"![{captions[name]}]({name})", "", captions[name], ""]
+    write_text(os.path.join(out_dir, "report.md"), "\n".join(lines) + "\n")
+
+
+def compare_launches(dirs, where):
+    """Several launches side by side: launches.md (each launch's M per mode, and / M_none) and
+    fig-launches.png (M / M_none per mode, one bar per launch), written into `where`."""
+    summaries = [load_summary(d) for d in dirs]
+    modes = list(dict.fromkeys(r["mode"] for s in summaries for r in s["runs"]))
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def label(s, d):
+        c = s["config"]
+        return f"{os.path.basename(os.path.normpath(d))}: trajectory {c['trajectory']}, {c['payload_kg']:g} kg, seed {c['seed']}"
+
+    rows = ["# Quell: launches compared", "", "M [m/s] of each mode's final run (and M / M_none).", "",
+            "| launch | " + " | ".join(modes) + " |", "|---|" + "---|" * len(modes)]
+    ratios = []
+    for s, d in zip(summaries, dirs):
+        M_none = s["runs"][0]["M"]
+        cells, line = [], []
+        for m in modes:
+            run = final_run(s, m)
+            cells.append(f"{run['M']:.4f} ({run['M'] / M_none:.3f})" if run else "")
+            line.append(run["M"] / M_none if run else float("nan"))
+        rows.append(f"| {label(s, d)} | " + " | ".join(cells) + " |")
+        ratios.append(line)
+    rows += ["", "![M / M_none per mode and launch](fig-launches.png)", ""]
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(modes) + 2), 3.8))
+    width = 0.8 / len(summaries)
+    for k, (s, d, line) in enumerate(zip(summaries, dirs, ratios)):
+        ax.bar([i + (k - (len(summaries) - 1) / 2) * width for i in range(len(modes))], line, width, label=label(s, d))
+    ax.set_xticks(range(len(modes)), modes)
+    ax.set_ylabel("M / M_none")
+    ax.legend(fontsize=7)
+    ax.set_title("Each mode's final run, launch by launch", fontsize=10)
+    fig.tight_layout()
+    save(plt, fig, where, "fig-launches.png")
+    write_text(os.path.join(where, "launches.md"), "\n".join(rows) + "\n")
+    return os.path.join(where, "launches.md")
