@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "quell/app/impulses_json.hpp"
 #include "quell/app/learning_db.hpp"
 #include "quell/app/output.hpp"
 #include "quell/config.hpp"
@@ -32,21 +33,10 @@ struct StateConfig {
   std::optional<std::array<shaper::ImpulseSequence, 3>> mlist_start;  // --mlist-start's FIRs, per axis
 };
 
-nlohmann::json impulses_json(const shaper::ImpulseSequence& seq);
-
 nlohmann::json axes_json(const std::array<shaper::ImpulseSequence, 3>& axes) {
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& axis : axes) out.push_back(impulses_json(axis));
+  for (const auto& axis : axes) out.push_back(axis);
   return out;
-}
-
-nlohmann::json impulses_json(const shaper::ImpulseSequence& seq) {
-  nlohmann::json A = nlohmann::json::array(), T = nlohmann::json::array();
-  for (const auto& imp : seq) {
-    A.push_back(imp.amplitude);
-    T.push_back(imp.time_s);
-  }
-  return {{"A", A}, {"T", T}};
 }
 
 LaunchFlags flags_from(const nlohmann::json& j) {
@@ -141,13 +131,12 @@ StateConfig state_from(const std::string& flags) {
     if (!axes.is_array() || axes.size() != 3) throw ConfigError("its mlist_start is not one shaper per axis, three");
     s.mlist_start.emplace();
     for (std::size_t i = 0; i < 3; ++i) {
-      const auto A = axes[i].at("A").get<std::vector<double>>();
-      const auto T = axes[i].at("T").get<std::vector<double>>();
-      if (A.size() != T.size())
-        throw ConfigError("its mlist_start has " + std::to_string(A.size()) + " amplitudes and " +
-                          std::to_string(T.size()) + " times");
       shaper::ImpulseSequence seq;
-      for (std::size_t k = 0; k < A.size(); ++k) seq.push_back({A[k], T[k]});
+      try {
+        seq = axes[i].get<shaper::ImpulseSequence>();
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(std::string("its mlist_start has ") + e.what());
+      }
       if (const auto why = shaper::invalid_reason(seq, "mlist_start", shaper::ImpulseRule{.non_negative = true}))
         throw ConfigError("its " + *why);
       (*s.mlist_start)[i] = seq;

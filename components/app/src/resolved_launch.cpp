@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "quell/app/atomic_file.hpp"
+#include "quell/app/impulses_json.hpp"
 #include "quell/config.hpp"
 
 // The fields of each configuration, one list per type, for nlohmann's (de)serialisation; every
@@ -43,9 +44,6 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ServoParams, axes)
 namespace quell::motion {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectorySpec, name, points_rad, durations_s, ramp_fraction)
 }  // namespace quell::motion
-namespace quell::shaper {
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Impulse, amplitude, time_s)
-}  // namespace quell::shaper
 namespace quell::learner {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ListSettings, a1_min, a1_max, t2_band, t2_probe, a1_probe, t2_resolution,
                                    a1_resolution, max_phase_trials, improvement)
@@ -72,12 +70,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LaunchConfig, campaign, mode, out_dir, domain
                                    plant_config, servo_config, accel_config, shaper_file, mlist_start_file, resume,
                                    plots, external, external_list, description, fingerprint, flags_json)
 
-namespace {
-constexpr const char* kFormat = "quell resolved launch 1";
-}
+namespace {}
 
 std::string resolved_launch_text(const LaunchConfig& config) {
-  return nlohmann::json{{"format", kFormat}, {"launch", config}}.dump(1) + "\n";
+  return nlohmann::json{{"format", kResolvedLaunchFormat}, {"launch", config}}.dump(1) + "\n";
 }
 
 LaunchConfig read_resolved_launch(const std::string& path) {
@@ -91,13 +87,14 @@ LaunchConfig read_resolved_launch(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError("--launch: " + path + ": " + e.what());
   }
-  if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
-    throw ConfigError("--launch: " + path + " is not a resolved launch (" + kFormat + "): quell-launch writes one");
+  if (!j.is_object() || !j.contains("format") || j["format"] != kResolvedLaunchFormat)
+    throw ConfigError("--launch: " + path + " is not a resolved launch (" + kResolvedLaunchFormat +
+                      "): quell-launch writes one");
   try {
     return j.at("launch").get<LaunchConfig>();
   } catch (const nlohmann::json::exception& e) {
     throw ConfigError("--launch: " + path + ": " + e.what());
-  } catch (const std::invalid_argument& e) {  // a shaper's name that is none
+  } catch (const std::invalid_argument& e) {  // a shaper's name that is none, an impulse list unpaired
     throw ConfigError("--launch: " + path + ": " + e.what());
   }
 }

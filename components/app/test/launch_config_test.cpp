@@ -438,11 +438,12 @@ TEST(ResolvedLaunch, ReadsBackEqualToTheLaunchResolved) {
   EXPECT_EQ(back.campaign.seed, 9223372036854775807ULL);
   EXPECT_EQ(back.fingerprint, resolved.fingerprint);
   EXPECT_EQ(resolved_launch_text(back), resolved_launch_text(resolved));
-  for (const auto& [text, message] :
-       std::vector<std::pair<std::string, std::string>>{{"{", "launch.json: [json.exception.parse_error"},
-                                                        {"{\"format\": \"other\"}", "is not a resolved launch"},
-                                                        {"{\"format\": \"quell resolved launch 1\", \"launch\": {}}",
-                                                         "launch.json: [json.exception.out_of_range"}}) {
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"{", "launch.json: [json.exception.parse_error"},
+           {"{\"format\": \"other\"}", "is not a resolved launch"},
+           {"{\"format\": \"quell resolved launch 1\"}", "is not a resolved launch (quell resolved launch 2)"},
+           {"{\"format\": \"" + std::string(kResolvedLaunchFormat) + "\", \"launch\": {}}",
+            "launch.json: [json.exception.out_of_range"}}) {
     std::ofstream(path) << text;
     try {
       (void)read_resolved_launch(path);

@@ -98,15 +98,21 @@ std::string MlistDelay::text() const {
   return {b, end};
 }
 
+namespace {
+void check_modes(const std::vector<std::string>& modes) {
+  for (const auto& mode : modes) {
+    if (!is_mode(mode)) throw std::invalid_argument("unknown mode '" + mode + "'");
+  }
+}
+}  // namespace
+
 Campaign::Campaign(CampaignConfig config)
     : config_(std::move(config)),
       trajectory_(config_.trajectory),
       window_{trajectory_.duration(), config_.residual_window_s} {
   if (!(config_.dt_s > 0) || !(config_.residual_window_s > 0))
     throw std::invalid_argument("dt and the residual window must be positive");
-  for (const auto& mode : config_.modes) {
-    if (!is_mode(mode)) throw std::invalid_argument("unknown mode '" + mode + "'");
-  }
+  check_modes(config_.modes);
   const double record = trajectory_.duration() + config_.residual_window_s + config_.record_after_window_s;
   tick_count_ = static_cast<uint32_t>(std::ceil(record / config_.dt_s - 1e-9)) + 1;
   const robot::RobotModel model(config_.robot_params.with_payload(config_.payload_kg));
@@ -123,9 +129,7 @@ Campaign::Campaign(CampaignConfig config)
 Campaign::Campaign(CampaignConfig config, const MachineGeometry& machine)
     : config_(std::move(config)), trajectory_(config_.trajectory), window_(machine.window) {
   if (!(config_.dt_s > 0) || !(window_.length_s > 0)) throw std::invalid_argument("dt and the window must be positive");
-  for (const auto& mode : config_.modes) {
-    if (!is_mode(mode)) throw std::invalid_argument("unknown mode '" + mode + "'");
-  }
+  check_modes(config_.modes);
   tick_count_ = machine.tick_count;
   jacobian_final_ = machine.jacobian_final;
   theta1_final_ = machine.theta1_final;

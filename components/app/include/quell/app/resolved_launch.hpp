@@ -10,6 +10,9 @@
 
 namespace quell::app {
 
+// The file's "format": another one (an older Quell's) is refused. 2: impulse lists as {A, T}.
+inline constexpr const char* kResolvedLaunchFormat = "quell resolved launch 2";
+
 // The launch's JSON text (every double exact).
 std::string resolved_launch_text(const LaunchConfig& config);
 // Reads it back, equal to what was written; a file that is not one is a ConfigError naming it.
