@@ -30,6 +30,11 @@ set_tests_properties(Rooms.TheCampaignCoreWall_db PROPERTIES LABELS unit
 set_tests_properties(Rooms.TheCampaignCoreWall_io PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must do no file I/O")
 set_tests_properties(Rooms.TheCampaignCoreWall_clean PROPERTIES LABELS unit)
 
+# The set-up's package step against an archive that fails (stand-ins for apt, nothing fetched).
+add_test(NAME SetUp.AFailedPackageFetchIsTriedAgainThenNamesTheCommandToRerun
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/install/ensure-packages-check ${CMAKE_CURRENT_BINARY_DIR}/ensure-packages-check)
+set_tests_properties(SetUp.AFailedPackageFetchIsTriedAgainThenNamesTheCommandToRerun PROPERTIES LABELS unit TIMEOUT 60)
+
 # cmake --install, find_package(Quell), pkg-config and the .deb, from outside (tests/install/check).
 # Not under the sanitizers: an outside project does not link their runtime.
 if(NOT QUELL_SANITIZE)
