@@ -296,7 +296,22 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
   // The right recording, with another shaper than the one proposed, or none.
   const auto unshaped = learn({"--state", state, "--recording", csv_of(out, summary["runs"][1])}, "unshaped");
   EXPECT_EQ(unshaped.code, 2) << unshaped.log;
-  EXPECT_NE(unshaped.log.find("was not recorded with the shaper proposed for it"), std::string::npos) << unshaped.log;
+  EXPECT_NE(unshaped.log.find("recording 1 is to be made with the shaper of the last answer (next-shaper.toml in "
+                              "the state): record the move with it applied, then give that file as --applied FILE"),
+            std::string::npos)
+      << unshaped.log;
+  EXPECT_EQ(bytes_of(db), before);
+  const std::string other_file = dir + "/other-shaper.toml";
+  std::ofstream(other_file)
+      << "[theta1]\namplitude = [1]\ntime_s = [0]\n[theta2]\namplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n"
+         "[theta3]\namplitude = [0.5, 0.5]\ntime_s = [0, 0.1]\n";
+  const auto other_shaper =
+      learn({"--state", state, "--recording", csv_of(out, summary["runs"][1]), "--applied", other_file}, "other");
+  EXPECT_EQ(other_shaper.code, 2) << other_shaper.log;
+  EXPECT_NE(other_shaper.log.find("'s shaper is not the one proposed for recording 1 (next-shaper.toml in the state): "
+                                  "apply that file as it is, record the move again"),
+            std::string::npos)
+      << other_shaper.log;
   EXPECT_EQ(bytes_of(db), before);
   // And then it is taken.
   const auto taken =

@@ -66,7 +66,10 @@ std::vector<std::string> expand_modes(const std::string& mode) {
     start = end + 1;
     if (name.empty()) continue;
     if (!is_mode(name)) {
-      throw ConfigError("--mode: unknown mode '" + name + "' (all, or a comma list of " + mode_list() + ")");
+      std::vector<std::string> names{"all"};
+      for (const auto& m : modes()) names.emplace_back(m.name);
+      throw ConfigError("--mode: unknown mode '" + name + "'" + did_you_mean(name, names) +
+                        " (all, or a comma list of " + mode_list() + ")");
     }
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
   }

@@ -351,10 +351,15 @@ Replayed replay(Campaign& campaign, const std::optional<StoredLaunch>& stored, c
     // The recording was made with the shaper its trial carries.
     const shaper::ShaperFile made = applied.value_or(unshaped());
     for (int i = 0; i < 3; ++i) {
-      if (!same_impulses(made.axes[i], impulses_of(trial->shapers[i]))) {
-        throw ConfigError(std::string("--applied: ") + motion::kAxisNames[i] +
-                          " was not recorded with the shaper proposed for it (apply next-shaper.toml as it is)");
+      if (same_impulses(made.axes[i], impulses_of(trial->shapers[i]))) continue;
+      if (!applied) {
+        throw ConfigError(req.recording + ": recording " + std::to_string(trial->index) +
+                          " is to be made with the shaper of the last answer (next-shaper.toml in the state): "
+                          "record the move with it applied, then give that file as --applied FILE");
       }
+      throw ConfigError(std::string("--applied: ") + motion::kAxisNames[i] +
+                        "'s shaper is not the one proposed for recording " + std::to_string(trial->index) +
+                        " (next-shaper.toml in the state): apply that file as it is, record the move again");
     }
     out.seen.push_back(campaign.observe(fresh->samples));
   }

@@ -153,7 +153,7 @@ TEST(LaunchConfig, ModesAreTheCampaignsTable) {
   EXPECT_FALSE(is_fixed_mode("given")) << "the user's shaper is no standard one to beat";
   LaunchFlags f;
   f.mode = "none,zvv";
-  EXPECT_EQ(error_of(f), "--mode: unknown mode 'zvv' (all, or a comma list of " + mode_list() + ")");
+  EXPECT_EQ(error_of(f), "--mode: unknown mode 'zvv' (did you mean zv?) (all, or a comma list of " + mode_list() + ")");
 }
 
 // The topic validation's impulse count of each fixed shaper's IDL type is its design's: every
@@ -230,7 +230,7 @@ TEST(LaunchConfig, BadValuesAreNamed) {
             "--secure (dds.secure): a single-process deployment sends nothing over DDS; use --deployment processes or "
             "netns");
   const std::string unknown = write("unknown.toml", "[report]\nplot = true\n");
-  EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot'");
+  EXPECT_EQ(error_of({}, unknown), unknown + ":2: unknown key 'report.plot' (did you mean report.plots?)");
   // The accelerometer's file too is refused before anything starts (and before the launch's
   // folder is touched), though only the accelerometer reads it.
   const std::string accel = write("accel-bad.toml", "[sensor]\nnoise = 1\n");

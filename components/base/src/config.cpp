@@ -1,8 +1,14 @@
 #include "quell/config.hpp"
 
 #include <toml++/toml.h>
+
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 
@@ -53,11 +59,51 @@ std::string number_text(double v) {
   return out.str();
 }
 
+namespace {
+// Optimal string alignment distance (a swap of two neighbours counts one), on lower-cased text.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  const auto lower = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+}  // namespace
+
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& known) {
+  const std::size_t allowed = name.size() >= 5 ? 2 : 1;
+  std::string best;
+  std::size_t best_distance = allowed + 1;
+  for (const auto& k : known) {
+    const std::size_t d = edit_distance(name, k);
+    if (d < best_distance) {
+      best = k;
+      best_distance = d;
+    }
+  }
+  return best.empty() || best == name ? std::string() : " (did you mean " + best + "?)";
+}
+
 std::string closed_range(double min, double max, std::string_view unit) {
   return "[" + number_text(min) + ", " + number_text(max) + "]" + (unit.empty() ? "" : " " + std::string(unit));
 }
 
 ConfigReader::ConfigReader(const std::string& path) : name_(path) {
+  // Why a file cannot be read, in the system's words (toml++ says only that it could not).
+  if (std::filesystem::is_directory(path)) throw ConfigError(path + ": is a folder, not a file");
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::fclose(f);
+  } else {
+    throw ConfigError(path + ": cannot be read: " + std::strerror(errno));
+  }
   try {
     table_ = std::make_unique<toml::table>(toml::parse_file(path));
   } catch (const toml::parse_error& e) {
@@ -289,8 +335,27 @@ void ConfigReader::reject_unknown_keys() const {
   std::vector<std::pair<std::string, const toml::node*>> leaves;
   collect_leaves(*table_, "", leaves);
   for (const auto& [path, node] : leaves) {
-    if (!known_.contains(path)) throw ConfigError(where(name_, *node) + ": unknown key '" + path + "'");
+    if (!known_.contains(path)) {
+      throw ConfigError(where(name_, *node) + ": unknown key '" + path + "'" +
+                        did_you_mean(path, {known_.begin(), known_.end()}));
+    }
   }
+}
+
+void ConfigReader::require(std::string_view key, std::string_view what) {
+  known_.insert(std::string(key));
+  if (has(key)) return;
+  std::string message = name_ + ": " + std::string(key) + " is missing (" + std::string(what) + ")";
+  std::vector<std::pair<std::string, const toml::node*>> leaves;
+  collect_leaves(*table_, "", leaves);
+  for (const auto& [path, node] : leaves) {
+    if (!known_.contains(path) && !did_you_mean(path, {std::string(key)}).empty()) {
+      message += "; line " + std::to_string(node->source().begin.line) + " has '" + path + "': did you mean " +
+                 std::string(key) + "?";
+      break;
+    }
+  }
+  throw ConfigError(message);
 }
 
 }  // namespace quell

@@ -45,8 +45,34 @@ TEST(Config, ClearErrorsNameTheLineTheKeyAndTheRange) {
   EXPECT_EQ(error_of("payload_kg = nan\n", read_gear),
             "plant.toml:1: payload_kg = nan is out of range: allowed [0, 500] kg");
   EXPECT_EQ(error_of("[drive.swing]\ngear_ratoi = 3\n", read_gear),
-            "plant.toml:2: unknown key 'drive.swing.gear_ratoi'");
+            "plant.toml:2: unknown key 'drive.swing.gear_ratoi' (did you mean drive.swing.gear_ratio?)");
+  EXPECT_EQ(error_of("[drive.swing]\nsomething = 3\n", read_gear), "plant.toml:2: unknown key 'drive.swing.something'");
   EXPECT_NE(error_of("payload_kg = = 3\n", read_gear).find("plant.toml:1: "), std::string::npos);
+  const auto error_of_file = [](const std::string& path) {
+    try {
+      ConfigReader r(path);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of_file("/nonexistent/missing.toml"),
+            "/nonexistent/missing.toml: cannot be read: No such file or directory");
+  EXPECT_EQ(error_of_file("/"), "/: is a folder, not a file");
+}
+
+// A misspelt name is answered with the nearest known one: the same but for case, or at most two
+// edits (one in a name under five letters), a swap of neighbours counting one; else nothing.
+TEST(Config, AMisspeltNameIsAnsweredWithTheNearestKnownOne) {
+  const std::vector<std::string> known{"none", "zv", "zvd", "mlist", "durations_s"};
+  EXPECT_EQ(did_you_mean("ZV", known), " (did you mean zv?)");
+  EXPECT_EQ(did_you_mean("MLIST", known), " (did you mean mlist?)");
+  EXPECT_EQ(did_you_mean("duration_s", known), " (did you mean durations_s?)");
+  EXPECT_EQ(did_you_mean("drations", known), "") << "three edits";
+  EXPECT_EQ(did_you_mean("mlsit", known), " (did you mean mlist?)") << "a swap is one edit";
+  EXPECT_EQ(did_you_mean("ab", known), "");
+  EXPECT_EQ(did_you_mean("zv", known), "") << "a known name is no misspelling";
+  EXPECT_EQ(did_you_mean("zv", {}), "");
 }
 
 TEST(Config, BooleansAreTrueOrFalseOnly) {
@@ -148,7 +174,8 @@ TEST(Config, ASetKeyIsReadAsTheFilesAndNamedByItsAssignment) {
   };
   EXPECT_EQ(error_of_set("run.payload_kg=500", true),
             "--set run.payload_kg=500: run.payload_kg = 500 is out of range: allowed [0, 200] kg");
-  EXPECT_EQ(error_of_set("run.payload_kgg=5", true), "--set run.payload_kgg=5: unknown key 'run.payload_kgg'");
+  EXPECT_EQ(error_of_set("run.payload_kgg=5", true),
+            "--set run.payload_kgg=5: unknown key 'run.payload_kgg' (did you mean run.payload_kg?)");
   EXPECT_EQ(error_of_set("run.payload_kg", true), "--set run.payload_kg: expected KEY=VALUE (e.g. run.dt_s=0.002)");
   EXPECT_EQ(error_of_set("run..x=1", true),
             "--set run..x=1: 'run..x' is no key (letters, digits, _ and - between dots)");

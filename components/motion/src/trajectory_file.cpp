@@ -22,8 +22,8 @@ TrajectorySpec load_trajectory_file(const std::string& path, JointLimits& limits
   TrajectorySpec spec;
   spec.name = "custom";
   r.text("name", spec.name, 31);
-  if (!r.has("points_deg")) throw ConfigError(path + ": points_deg is missing (a list of [θ1, θ2, θ3] in degrees)");
-  if (!r.has("durations_s")) throw ConfigError(path + ": durations_s is missing (one duration per segment, seconds)");
+  r.require("points_deg", "a list of [θ1, θ2, θ3] in degrees");
+  r.require("durations_s", "one duration per segment, seconds");
   std::vector<std::vector<double>> points;
   r.number_rows("points_deg", points, 2, static_cast<std::size_t>(limits::kMaxPoints), 3, -360, 360, "deg");
   r.numbers("durations_s", spec.durations_s, 1, static_cast<std::size_t>(limits::kMaxPoints - 1), limits::kMinSegment_s,

@@ -109,6 +109,9 @@ TEST(TrajectoryFile, BadFilesAreRefusedNamingTheProblem) {
             "trajectory.toml: durations_s is missing (one duration per segment, seconds)");
   EXPECT_EQ(error("points_deg = [[0, 57, 36], [10, 57, 36]]\ndurations_s = [1]\nspeed = 3\n"),
             "trajectory.toml:3: unknown key 'speed'");
+  EXPECT_EQ(error("points_deg = [[0, 57, 36], [10, 57, 36]]\nduration_s = [1]\n"),
+            "trajectory.toml: durations_s is missing (one duration per segment, seconds); line 2 has 'duration_s': did "
+            "you mean durations_s?");
   EXPECT_EQ(error("points_deg = [[0, 57, 36], [90, 57, 36]]\ndurations_s = [1]\n[limits]\nmax_speed_deg_s = 60\n"),
             "trajectory.toml: segment 0: theta1 needs 120 deg/s, above its limit of 60 deg/s: lengthen durations_s[0]");
   EXPECT_EQ(error("points_deg = [[0, 57, 36], [10, 57, nan]]\ndurations_s = [1]\n"),

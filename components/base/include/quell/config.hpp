@@ -31,6 +31,9 @@ class ConfigError : public std::invalid_argument {
 std::string number_text(double v);
 std::string closed_range(double min, double max, std::string_view unit);
 std::string_view trim(std::string_view s);
+// " (did you mean NAME?)" for the known name nearest a misspelt one (the same but for case, or
+// at most two letters changed, added, dropped or swapped in a name of five or more), else "".
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& known);
 
 class ConfigReader {
  public:
@@ -69,8 +72,12 @@ class ConfigReader {
   // Where a present key was given, as messages name it: "FILE:LINE", or its "--set KEY=VALUE".
   [[nodiscard]] std::string origin(std::string_view key) const;
 
-  // Throws ConfigError for the first key present in the file that no call above asked for.
+  // Throws ConfigError for the first key present in the file that no call above asked for,
+  // with the nearest key asked for when it looks misspelt.
   void reject_unknown_keys() const;
+  // A key that must be present: absent, "FILE: KEY is missing (WHAT)", and, when the file holds
+  // an unknown key that looks like it misspelt, says where and which.
+  void require(std::string_view key, std::string_view what);
 
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
 
