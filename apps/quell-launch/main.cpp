@@ -43,8 +43,7 @@ int run(const quell::app::LaunchConfig& config) {
     });
     return quell::kExitOk;
   } catch (const quell::dds::ShutdownRequested& e) {
-    std::cerr << "quell-launch: " << e.what() << ": completed runs and learning.db are kept (--resume "
-              << config.out_dir << " continues)\n";
+    std::cerr << quell::launcher::stopped_text(e.signal_number(), config.out_dir) << "\n";
     return quell::kExitStopped;
   } catch (const quell::ConfigError& e) {
     std::cerr << "quell-launch: " << e.what() << "\n";

@@ -54,7 +54,7 @@ void spawn(Component& c) {
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  const UnblockedSignals attr;
+  const UnblockedSignals attr(true);
   std::vector<char*> args;
   for (auto& a : c.argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -101,11 +101,20 @@ std::string tail(const std::string& path, int lines) {
 }
 
 // Stops every component still running: SIGTERM, then SIGKILL after `grace`.
+// The learner (the last) first, for up to half the grace: it ends the trial under way as
+// stopped, not as a peer's failure; then the others.
 void stop_all(std::vector<Component>& components, std::chrono::milliseconds grace) {
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  Component& learner = components.back();
+  if (!reap(learner)) {
+    kill(learner.pid, SIGTERM);
+    const auto learner_deadline = std::chrono::steady_clock::now() + grace / 2;
+    while (!reap(learner) && std::chrono::steady_clock::now() < learner_deadline)
+      std::this_thread::sleep_for(10ms);
+  }
   for (auto& c : components) {
     if (!reap(c)) kill(c.pid, SIGTERM);
   }
-  const auto deadline = std::chrono::steady_clock::now() + grace;
   for (;;) {
     bool all = true;
     for (auto& c : components) all = reap(c) && all;
@@ -241,8 +250,8 @@ int supervise(std::vector<Component>& components, const app::LaunchConfig& confi
   Component& learner = components.back();
   for (;;) {
     if (const int signal_number = dds::ShutdownGuard::requested(); signal_number != 0) {
-      std::cerr << "quell-launch: stopping every process (" << strsignal(signal_number) << ")\n";
       stop_all(components, 3000ms);
+      std::cerr << stopped_text(signal_number, config.out_dir) << "\n";
       return kExitStopped;
     }
     for (auto& c : components) {
@@ -282,6 +291,22 @@ int supervise(std::vector<Component>& components, const app::LaunchConfig& confi
 }
 
 }  // namespace
+
+std::string stopped_text(int signal_number, const std::string& out_dir) {
+  std::size_t stored = 0;
+  try {
+    if (const auto launch = app::LearningDb::inspect(out_dir)) stored = launch->runs.size();
+  } catch (const app::LearningDbError&) {
+    // Not readable: its runs are not counted here; --resume says why.
+  }
+  const char* name = sigabbrev_np(signal_number);
+  const std::string kept = stored == 0 ? "no run was complete"
+                           : stored == 1
+                               ? "run 0 and learning.db are kept"
+                               : "runs 0 to " + std::to_string(stored - 1) + " and learning.db are kept";
+  return "quell-launch: stopped by " + (name != nullptr ? "SIG" + std::string(name) : std::to_string(signal_number)) +
+         " in run " + std::to_string(stored) + ": " + kept + " (--resume " + out_dir + " continues)";
+}
 
 int run_processes(const app::LaunchConfig& config) {
   dds::ShutdownGuard::install();

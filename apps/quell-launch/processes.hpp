@@ -3,10 +3,15 @@
 // others are stopped, the failing one is named with the end of its log, and the launch exits 1.
 #pragma once
 
+#include <string>
+
 #include "quell/app/launch_config.hpp"
 
 namespace quell::launcher {
 
 int run_processes(const app::LaunchConfig& config);
+// What a launch stopped by a signal says, in either deployment: the run under way (the runs
+// learning.db holds) and how to continue.
+std::string stopped_text(int signal_number, const std::string& out_dir);
 
 }  // namespace quell::launcher

@@ -1,6 +1,8 @@
 // posix_spawn attributes for the launcher's children: an empty signal mask. The launcher blocks
 // SIGINT and SIGTERM for its signal thread (dds::ShutdownGuard); the components and the report
-// take those signals themselves.
+// take those signals themselves. A component runs in a process group of its own: a Ctrl-C at
+// the terminal reaches the launcher alone, which stops the learner first and then the others,
+// so that no component reads a peer's stop as a failure.
 #pragma once
 
 #include <spawn.h>
@@ -11,12 +13,17 @@ namespace quell::launcher {
 
 class UnblockedSignals {
  public:
-  UnblockedSignals() {
+  explicit UnblockedSignals(bool own_group = false) {
     posix_spawnattr_init(&attr_);
     sigset_t none;
     sigemptyset(&none);
     posix_spawnattr_setsigmask(&attr_, &none);
-    posix_spawnattr_setflags(&attr_, POSIX_SPAWN_SETSIGMASK);
+    short flags = POSIX_SPAWN_SETSIGMASK;
+    if (own_group) {
+      posix_spawnattr_setpgroup(&attr_, 0);
+      flags |= POSIX_SPAWN_SETPGROUP;
+    }
+    posix_spawnattr_setflags(&attr_, flags);
   }
   UnblockedSignals(const UnblockedSignals&) = delete;
   UnblockedSignals& operator=(const UnblockedSignals&) = delete;

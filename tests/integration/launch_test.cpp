@@ -239,20 +239,28 @@ TEST_F(Launch, AKilledComponentIsNamedAndNothingIsLeftBehind) {
   for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
 }
 
-// Ctrl-C: every process stops cleanly, the launcher says so and exits 130, nothing is left.
+// Ctrl-C at a terminal (SIGINT to the launcher's whole process group, as the terminal sends
+// it): every process stops cleanly, no component's stop is told as a failure, the launcher
+// names the run under way and how to continue, exits 130, and nothing is left.
 TEST_F(Launch, CtrlCStopsEveryProcessAndExits130) {
   const std::string out = dir + "/out-interrupted";
-  Child launcher({QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--mode", "none,ist,tvist,zv,zvd,mzv,ei"}, {},
-                 dir + "/interrupted.log");
+  // setsid: the launcher leads a process group of its own, as a shell's foreground job does.
+  Child launcher({"/usr/bin/setsid", QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--mode",
+                  "none,ist,tvist,zv,zvd,mzv,ei"},
+                 {}, dir + "/interrupted.log");
   ASSERT_TRUE(launcher.wait_for_log("run   1 ist", 120s)) << launcher.log();
   const auto children = children_of(launcher.pid());
   ASSERT_EQ(children.size(), 5u) << launcher.log();
-  launcher.signal(SIGINT);
+  ASSERT_EQ(::getpgid(launcher.pid()), launcher.pid()) << "setsid made no group of its own";
+  ::kill(-launcher.pid(), SIGINT);
   const auto code = launcher.wait_for(20s);
   ASSERT_TRUE(code.has_value()) << "the launcher did not end";
   EXPECT_EQ(*code, 130) << launcher.log();
-  EXPECT_NE(launcher.log().find("quell-launch: stopping every process (Interrupt)"), std::string::npos)
-      << launcher.log();
+  const std::string log = launcher.log();
+  const auto said = log.find("quell-launch: stopped by SIGINT in run ");
+  ASSERT_NE(said, std::string::npos) << log;
+  EXPECT_NE(log.find(" and learning.db are kept (--resume " + out + " continues)", said), std::string::npos) << log;
+  EXPECT_EQ(log.find("failed"), std::string::npos) << "a stop is no failure:\n" << log;
   for (pid_t c : children) EXPECT_NE(::kill(c, 0), 0) << "process " << c << " was left behind";
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/001-ist.csv")) << "completed runs are kept";
 }
@@ -277,8 +285,8 @@ TEST_F(Launch, SigtermStopsASingleProcessLaunchWith130AndResumeFinishesIt) {
   const auto code = launcher.wait_for(30s);
   ASSERT_TRUE(code.has_value()) << "the launcher did not end";
   EXPECT_EQ(*code, 130) << launcher.log();
-  EXPECT_NE(launcher.log().find("quell-launch: stopped by SIGTERM: completed runs and learning.db are kept (--resume"),
-            std::string::npos)
+  EXPECT_NE(launcher.log().find("quell-launch: stopped by SIGTERM in run "), std::string::npos) << launcher.log();
+  EXPECT_NE(launcher.log().find(" and learning.db are kept (--resume " + out + " continues)"), std::string::npos)
       << launcher.log();
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/002-list.csv")) << "completed runs are kept";
   EXPECT_FALSE(std::filesystem::exists(out + "/report.md")) << "no report of a stopped launch";
