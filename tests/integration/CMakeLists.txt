@@ -42,6 +42,13 @@ target_compile_definitions(report_test PRIVATE
 add_dependencies(report_test quell-launch)
 gtest_discover_tests(report_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
 
+# A full disk: the launch fails naming the cause, leaves no temporary file, and resumes bit-equal.
+add_test(NAME Faults.AFullDiskFailsCleanlyAndResumesBitEqualOnceFreed
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_check $<TARGET_FILE:quell-launch>
+                 ${CMAKE_CURRENT_BINARY_DIR}/test-output/disk-full)
+set_tests_properties(Faults.AFullDiskFailsCleanlyAndResumesBitEqualOnceFreed PROPERTIES LABELS integration TIMEOUT 300
+                     SKIP_RETURN_CODE 77)
+
 # Faults survived: kill -9 and resume, SIGSTOP, robots sharing a domain.
 add_executable(fault_test fault_test.cpp)
 target_link_libraries(fault_test PRIVATE quell_test_support nlohmann_json::nlohmann_json SQLite::SQLite3 quell_warnings)

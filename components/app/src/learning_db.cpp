@@ -33,6 +33,7 @@ std::string path_in(const std::string& dir) { return (std::filesystem::path(dir)
   if (code == SQLITE_BUSY || code == SQLITE_LOCKED)
     reason = "locked by another process (is a launch still running into this folder?)";
   if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) reason = "not a database, or corrupt (" + reason + ")";
+  if (code == SQLITE_FULL) reason = "No space left on device (" + reason + "): the runs stored so far are kept";
   throw LearningDbError(path + ": " + what + ": " + reason);
 }
 
@@ -228,9 +229,8 @@ LearningDb::~LearningDb() { sqlite3_close(db_); }
 void LearningDb::exec(const char* sql) {
   char* message = nullptr;
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string what = message ? message : "error";
-    sqlite3_free(message);
-    fail(db_, path_, std::string("cannot write (") + what + ")");
+    sqlite3_free(message);  // the same text as sqlite3_errmsg, which fail() gives
+    fail(db_, path_, "cannot write");
   }
 }
 
