@@ -3,24 +3,30 @@ launch's folder; each returns its file name, or None when the launch has nothing
 import math
 import os
 
-from outputs import AXES, added_delay_s, final_run, list_runs, norm_of, residual_curve, save, window_of
+from outputs import AXES, added_delay_s, final_run, list_runs, norm_of, residual_curve, save, shown_modes, window_of
 
-MODE_COLOURS = {"none": "#7f7f7f", "ist": "#1f77b4", "tvist": "#ff7f0e", "list": "#2ca02c", "mlist": "#d62728"}
+MODE_COLOURS = {"none": "#7f7f7f", "ist": "#1f77b4", "tvist": "#ff7f0e", "list": "#2ca02c", "mlist": "#d62728",
+                "given": "#8c564b"}
+
+
+def colour_of(plt, mode, k):
+    return MODE_COLOURS.get(mode, plt.get_cmap("tab10")((k + 4) % 10))
 
 
 def plot_compare(plt, out_dir, summary, dt, signals):
     """Figs. 8, 11, 13: each mode's residual vibration on one time axis."""
-    shown = [(m, final_run(summary, m)) for m in ("none", "ist", "tvist", "list", "mlist")]
-    shown = [(m, r) for m, r in shown if r is not None]
+    shown = [(m, final_run(summary, m)) for m in shown_modes(summary)]
     fig, axes = plt.subplots(len(shown), 1, sharex=True, sharey=True, figsize=(8, 1.9 * len(shown) + 0.6))
     if len(shown) == 1:
         axes = [axes]
-    for ax, (mode, run) in zip(axes, shown):
+    for k, (ax, (mode, run)) in enumerate(zip(axes, shown)):
         t, nu = signals(run)
         start, end = window_of(run)
-        ax.plot(t, norm_of(nu), color=MODE_COLOURS[mode], lw=0.8)
+        ax.plot(t, norm_of(nu), color=colour_of(plt, mode, k), lw=0.8)
         ax.axvspan(start, end, color="#000000", alpha=0.06, lw=0)
-        label = f"{mode.upper()} (final trial)" if mode in ("list", "mlist") else mode.upper()
+        label = f"{mode.upper()} (final trial)" if sum(r["mode"] == mode for r in summary["runs"]) > 1 else mode.upper()
+        if mode == summary["result"].get("best_fixed") and mode not in ("ist", "tvist"):
+            label += " (the best fixed shaper)"
         ax.set_title(f"{label}: M = {run['M']:.3f} m/s", fontsize=9, loc="left")
         ax.set_ylabel("|ν| [m/s²]")
     axes[-1].set_xlabel("t [s]   (shaded: residual window t_i … t_f)")
@@ -107,13 +113,13 @@ def plot_spectrum(plt, out_dir, summary, signals):
     freq = np.fft.rfftfreq(n, dt)
     amplitude = np.abs(np.fft.rfft(segment, n=n, axis=0)) * 2 / inside.sum()
     shown = freq <= 20
-    fig, ax = plt.subplots(figsize=(8, 4.2))
+    fig, ax = plt.subplots(figsize=(10.5, 4.4))
     for j, name in enumerate(("x", "y", "z")):
         ax.plot(freq[shown], amplitude[shown, j], lw=0.9, color=("#444444", "#888888", "#bbbbbb")[j],
                 label=f"baseline ν_{name}")
     # Each shaped mode's measured result beside the baseline's: the residual spectrum of its final
     # run (every sensor axis together), on the same scale.
-    shaped = [m for m in dict.fromkeys(r["mode"] for r in summary["runs"]) if m != "none"]
+    shaped = [m for m in shown_modes(summary) if m != "none"]
     if shaped:
         amp_0 = np.linalg.norm(amplitude, axis=1)
         ax.plot(freq[shown], amp_0[shown], lw=1.0, ls="--", color="#222222", label="baseline |ν| (x, y, z together)")
@@ -128,7 +134,7 @@ def plot_spectrum(plt, out_dir, summary, signals):
     ax.set_ylabel("residual amplitude [m/s²]")
     curves = ax.twinx()
     # The launch's own modes, in its order: a learned one (several trials) drawn solid, one run once dotted.
-    launched = list(dict.fromkeys(r["mode"] for r in summary["runs"] if r["mode"] not in ("none", "tvist")))
+    launched = [m for m in shown_modes(summary) if m not in ("none", "tvist")]
     styles = {m: "-" if sum(r["mode"] == m for r in summary["runs"]) > 1 else ":" for m in launched}
     for mode in styles:
         run = final_run(summary, mode)
@@ -157,9 +163,12 @@ def plot_spectrum(plt, out_dir, summary, signals):
     curves.set_ylim(0, 1.25)
     lines = ax.get_legend_handles_labels()
     more = curves.get_legend_handles_labels()
-    ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=6, loc="upper right", ncol=2)
-    ax.set_title("Residual spectrum of the baseline and of each mode's final run; shapers' residual-vibration\n"
-                 "curves (TVIST's T2 varies: none drawn)", fontsize=9)
+    # Beside the plot, not over the data, however many modes ran.
+    ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=6, loc="upper left", bbox_to_anchor=(1.09, 1.0),
+              borderaxespad=0)
+    tvist = " (TVIST's T2 varies: none drawn)" if final_run(summary, "tvist") else ""
+    ax.set_title("Residual spectrum of the baseline and of the compared modes' final runs; shapers' residual-\n"
+                 "vibration curves" + tvist, fontsize=9)
     fig.tight_layout()
     save(plt, fig, out_dir, "fig-spectrum.png")
     return "fig-spectrum.png"

@@ -1,7 +1,7 @@
 """report.md for one launch, and launches.md with fig-launches.png comparing several."""
 import os
 
-from outputs import AXES, final_run, load_summary, save, write_atomically
+from outputs import AXES, added_delay_s, final_run, finished, load_summary, save, unfinished_text, write_atomically
 
 
 def write_text(path, text):
@@ -10,6 +10,31 @@ def write_text(path, text):
             f.write(text)
 
     write_atomically(path, write)
+
+
+def decision_table(out_dir, summary):
+    """What to choose: each mode's final run (the baseline first) with its M, M over M_none, the
+    vibration it takes away, the delay its shaper adds and its trials; then the recommended
+    shaper and where shaper.toml holds it. The launch's own closing table, in Markdown."""
+    runs, result = summary["runs"], summary["result"]
+    M_none = runs[0]["M"]
+    lines = ["## Decision", "", "| mode | M [m/s] | × M_none | less vibration | added delay | trials |",
+             "|---|---|---|---|---|---|"]
+    for mode in dict.fromkeys(r["mode"] for r in runs):
+        run = final_run(summary, mode)
+        trials = sum(r["mode"] == mode for r in runs)
+        delay = added_delay_s(run)
+        less = "–" if mode == "none" else f"{100 * (1 - run['M'] / M_none):.1f} %"
+        delay_text = "varies" if delay is None else "–" if mode == "none" else f"{1e3 * delay:.0f} ms"
+        lines.append(f"| {mode} | {fmt(run['M'])} | {fmt(run['M'] / M_none, 3)} | {less} | {delay_text} | {trials} |")
+    best = result.get("recommended")
+    if best:
+        run = final_run(summary, best)
+        lines += ["", f"**Recommended: {best}**, {100 * (1 - run['M'] / M_none):.1f} % less vibration than none for "
+                      f"{1e3 * (added_delay_s(run) or 0):.0f} ms of added delay: its shaper is in "
+                      f"`{os.path.join(out_dir, 'shaper.toml')}` (one `[thetaN]` table of impulse amplitudes and times "
+                      "per axis, docs/architecture.md \"shaper.toml\")."]
+    return lines + [""]
 
 
 def fmt(value, digits=4):
@@ -25,24 +50,10 @@ def write_markdown(out_dir, summary, figures):
         f"Trajectory {c['trajectory']} ({c.get('trajectory_name', '')}), payload {c['payload_kg']:g} kg, seed {c['seed']}, "
         f"deployment {c['deployment']}, control period {1e3 * c['dt_s']:g} ms.",
         "",
-        "## Result",
-        "",
-        "| mode | M [m/s] | M / M_none |",
-        "|---|---|---|",
     ]
-    for key, label in (("M_none", "none"), ("M_ist", "IST"), ("M_tvist", "TVIST"), ("M_best_fixed", "best fixed"),
-                       ("M_list", "LIST"), ("M_mlist", "MLIST")):
-        value = result.get(key)
-        if value is None:
-            continue
-        ratio = value / M_none if M_none else None
-        extra = f" (after {result['list_trials']} trials)" if key == "M_list" else ""
-        if key == "M_best_fixed":
-            extra = f" ({result['best_fixed']})"
-        if key == "M_mlist":
-            extra = (f" (after {result['mlist_trials']} trials, {1e3 * (result.get('mlist_duration_s') or 0):.0f} ms of "
-                     f"delay, settled {result.get('mlist_settling_s') or 0:.2f} s after t_i)")
-        lines.append(f"| {label}{extra} | {fmt(value)} | {fmt(ratio, 3)} |")
+    if not finished(summary):
+        lines += [unfinished_text(summary, out_dir), ""]
+    lines += decision_table(out_dir, summary)
     lines += ["", "## Identified from the unshaped run", "", "| axis | f [Hz] | f_n [Hz] | ζ |", "|---|---|---|---|"]
     for axis, mode_id in zip(AXES, summary["identified"]):
         if mode_id:
@@ -58,11 +69,12 @@ def write_markdown(out_dir, summary, figures):
             if s["type"] == "none":
                 continue
             text = f"{axis} {s['type']}"
-            if s["type"] == "mlist":
+            if s["type"] == "mlist" or len(s["A"]) > 2:
                 text += f" {len(s['A'])} impulses over {1e3 * s['T'][-1]:.1f} ms"
-                if i == next(j for j, a in enumerate(AXES) if run["shaper"][a]["type"] == "mlist") and run.get("mlist"):
+                if s["type"] == "mlist" and run.get("mlist") and \
+                        i == next(j for j, a in enumerate(AXES) if run["shaper"][a]["type"] == "mlist"):
                     text += f", {run['mlist']['step']}, predicted M {run['mlist']['predicted_M']:.4f}"
-            elif len(s["A"]) >= 2 and len(s["T"]) >= 2:
+            elif len(s["A"]) == 2 and len(s["T"]) == 2:
                 text += f" {s['A'][0]:.3f}, {1e3 * s['T'][1]:.1f}"
             if run.get("rule"):
                 text += f", {run['rule'][i]}"

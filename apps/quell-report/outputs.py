@@ -29,6 +29,33 @@ def load_summary(out_dir):
     return summary
 
 
+# What every figure of an unfinished launch carries (main.draw sets it per folder).
+stamp = None
+
+
+def shown_modes(summary):
+    """The modes a comparison draws, in the launch's order: the baseline, IST and TVIST, the
+    best fixed shaper, the user's (given) and every learned one (several trials); not every
+    fixed shaper a launch ran, which the decision table lists."""
+    counts = {}
+    for r in summary["runs"]:
+        counts[r["mode"]] = counts.get(r["mode"], 0) + 1
+    best_fixed = summary["result"].get("best_fixed")
+    keep = {"none", "ist", "tvist", "given", "list", "mlist", best_fixed}
+    return [m for m in counts if m in keep or counts[m] > 1]
+
+
+def finished(summary):
+    """Every run of the launch is in (summary.json of an older Quell, without the key: taken as
+    finished, as it was drawn only then)."""
+    return summary["result"].get("finished", True)
+
+
+def unfinished_text(summary, out_dir):
+    return (f"**Unfinished launch**: {len(summary['runs'])} runs so far, the rest not run (stopped or failed); "
+            f"`quell-launch --resume {out_dir}` continues it.")
+
+
 def csv_path(out_dir, run):
     return os.path.join(out_dir, "runs", f"{run['index']:03d}-{run['mode']}.csv")
 
@@ -121,7 +148,9 @@ def write_atomically(path, write):
 
 
 def save(plt, fig, out_dir, name):
-    """A figure into out_dir/name, whole or not at all."""
+    """A figure into out_dir/name, whole or not at all; an unfinished launch's says so."""
+    if stamp:
+        fig.text(0.5, 0.005, stamp, ha="center", va="bottom", fontsize=8, color="#b00000")
     try:
         write_atomically(os.path.join(out_dir, name), lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
     finally:

@@ -76,7 +76,16 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
     EXPECT_GE(h, 300u) << figure;
     EXPECT_NE(md.find(std::string("](") + figure + ")"), std::string::npos) << "report.md embeds " << figure;
   }
-  // The result table and every run's M as summary.json has them.
+  // The decision table first, with the recommended shaper and its file; every mode's M and
+  // every run's M as summary.json has them.
+  const auto decision = md.find("## Decision"), identified = md.find("## Identified");
+  ASSERT_NE(decision, std::string::npos) << md;
+  EXPECT_LT(decision, identified) << md;
+  EXPECT_NE(md.find("**Recommended: " + summary["result"]["recommended"].get<std::string>() + "**"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("`" + out + "/shaper.toml`"), std::string::npos) << md;
+  EXPECT_TRUE(summary["result"]["finished"].get<bool>());
+  EXPECT_EQ(md.find("Unfinished"), std::string::npos) << md;
   for (const char* key : {"M_none", "M_ist", "M_tvist", "M_list", "M_mlist", "M_best_fixed"})
     EXPECT_NE(md.find("| " + format(summary["result"][key].get<double>()) + " |"), std::string::npos) << key << "\n"
                                                                                                       << md;
@@ -104,6 +113,18 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
   ASSERT_EQ(code, 0) << log;
   for (const char* figure : kFigures) EXPECT_GE(png_size(out + "/" + figure).first, 600u) << figure;
   EXPECT_EQ(read_file(out + "/report.md"), md) << "the same outputs give the same report";
+
+  // An unfinished launch's report says so, with how to continue it.
+  auto unfinished = summary;
+  unfinished["result"]["finished"] = false;
+  std::ofstream(out + "/summary.json") << unfinished.dump(2);
+  const auto [code_u, log_u] = report({out}, "unfinished");
+  ASSERT_EQ(code_u, 0) << log_u;
+  EXPECT_NE(read_file(out + "/report.md")
+                .find("**Unfinished launch**: " + std::to_string(summary["runs"].size()) + " runs so far"),
+            std::string::npos);
+  EXPECT_NE(read_file(out + "/report.md").find("`quell-launch --resume " + out + "` continues it"), std::string::npos);
+  std::ofstream(out + "/summary.json") << summary.dump(2);
 
   // A Ctrl-C while it draws: one line, exit 130, no traceback; the figures drawn are kept.
   std::filesystem::remove(out + "/fig-compare.png");

@@ -59,11 +59,12 @@ std::vector<RunRecord> run_launch(const LaunchConfig& config, Campaign& campaign
     // Not clear(): that keeps the buffer, 24 B per tick of every run for the whole launch.
     std::vector<Vector3>().swap(r.samples);
     runs.push_back(std::move(r));
-    write_summary(config.out_dir, config.campaign, campaign, runs);
+    write_summary(config.out_dir, config.campaign, campaign, runs, false);
     if (published) published(runs.back());
   }
   db.finish();
-  print_table(runs, campaign);
+  write_summary(config.out_dir, config.campaign, campaign, runs, true);
+  print_table(runs, campaign, config.out_dir);
   return runs;
 }
 

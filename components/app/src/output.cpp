@@ -234,7 +234,7 @@ void write_summary_json(std::ostream& out, const nlohmann::json& config, const n
 }
 
 void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign,
-                   const std::vector<RunRecord>& runs) {
+                   const std::vector<RunRecord>& runs, bool finished) {
   using nlohmann::json;
   const json config = {{"version", version()},
                        {"commit", commit()},
@@ -259,6 +259,7 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
   const std::optional<shaper::ShaperFile> best = best_shaper(runs);
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   const json result = {
+      {"finished", finished},
       {"M_none", opt(res.M_none)},
       {"M_ist", opt(res.M_ist)},
       {"M_tvist", opt(res.M_tvist)},
@@ -304,7 +305,7 @@ void print_run(const RunRecord& r) {
   std::fflush(stdout);
 }
 
-void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
+void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign, const std::string& out_dir) {
   std::printf("\nidentified from the baseline:");
   for (int i = 0; i < 3; ++i) {
     const auto& m = campaign.identified()[i];
@@ -313,36 +314,51 @@ void print_table(const std::vector<RunRecord>& runs, const Campaign& campaign) {
   if (const auto& upper = campaign.elbow_upper_mode()) {
     std::printf("  (theta3's upper mode %.3f Hz, %.0f %% as high)", upper->frequency_hz, 100 * upper->relative);
   }
-  std::printf("\n\n%-10s %10s %10s\n", "mode", "M [m/s]", "M / M_none");
-  const auto learns = [](const std::string& mode) {
-    const ModeInfo* m = find_mode(mode);
-    return m != nullptr && m->learns();
-  };
-  for (const auto& r : runs) {
-    if (learns(r.mode)) continue;  // the learners: their final trials, below
-    std::printf("%-10s %10.4f %10.3f\n", r.mode.c_str(), r.M, r.M / runs.front().M);
+  std::printf("\n\n");
+  print_decision(runs, out_dir);
+}
+
+std::optional<double> added_delay_s(const RunRecord& r) {
+  double last = 0;
+  for (const auto& axis : r.shaper) {
+    if (axis.type == ShaperType::kTvist) return std::nullopt;  // its second impulse moves along the move
+    if (!axis.impulses.empty()) last = std::max(last, axis.impulses.back().time_s);
   }
+  return last;
+}
+
+void print_decision(const std::vector<RunRecord>& runs, const std::string& out_dir) {
+  if (runs.empty()) return;
+  const double M_none = runs.front().M;
   const CampaignResult res = result_of(runs);
-  if (res.M_list) {
-    std::printf("%-10s %10.4f %10.3f   after %u trials", "list", *res.M_list, *res.M_list / runs.front().M,
-                res.list_trials);
-    if (res.M_tvist) std::printf(", %.2f x TVIST", *res.M_list / *res.M_tvist);
-    std::printf("\n");
-  }
-  if (res.M_mlist) {
-    std::printf(
-        "%-10s %10.4f %10.3f   after %u trials (within 10 %% after %u), %.0f ms of delay, settled %.2f s after t_i",
-        "mlist", *res.M_mlist, *res.M_mlist / runs.front().M, res.mlist_trials, res.mlist_trials_to_10pct.value_or(0),
-        1e3 * res.mlist_duration_s.value_or(0), res.mlist_settling_s.value_or(0));
-    if (res.M_best_fixed)
-      std::printf(", %.2f x the best fixed (%s)", *res.M_mlist / *res.M_best_fixed, res.best_fixed->c_str());
-    std::printf("\n");
-  }
-  // Any other learning mode of the table: its final trial.
-  for (const RunRecord* r : final_runs(runs)) {
-    if (!learns(r->mode) || r->mode == "list" || r->mode == "mlist") continue;
+  std::printf("%-10s %8s %9s %15s %12s %7s\n", "mode", "M [m/s]", "x M_none", "less vibration", "added delay",
+              "trials");
+  std::vector<const RunRecord*> rows{&runs.front()};
+  for (const RunRecord* r : final_runs(runs)) rows.push_back(r);
+  for (const RunRecord* r : rows) {
     const auto trials = std::count_if(runs.begin(), runs.end(), [&](const RunRecord& x) { return x.mode == r->mode; });
-    std::printf("%-10s %10.4f %10.3f   after %td trials\n", r->mode.c_str(), r->M, r->M / runs.front().M, trials);
+    char less[24] = "-", delay[24] = "-";
+    if (r != &runs.front()) std::snprintf(less, sizeof less, "%.1f %%", 100 * (1 - r->M / M_none));
+    if (const auto d = added_delay_s(*r)) {
+      if (r != &runs.front()) std::snprintf(delay, sizeof delay, "%.0f ms", 1e3 * *d);
+    } else {
+      std::snprintf(delay, sizeof delay, "varies");
+    }
+    std::printf("%-10s %8.4f %9.3f %15s %12s %7td", r->mode.c_str(), r->M, r->M / M_none, less, delay, trials);
+    if (r->mode == "list" && res.M_tvist) std::printf("   %.2f x TVIST", r->M / *res.M_tvist);
+    if (r->mode == "mlist") {
+      std::printf("   within 10 %% of its final M after %u, settled %.2f s after t_i",
+                  res.mlist_trials_to_10pct.value_or(0), res.mlist_settling_s.value_or(0));
+      if (res.M_best_fixed)
+        std::printf(", %.2f x the best fixed (%s)", r->M / *res.M_best_fixed, res.best_fixed->c_str());
+    }
+    std::printf("\n");
+  }
+  if (const auto best = best_shaper(runs)) {
+    const auto r = std::find_if(rows.begin(), rows.end(), [&](const RunRecord* x) { return x->mode == best->mode; });
+    std::printf("\nrecommended: %s, %.1f %% less vibration than none for %.0f ms of added delay: %s\n",
+                best->mode.c_str(), 100 * (1 - best->M_m_s.value_or(0) / M_none), 1e3 * added_delay_s(**r).value_or(0),
+                (std::filesystem::path(out_dir) / "shaper.toml").c_str());
   }
   std::fflush(stdout);
 }

@@ -39,12 +39,21 @@ campaign::RunRecord run_from_json(const nlohmann::json& json);  // throws nlohma
 void write_summary_json(std::ostream& out, const nlohmann::json& config, const nlohmann::json& identified,
                         const nlohmann::json& result, const std::vector<campaign::RunRecord>& runs);
 // Writes DIR/summary.json, and DIR/shaper.toml once there is a best shaper (each atomically: a
-// temporary file renamed into place).
+// temporary file renamed into place). `finished`: every run of the launch is in (result.finished).
 void write_summary(const std::string& dir, const campaign::CampaignConfig& config, const campaign::Campaign& campaign,
-                   const std::vector<campaign::RunRecord>& runs);
-// The line printed per run, and the final table (stdout).
+                   const std::vector<campaign::RunRecord>& runs, bool finished);
+// The line printed per run, and the final table (stdout): the modes identified, then the
+// decision table.
 void print_run(const campaign::RunRecord& run);
-void print_table(const std::vector<campaign::RunRecord>& runs, const campaign::Campaign& campaign);
+void print_table(const std::vector<campaign::RunRecord>& runs, const campaign::Campaign& campaign,
+                 const std::string& out_dir);
+// The decision table: each mode's final run (the baseline first) with its M, M over M_none,
+// the vibration it takes away, the delay its shaper adds and its trials; then the recommended
+// shaper and where shaper.toml holds it.
+void print_decision(const std::vector<campaign::RunRecord>& runs, const std::string& out_dir);
+// The delay a run's shaper adds to the move: its latest impulse over the axes (nullopt for
+// TVIST, whose second impulse's time varies along the move).
+std::optional<double> added_delay_s(const campaign::RunRecord& run);
 
 // A run's CSV text: header t,ax,ay,az, one row per raw sample [m/s²], each value exact.
 std::string run_csv(const std::vector<campaign::Vector3>& samples, double dt_s);
