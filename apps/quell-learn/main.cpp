@@ -147,6 +147,27 @@ nlohmann::json answer_json(const quell::app::OfflineStep& step, const std::strin
           {"file", file}};
 }
 
+// The answer in words on stderr (the JSON on stdout is for programs): where the learning is and
+// what to do next.
+void say_next_step(const quell::app::OfflineStep& step, const std::string& state, const std::string& file) {
+  const double ratio = step.M_none > 0 ? step.last.M / step.M_none : 1.0;
+  std::fprintf(stderr, "quell-learn: recording %u (%s) taken: M %.4f m/s, %.3f x the first, unshaped one\n",
+               step.recordings - 1, step.recordings == 1 ? "unshaped" : step.mode.c_str(), step.last.M, ratio);
+  const char* axes = step.machine ? "theta1..theta3: the sensor's x, y, z axes" : "theta1..theta3: the robot's joints";
+  if (step.finished) {
+    std::fprintf(stderr,
+                 "quell-learn: finished after %u recordings: the final shaper is in %s (%s); apply it in the "
+                 "controller for this move\n",
+                 step.recordings, file.c_str(), axes);
+    return;
+  }
+  std::fprintf(stderr,
+               "quell-learn: next (recording %u, at most %lld more): apply %s in the controller (%s), "
+               "record the same move, then\n  quell-learn --state %s --recording NEW.csv --applied %s\n",
+               step.recordings, static_cast<long long>(step.trials + 1 - step.recordings), file.c_str(), axes,
+               state.c_str(), file.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,6 +210,8 @@ int main(int argc, char** argv) {
         (std::filesystem::path(state) / (step.finished ? "shaper.toml" : "next-shaper.toml")).string();
     write_shaper(file, step.shaper);
     std::cout << answer_json(step, file).dump(2) << "\n";
+    std::cout.flush();
+    say_next_step(step, state, file);
     return quell::kExitOk;
   } catch (const std::invalid_argument& e) {
     forget_folder();

@@ -85,7 +85,15 @@ TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
       const auto a = learn(args, mode + std::to_string(k));
       ASSERT_EQ(a.code, 0) << a.log;
       EXPECT_EQ(a.json["last"]["M"], runs[k]["M"]) << mode << " recording " << k;
+      // In words on stderr: the recording taken, and what to do next (or that it is done).
+      EXPECT_NE(a.log.find("quell-learn: recording " + std::to_string(k) + " ("), std::string::npos) << a.log;
       if (k + 1 == runs.size()) {
+        EXPECT_NE(a.log.find("quell-learn: finished after " + std::to_string(k + 1) +
+                             " recordings: the final shaper is "
+                             "in " +
+                             state + "/shaper.toml"),
+                  std::string::npos)
+            << a.log;
         EXPECT_TRUE(a.json["finished"]) << a.log;
         for (const char* axis : {"theta1", "theta2", "theta3"}) {
           EXPECT_EQ(a.json["final"][axis]["A"], runs[k]["shaper"][axis]["A"]) << mode << " final " << axis;
@@ -94,6 +102,12 @@ TEST_F(Learn, ALaunchsRecordingsFedOneAtATimeGiveItsShapersExactly) {
         break;
       }
       ASSERT_FALSE(a.json["finished"]) << mode << " finished early at " << k << ": " << a.log;
+      EXPECT_NE(a.log.find("quell-learn: next (recording " + std::to_string(k + 1) + ", at most "), std::string::npos)
+          << a.log;
+      EXPECT_NE(a.log.find("  quell-learn --state " + state + " --recording NEW.csv --applied " + state +
+                           "/next-shaper.toml"),
+                std::string::npos)
+          << a.log;
       for (const char* axis : {"theta1", "theta2", "theta3"}) {
         EXPECT_EQ(a.json["next"][axis]["A"], runs[k + 1]["shaper"][axis]["A"]) << mode << " trial " << k + 1 << axis;
         EXPECT_EQ(a.json["next"][axis]["T"], runs[k + 1]["shaper"][axis]["T"]) << mode << " trial " << k + 1 << axis;

@@ -432,6 +432,9 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   out.M_none = replayed.seen.front().M;
   out.identified = campaign.identified();
   out.finished = !replayed.next;
+  out.mode = state.mode;
+  out.trials = state.trials;
+  out.machine = state.motion_end_s.has_value();
   if (replayed.next) {
     for (int i = 0; i < 3; ++i) out.shaper.axes[i] = impulses_of(replayed.next->shapers[i]);
     out.shaper.mode = state.mode;

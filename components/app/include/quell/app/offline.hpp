@@ -85,6 +85,9 @@ struct OfflineStep {
   std::array<std::optional<campaign::IdentifiedMode>, 3> identified;
   bool finished = false;      // the recording was the final trial's: nothing more to record
   shaper::ShaperFile shaper;  // the shaper to record with next, or (finished) the final one
+  std::string mode;           // the state's: list or mlist
+  int64_t trials = 0;         // its budget of shaped recordings (the first, unshaped, not counted)
+  bool machine = false;       // a machine of the user's (--motion-end): the axes are the sensor's x, y, z
 };
 
 // One step in `state_dir` (created on the first call). A refused recording or request (a
