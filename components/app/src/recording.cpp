@@ -1,6 +1,7 @@
 // quell-learn's recordings: the CSV a logger or a spreadsheet writes, read and checked
 // (quell/app/offline.hpp). Apart from the learning step so that its fuzzer instruments only
 // the reader.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -37,7 +38,8 @@ std::vector<std::string_view> csv_fields(std::string_view line) {
 
 // The rows after the header: each four finite numbers t,ax,ay,az within an accelerometer's
 // range (blank lines skipped). `t` and `rows` (each sample's line in the file) beside the samples.
-void read_rows(std::istream& in, const std::string& path, Recording& r, std::vector<double>& t,
+// `scale` turns the file's unit into m/s² (Klipper's mm/s²: 1e-3).
+void read_rows(std::istream& in, const std::string& path, double scale, Recording& r, std::vector<double>& t,
                std::vector<std::size_t>& rows) {
   std::string line;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
@@ -53,6 +55,7 @@ void read_rows(std::istream& in, const std::string& path, Recording& r, std::vec
       if (fields.size() != 4 || field.empty() || ec != std::errc() || next != field.data() + field.size())
         throw ConfigError(row_of(path, number) + ": a row is four numbers t,ax,ay,az, got '" + line + "'");
       if (!std::isfinite(v[c])) throw ConfigError(row_of(path, number) + ": a value that is not finite");
+      if (c > 0) v[c] *= scale;
       if (c > 0 && std::abs(v[c]) > limits::kMaxAcceleration_m_s2) {
         char b[160];
         std::snprintf(b, sizeof b,
@@ -102,6 +105,49 @@ void check_sampling(const std::string& path, const std::vector<double>& t, const
   }
 }
 
+// Klipper's raw accelerometer file (`#time,accel_x,accel_y,accel_z`, mm/s²): its times are the
+// MCU's estimates, uneven by a few per cent, so the samples are taken onto an even grid at the
+// file's rate rounded to a whole hertz (linear interpolation between the two neighbours, far
+// above the 2-30 Hz band that is measured); recordings of one state then share one period. A gap
+// (a step above three mean periods: samples lost) is refused rather than bridged.
+void resample_evenly(const std::string& path, const std::vector<double>& t, std::vector<std::size_t>& rows,
+                     Recording& r) {
+  for (std::size_t n = 1; n < t.size(); ++n) {
+    if (!(t[n] > t[n - 1])) throw ConfigError(row_of(path, rows[n]) + ": time must increase from one row to the next");
+  }
+  const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  for (std::size_t n = 1; n < t.size(); ++n) {
+    if (t[n] - t[n - 1] > 3 * mean) {
+      char b[200];
+      std::snprintf(b, sizeof b, ": a gap of %.6g s (the mean period is %.6g s): the sensor lost samples; record again",
+                    t[n] - t[n - 1], mean);
+      throw ConfigError(row_of(path, rows[n]) + b);
+    }
+  }
+  const double rate_Hz = std::round(1 / mean);
+  if (!(rate_Hz >= kMinRecordingRate_Hz && rate_Hz <= kMaxRecordingRate_Hz)) {
+    char b[160];
+    std::snprintf(b, sizeof b, ": sampled at %.4g Hz; quell-learn needs %.0f to %.0f Hz", 1 / mean,
+                  kMinRecordingRate_Hz, kMaxRecordingRate_Hz);
+    throw ConfigError(path + b);
+  }
+  const auto count = static_cast<std::size_t>(std::floor((t.back() - t.front()) * rate_Hz + 1e-9)) + 1;
+  std::vector<campaign::Vector3> even(count);
+  std::vector<std::size_t> even_rows(count);
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double tk = t.front() + static_cast<double>(k) / rate_Hz;
+    while (j + 2 < t.size() && t[j + 1] <= tk) ++j;
+    const double w = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
+    even[k] = (1 - w) * r.samples[j] + w * r.samples[j + 1];
+    even_rows[k] = rows[j];
+  }
+  r.samples = std::move(even);
+  rows = std::move(even_rows);
+  r.dt_s = 1 / rate_Hz;
+  r.t0_s = t.front();
+}
+
 // No axis held at its extreme, far from its mean, for kClippedRun samples and kClippedTime_s:
 // a sensor on its rail.
 void check_clipping(const std::string& path, const Recording& r, const std::vector<std::size_t>& rows) {
@@ -138,17 +184,26 @@ Recording read_recording(const std::string& path) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a spreadsheet's UTF-8 byte order mark
   const auto header = csv_fields(line);
-  if (header != std::vector<std::string_view>{"t", "ax", "ay", "az"})
-    throw ConfigError(path + ":1: the header must be t,ax,ay,az, got '" + line + "'");
+  const bool klipper = header == std::vector<std::string_view>{"#time", "accel_x", "accel_y", "accel_z"};
+  if (!klipper && header != std::vector<std::string_view>{"t", "ax", "ay", "az"}) {
+    throw ConfigError(path +
+                      ":1: the header must be t,ax,ay,az (s, m/s²) or Klipper's #time,accel_x,accel_y,accel_z "
+                      "(s, mm/s²), got '" +
+                      line + "'");
+  }
   std::vector<double> t;
   std::vector<std::size_t> rows;
   Recording r;
-  read_rows(in, path, r, t, rows);
+  read_rows(in, path, klipper ? 1e-3 : 1.0, r, t, rows);
   if (r.samples.size() < kMinSamples) {
     throw ConfigError(path + ": " + std::to_string(r.samples.size()) + " samples; a recording has " +
                       std::to_string(kMinSamples) + " at least");
   }
-  check_sampling(path, t, rows, r);
+  if (klipper) {
+    resample_evenly(path, t, rows, r);
+  } else {
+    check_sampling(path, t, rows, r);
+  }
   check_clipping(path, r, rows);
   return r;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,23 +28,50 @@ constexpr double kMotionEnd = 1.0, kRecord = 3.0;
 
 // A linear machine: each impulse of the command's shaper starts a copy of the move's ringing,
 // a 4 Hz mode on the sensor's x axis and a 9 Hz one on y (each axis its own, as a gantry's).
+// The machine's acceleration at time t of the recording (m/s²).
+std::array<double, 3> machine_at(double time_s, const shaper::ShaperFile& shaper) {
+  std::array<double, 3> a{0, 0, 9.80665};
+  for (int axis = 0; axis < 2; ++axis) {
+    const double f = axis == 0 ? 4.0 : 9.0, zeta = axis == 0 ? 0.03 : 0.05, w = 2 * std::numbers::pi * f;
+    for (const auto& impulse : shaper.axes[axis]) {
+      const double t = time_s - kMotionEnd - impulse.time_s;
+      if (t >= 0) a[axis] += impulse.amplitude * std::exp(-zeta * w * t) * std::sin(w * std::sqrt(1 - zeta * zeta) * t);
+    }
+  }
+  return a;
+}
+
 std::string record(const std::string& path, double rate_hz, const shaper::ShaperFile& shaper) {
   std::ofstream out(path);
   out << "t,ax,ay,az\n";
   const double dt = 1 / rate_hz;
   const auto n = static_cast<int>(kRecord * rate_hz) + 1;
   for (int k = 0; k < n; ++k) {
-    double a[3] = {0, 0, 9.80665};
-    for (int axis = 0; axis < 2; ++axis) {
-      const double f = axis == 0 ? 4.0 : 9.0, zeta = axis == 0 ? 0.03 : 0.05, w = 2 * std::numbers::pi * f;
-      for (const auto& impulse : shaper.axes[axis]) {
-        const double t = k * dt - kMotionEnd - impulse.time_s;
-        if (t >= 0)
-          a[axis] += impulse.amplitude * std::exp(-zeta * w * t) * std::sin(w * std::sqrt(1 - zeta * zeta) * t);
-      }
-    }
+    const auto a = machine_at(k * dt, shaper);
     char line[128];
     std::snprintf(line, sizeof line, "%.6f,%.17g,%.17g,%.17g\n", k * dt, a[0], a[1], a[2]);
+    out << line;
+  }
+  return path;
+}
+
+// The same move as Klipper's raw accelerometer file writes it: #time,accel_x,accel_y,accel_z,
+// mm/s² to six decimals, its clock's time (here from 1234.5 s) at about 3200 Hz, each sample's
+// time off its even place by up to a fifth of a period; a gap of 20 ms where asked.
+constexpr double kKlipperStart = 1234.5;
+std::string record_klipper(const std::string& path, const shaper::ShaperFile& shaper, bool gap = false) {
+  std::ofstream out(path);
+  out << "#time,accel_x,accel_y,accel_z\n";
+  const double rate_hz = 3199.7;
+  uint32_t lcg = 12345;
+  for (int k = 0; k < static_cast<int>(kRecord * rate_hz); ++k) {
+    lcg = lcg * 1664525u + 1013904223u;
+    const double jitter = (static_cast<double>(lcg >> 8) / (1u << 24) - 0.5) * 0.4 / rate_hz;
+    const double t = k / rate_hz + (k > 0 ? jitter : 0.0);
+    if (gap && t > 2.0 && t < 2.02) continue;
+    const auto a = machine_at(t, shaper);
+    char line[128];
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f\n", kKlipperStart + t, 1e3 * a[0], 1e3 * a[1], 1e3 * a[2]);
     out << line;
   }
   return path;
@@ -173,6 +201,51 @@ TEST(Offline, ARecordingIsReadAsLoggersWriteItAndAMalformedRowIsRefusedByRow) {
     ADD_FAILURE() << "a 1 THz recording was taken";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("is t in seconds?"), std::string::npos) << e.what();
+  }
+}
+
+// Klipper's raw accelerometer file is read as it is (mm/s², uneven times resampled onto an even
+// 3200 Hz grid): its baseline measures as the plain recording's, MLIST learns the machine from
+// such files alone, and a gap of lost samples is refused by row.
+TEST(Offline, AKlipperAccelerometerFileIsReadAsItIs) {
+  const std::string state = test::test_dir() + "/state-klipper";
+  std::filesystem::remove_all(state);
+  const Recording klipper = read_recording(record_klipper(state + "-0.csv", unshaped()));
+  EXPECT_DOUBLE_EQ(klipper.dt_s, 1.0 / 3200);
+  EXPECT_DOUBLE_EQ(klipper.t0_s, kKlipperStart);
+  EXPECT_NEAR(klipper.samples[0][2], 9.80665, 1e-6) << "mm/s² read as m/s²";
+
+  OfflineRequest req;
+  req.mode = "mlist";
+  req.trials = 4;
+  req.motion_end_s = kKlipperStart + kMotionEnd;
+  req.recording = state + "-0.csv";
+  auto step = learn_step(state, req, QUELL_DEFAULT_CONFIG);
+  ASSERT_TRUE(step.identified[0] && step.identified[1]) << "both sensor axes ring";
+  EXPECT_NEAR(step.identified[0]->natural_hz, 4.0, 0.1);
+  EXPECT_NEAR(step.identified[1]->natural_hz, 9.0, 0.2);
+  const std::string plain_state = state + "-plain";
+  std::filesystem::remove_all(plain_state);
+  OfflineRequest plain = req;
+  plain.motion_end_s = kMotionEnd;
+  plain.recording = record(plain_state + "-0.csv", 3200, unshaped());
+  EXPECT_NEAR(step.last.M, learn_step(plain_state, plain, QUELL_DEFAULT_CONFIG).last.M, 0.01 * step.last.M);
+  for (int k = 1; !step.finished && k <= 4; ++k) {
+    const std::string applied = state + "-applied.toml";
+    std::ofstream(applied) << shaper::shaper_file_text(step.shaper);
+    OfflineRequest next;
+    next.recording = record_klipper(state + "-" + std::to_string(k) + ".csv", step.shaper);
+    next.applied = applied;
+    step = learn_step(state, next, QUELL_DEFAULT_CONFIG);
+  }
+  EXPECT_TRUE(step.finished);
+  EXPECT_LT(step.last.M / step.M_none, 0.1);
+
+  try {
+    (void)read_recording(record_klipper(state + "-gap.csv", unshaped(), true));
+    ADD_FAILURE() << "a gap was bridged";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the sensor lost samples; record again"), std::string::npos) << e.what();
   }
 }
 

@@ -33,6 +33,9 @@ inline constexpr double kMinRecordingRate_Hz = 200, kMaxRecordingRate_Hz = 1e6;
 // increase evenly (a gap, a jitter above 1 % of the period), a rate outside kMinRecordingRate_Hz
 // to kMaxRecordingRate_Hz, fewer than 100 samples, and a clipped sensor (an axis held at its
 // record's extreme, 1 m/s² or more from its mean, for 8 samples and 20 ms at least).
+// Klipper's raw accelerometer file (header `#time,accel_x,accel_y,accel_z`, mm/s², uneven MCU
+// times) is read too: scaled to m/s² and taken onto an even grid at its rate rounded to a whole
+// hertz (a gap of more than three periods refused).
 Recording read_recording(const std::string& path);
 
 // quell-learn's flags that configure a state (its first recording's call): the state's own,
