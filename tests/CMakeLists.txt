@@ -30,6 +30,14 @@ set_tests_properties(Rooms.TheCampaignCoreWall_db PROPERTIES LABELS unit
 set_tests_properties(Rooms.TheCampaignCoreWall_io PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must do no file I/O")
 set_tests_properties(Rooms.TheCampaignCoreWall_clean PROPERTIES LABELS unit)
 
+# docs/your-machine.md's worked example, as a user runs it: the loop of quell-learn and moves of
+# the robot until it answers finished.
+add_test(NAME Docs.TheWorkedExampleOfYourMachineRuns
+         COMMAND ${PROJECT_SOURCE_DIR}/deploy/learn-example ${CMAKE_CURRENT_BINARY_DIR}/learn-example 3)
+set_tests_properties(Docs.TheWorkedExampleOfYourMachineRuns PROPERTIES LABELS integration TIMEOUT 300
+                     ENVIRONMENT "QUELL_BUILD=${PROJECT_BINARY_DIR}"
+                     PASS_REGULAR_EXPRESSION "quell-learn: finished after 4 recordings: the final shaper is in [^\n]*/state/shaper.toml")
+
 # The set-up's package step against an archive that fails (stand-ins for apt, nothing fetched).
 add_test(NAME SetUp.AFailedPackageFetchIsTriedAgainThenNamesTheCommandToRerun
          COMMAND ${PROJECT_SOURCE_DIR}/tests/install/ensure-packages-check ${CMAKE_CURRENT_BINARY_DIR}/ensure-packages-check)
