@@ -34,8 +34,14 @@ set_tests_properties(Rooms.TheCampaignCoreWall_clean PROPERTIES LABELS unit)
 # the robot until it answers finished.
 add_test(NAME Docs.TheWorkedExampleOfYourMachineRuns
          COMMAND ${PROJECT_SOURCE_DIR}/deploy/learn-example ${CMAKE_CURRENT_BINARY_DIR}/learn-example 3)
+# ... and the report draws its state (the state's summary.json and recordings, as a launch's).
+add_test(NAME Docs.TheWorkedExamplesStateIsDrawnByTheReport
+         COMMAND ${PROJECT_BINARY_DIR}/deploy/quell-report ${CMAKE_CURRENT_BINARY_DIR}/learn-example/state)
+set_tests_properties(Docs.TheWorkedExamplesStateIsDrawnByTheReport PROPERTIES LABELS integration TIMEOUT 300
+                     FIXTURES_REQUIRED learn_example
+                     PASS_REGULAR_EXPRESSION "report: [^\n]*/learn-example/state/report.md \\(fig-compare.png")
 set_tests_properties(Docs.TheWorkedExampleOfYourMachineRuns PROPERTIES LABELS integration TIMEOUT 300
-                     ENVIRONMENT "QUELL_BUILD=${PROJECT_BINARY_DIR}"
+                     FIXTURES_SETUP learn_example ENVIRONMENT "QUELL_BUILD=${PROJECT_BINARY_DIR}"
                      PASS_REGULAR_EXPRESSION "quell-learn: finished after 4 recordings: the final shaper is in [^\n]*/state/shaper.toml")
 
 # The set-up's package step against an archive that fails (stand-ins for apt, nothing fetched).

@@ -39,7 +39,7 @@ from figures import (plot_compare, plot_delay, plot_list_parameters, plot_list_t
                      plot_mlist_shapers, plot_spectrum, plot_window)
 from markdown import compare_launches, write_markdown
 import outputs
-from outputs import BadOutput, csv_path, finished, load_samples, load_summary, residual_vibration
+from outputs import BadOutput, csv_path, finished, is_state, load_samples, load_summary, residual_vibration
 
 # Run as quell-report (installed) or deploy/report (the repository), each a launcher that names it.
 NAME = os.environ.get("QUELL_REPORT_NAME", "quell-report")
@@ -50,8 +50,9 @@ USAGE = (f"usage: {NAME} DIR [DIR...]   (DIR: a launch's output folder, with sum
 
 def draw(out_dir):
     summary = load_summary(out_dir)
-    outputs.stamp = None if finished(summary) else f"UNFINISHED LAUNCH: {len(summary['runs'])} runs so far " \
-                                                    f"(quell-launch --resume {out_dir} continues it)"
+    outputs.stamp = None if finished(summary) else (
+        f"UNFINISHED LEARNING: {len(summary['runs'])} recordings so far" if is_state(summary) else
+        f"UNFINISHED LAUNCH: {len(summary['runs'])} runs so far (quell-launch --resume {out_dir} continues it)")
     dt = summary["config"]["dt_s"]
     cache = {}
 

@@ -1,7 +1,7 @@
 """report.md for one launch, and launches.md with fig-launches.png comparing several."""
 import os
 
-from outputs import AXES, added_delay_s, final_run, finished, load_summary, save, unfinished_text, write_atomically
+from outputs import AXES, added_delay_s, final_run, finished, is_state, load_summary, save, unfinished_text, write_atomically
 
 
 def write_text(path, text):
@@ -28,7 +28,12 @@ def decision_table(out_dir, summary):
         delay_text = "varies" if delay is None else "–" if mode == "none" else f"{1e3 * delay:.0f} ms"
         lines.append(f"| {mode} | {fmt(run['M'])} | {fmt(run['M'] / M_none, 3)} | {less} | {delay_text} | {trials} |")
     best = result.get("recommended")
-    if best:
+    if best and is_state(summary) and not finished(summary):
+        run = min((r for r in runs if r["mode"] == best), key=lambda r: r["M"])
+        lines += ["", f"**Best so far**: recording {run['index']} ({best}), {100 * (1 - run['M'] / M_none):.1f} % less "
+                      f"vibration than the unshaped one; the learning goes on with "
+                      f"`{os.path.join(out_dir, 'next-shaper.toml')}`."]
+    elif best:
         run = final_run(summary, best)
         lines += ["", f"**Recommended: {best}**, {100 * (1 - run['M'] / M_none):.1f} % less vibration than none for "
                       f"{1e3 * (added_delay_s(run) or 0):.0f} ms of added delay: its shaper is in "
@@ -44,11 +49,18 @@ def fmt(value, digits=4):
 def write_markdown(out_dir, summary, figures):
     c, result = summary["config"], summary["result"]
     M_none = result.get("M_none")
+    if is_state(summary):
+        what = "a machine of the user's (axes: the sensor's x, y, z)" if c.get("machine") else \
+            "Quell's robot (axes: its joints)"
+        intro = (f"quell-learn state: {len(summary['runs'])} recordings of {what}, {c['modes'][0]}, at most "
+                 f"{c['trials']} shaped recordings, sampled every {1e3 * c['dt_s']:g} ms.")
+    else:
+        intro = (f"Trajectory {c['trajectory']} ({c.get('trajectory_name', '')}), payload {c['payload_kg']:g} kg, seed "
+                 f"{c['seed']}, deployment {c['deployment']}, control period {1e3 * c['dt_s']:g} ms.")
     lines = [
         "# Quell report",
         "",
-        f"Trajectory {c['trajectory']} ({c.get('trajectory_name', '')}), payload {c['payload_kg']:g} kg, seed {c['seed']}, "
-        f"deployment {c['deployment']}, control period {1e3 * c['dt_s']:g} ms.",
+        intro,
         "",
     ]
     if not finished(summary):

@@ -51,7 +51,16 @@ def finished(summary):
     return summary["result"].get("finished", True)
 
 
+def is_state(summary):
+    """A quell-learn state's summary.json (recordings of a machine or of the robot), not a launch's."""
+    return summary["config"].get("tool") == "quell-learn"
+
+
 def unfinished_text(summary, out_dir):
+    if is_state(summary):
+        return (f"**Unfinished learning**: {len(summary['runs'])} recordings so far; record the move with "
+                f"`{os.path.join(out_dir, 'next-shaper.toml')}` applied and give it to quell-learn (its last answer "
+                "says how).")
     return (f"**Unfinished launch**: {len(summary['runs'])} runs so far, the rest not run (stopped or failed); "
             f"`quell-launch --resume {out_dir}` continues it.")
 

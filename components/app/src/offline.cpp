@@ -15,6 +15,7 @@
 #include "quell/digest.hpp"
 #include "quell/limits.hpp"
 #include "quell/shaper/impulses.hpp"
+#include "quell/version.hpp"
 
 namespace quell::app {
 
@@ -366,6 +367,29 @@ Replayed replay(Campaign& campaign, const std::optional<StoredLaunch>& stored, c
   out.next = campaign.next();
   return out;
 }
+// What deploy/report draws a state from, as a launch's folder holds it: summary.json (its config
+// block names quell-learn, the machine or the robot's launch) and runs/NNN-MODE.csv of the new
+// recording. Written after the state took the recording: a failure here loses no learning.
+void write_state_report_files(const std::string& state_dir, const StateConfig& state, const Campaign& campaign,
+                              const Replayed& replayed, const Recording& rec) {
+  RunRecord fresh = replayed.seen.back();
+  fresh.samples = rec.samples;
+  write_run_csv(state_dir, fresh, campaign.config().dt_s);
+  nlohmann::json config = {{"version", version()},
+                           {"commit", commit()},
+                           {"tool", "quell-learn"},
+                           {"machine", state.motion_end_s.has_value()},
+                           {"modes", {state.mode}},
+                           {"trials", state.trials},
+                           {"dt_s", campaign.config().dt_s},
+                           {"tick_count", campaign.tick_count()},
+                           {"mlist_max_delay", campaign.config().mlist_delay.text()}};
+  if (state.motion_end_s) config["motion_end_s"] = *state.motion_end_s;
+  std::vector<RunRecord> runs = replayed.seen;
+  for (auto& r : runs) std::vector<Vector3>().swap(r.samples);
+  write_summary(state_dir, config, campaign, runs, !replayed.next, false);
+}
+
 // The state's configuration: a new one from the first recording and its flags, or the stored
 // one, which a later call's flags may only repeat.
 StateConfig state_of(const OfflineRequest& req, const Recording& rec, const std::optional<shaper::ShaperFile>& applied,
@@ -423,8 +447,10 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   const Replayed replayed = replay(campaign, stored, again ? nullptr : &rec, applied, req);
   const std::size_t fresh = replayed.seen.size() - 1;
 
-  // Accepted: stored (--again stores nothing), then answered.
+  // Accepted: stored (--again stores nothing), then answered. The state's summary.json and the
+  // recording's CSV, as a launch's, are what deploy/report draws it from.
   store(state_dir, state, stored, again ? nullptr : &rec, replayed.seen.at(fresh), !replayed.next);
+  if (!again) write_state_report_files(state_dir, state, campaign, replayed, rec);
   OfflineStep out;
   out.recordings = static_cast<uint32_t>(replayed.seen.size());
   out.last = replayed.seen.at(fresh);

@@ -235,19 +235,24 @@ void write_summary_json(std::ostream& out, const nlohmann::json& config, const n
 
 void write_summary(const std::string& dir, const CampaignConfig& c, const Campaign& campaign,
                    const std::vector<RunRecord>& runs, bool finished) {
+  const nlohmann::json config = {{"version", version()},
+                                 {"commit", commit()},
+                                 {"trajectory", c.trajectory_label},
+                                 {"trajectory_name", c.trajectory.name},
+                                 {"payload_kg", c.payload_kg},
+                                 {"seed", c.seed},
+                                 {"deployment", c.deployment},
+                                 {"robot", c.robot},
+                                 {"dt_s", c.dt_s},
+                                 {"tick_count", campaign.tick_count()},
+                                 {"modes", c.modes},
+                                 {"mlist_max_delay", c.mlist_delay.text()}};
+  write_summary(dir, config, campaign, runs, finished, true);
+}
+
+void write_summary(const std::string& dir, const nlohmann::json& config, const Campaign& campaign,
+                   const std::vector<RunRecord>& runs, bool finished, bool with_shaper_file) {
   using nlohmann::json;
-  const json config = {{"version", version()},
-                       {"commit", commit()},
-                       {"trajectory", c.trajectory_label},
-                       {"trajectory_name", c.trajectory.name},
-                       {"payload_kg", c.payload_kg},
-                       {"seed", c.seed},
-                       {"deployment", c.deployment},
-                       {"robot", c.robot},
-                       {"dt_s", c.dt_s},
-                       {"tick_count", campaign.tick_count()},
-                       {"modes", c.modes},
-                       {"mlist_max_delay", c.mlist_delay.text()}};
   json identified = json::array();
   for (int i = 0; i < 3; ++i) {
     const auto& m = campaign.identified()[i];
@@ -278,7 +283,8 @@ void write_summary(const std::string& dir, const CampaignConfig& c, const Campai
   std::filesystem::create_directories(dir);
   write_atomically(std::filesystem::path(dir) / "summary.json",
                    [&](std::ostream& out) { write_summary_json(out, config, identified, result, runs); });
-  if (best) write_atomically(std::filesystem::path(dir) / "shaper.toml", shaper::shaper_file_text(*best));
+  if (best && with_shaper_file)
+    write_atomically(std::filesystem::path(dir) / "shaper.toml", shaper::shaper_file_text(*best));
 }
 
 void print_run(const RunRecord& r) {

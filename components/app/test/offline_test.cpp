@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <tuple>
@@ -104,6 +105,15 @@ double learn(const std::string& mode, double rate_hz, int trials) {
     next.applied = applied;
     step = learn_step(state, next, QUELL_DEFAULT_CONFIG);
   }
+  // What deploy/report draws the state from, as a launch's folder holds it.
+  const auto summary = nlohmann::json::parse(std::ifstream(state + "/summary.json"));
+  EXPECT_EQ(summary["config"]["tool"], "quell-learn");
+  EXPECT_TRUE(summary["config"]["machine"].get<bool>());
+  EXPECT_TRUE(summary["result"]["finished"].get<bool>());
+  EXPECT_EQ(summary["runs"].size(), step.recordings);
+  EXPECT_TRUE(std::filesystem::exists(state + "/runs/000-none.csv"));
+  EXPECT_TRUE(std::filesystem::exists(state + "/runs/" + std::string(step.recordings - 1 < 10 ? "00" : "0") +
+                                      std::to_string(step.recordings - 1) + "-" + mode + ".csv"));
   return step.last.M / step.M_none;
 }
 

@@ -42,6 +42,10 @@ void write_summary_json(std::ostream& out, const nlohmann::json& config, const n
 // temporary file renamed into place). `finished`: every run of the launch is in (result.finished).
 void write_summary(const std::string& dir, const campaign::CampaignConfig& config, const campaign::Campaign& campaign,
                    const std::vector<campaign::RunRecord>& runs, bool finished);
+// The same with the config block given, and shaper.toml only `with_shaper_file` (quell-learn's
+// state writes its own config, and its shaper files itself).
+void write_summary(const std::string& dir, const nlohmann::json& config, const campaign::Campaign& campaign,
+                   const std::vector<campaign::RunRecord>& runs, bool finished, bool with_shaper_file);
 // The line printed per run, and the final table (stdout): the modes identified, then the
 // decision table.
 void print_run(const campaign::RunRecord& run);
