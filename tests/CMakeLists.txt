@@ -30,6 +30,10 @@ set_tests_properties(Rooms.TheCampaignCoreWall_db PROPERTIES LABELS unit
 set_tests_properties(Rooms.TheCampaignCoreWall_io PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "must do no file I/O")
 set_tests_properties(Rooms.TheCampaignCoreWall_clean PROPERTIES LABELS unit)
 
+# Every script the README and docs name answers --help without building or running anything.
+add_test(NAME Docs.EveryDocumentedScriptAnswersHelp COMMAND ${PROJECT_SOURCE_DIR}/tests/docs-commands-check ${PROJECT_BINARY_DIR})
+set_tests_properties(Docs.EveryDocumentedScriptAnswersHelp PROPERTIES LABELS unit TIMEOUT 120)
+
 # docs/your-machine.md's worked example, as a user runs it: the loop of quell-learn and moves of
 # the robot until it answers finished.
 add_test(NAME Docs.TheWorkedExampleOfYourMachineRuns

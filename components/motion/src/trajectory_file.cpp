@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -67,7 +68,9 @@ std::string trajectory_file_text(const TrajectorySpec& spec) {
   out += "]\ndurations_s = [";
   for (std::size_t j = 0; j < spec.durations_s.size(); ++j)
     out += (j ? ", " : "") + number(spec.durations_s[j], "%.2f");
-  out += "]\nramp_fraction = " + number(spec.ramp_fraction, "%.17g") + "\n";
+  char ramp[32];  // the shortest text that reads back to the same double
+  out += "]\nramp_fraction = " + std::string(ramp, std::to_chars(ramp, ramp + sizeof ramp, spec.ramp_fraction).ptr) +
+         "\n";
   return out;
 }
 
