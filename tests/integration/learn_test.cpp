@@ -296,7 +296,7 @@ TEST_F(Learn, ABadRecordingIsRefusedByNameAndTheStateIsUntouched) {
       {write("gap", gap), ":901: t steps by"},
       {write("clipped", clipped), "the sensor is clipped: ax held at 200"},
       {write("units", units), ":401: az = 9810 m/s² is beyond ±2000 m/s²"},
-      {dir + "/missing.csv", "cannot read the recording"},
+      {dir + "/missing.csv", "cannot read the recording: No such file or directory"},
       {write("half", half), "sampled every 0.002 s, the state every 0.001 s"},
       {write("cut", cut), "1499 samples, the state's recordings have"},
   };

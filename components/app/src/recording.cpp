@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string_view>
 #include <vector>
@@ -178,7 +180,7 @@ void check_clipping(const std::string& path, const Recording& r, const std::vect
 
 Recording read_recording(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read the recording");
+  if (!in) throw ConfigError(path + ": cannot read the recording: " + std::strerror(errno));
   std::string line;
   if (!std::getline(in, line)) throw ConfigError(path + ": empty: a recording is a header t,ax,ay,az and its rows");
   if (!line.empty() && line.back() == '\r') line.pop_back();
