@@ -54,7 +54,7 @@ void spawn(Component& c) {
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  const UnblockedSignals attr(true);
+  const UnblockedSignals attr;
   std::vector<char*> args;
   for (auto& a : c.argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -73,8 +73,14 @@ void spawn(Component& c) {
   if (rc != 0) throw std::runtime_error("cannot start " + c.name + " (" + c.argv[0] + "): " + std::strerror(rc));
 }
 
+// A component never started (pid <= 0: its spawn failed) counts as ended: nothing to signal or
+// wait for (kill(-1) would signal every process of the user).
 bool reap(Component& c) {
-  if (c.exit_code || c.pid <= 0) return c.exit_code.has_value();
+  if (c.pid <= 0) {
+    if (!c.exit_code) c.exit_code = 127;  // as a shell says of a command it could not start
+    return true;
+  }
+  if (c.exit_code) return true;
   int status = 0;
   if (waitpid(c.pid, &status, WNOHANG) == c.pid)
     c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -109,8 +115,7 @@ void stop_all(std::vector<Component>& components, std::chrono::milliseconds grac
   if (!reap(learner)) {
     kill(learner.pid, SIGTERM);
     const auto learner_deadline = std::chrono::steady_clock::now() + grace / 2;
-    while (!reap(learner) && std::chrono::steady_clock::now() < learner_deadline)
-      std::this_thread::sleep_for(10ms);
+    while (!reap(learner) && std::chrono::steady_clock::now() < learner_deadline) std::this_thread::sleep_for(10ms);
   }
   for (auto& c : components) {
     if (!reap(c)) kill(c.pid, SIGTERM);
@@ -195,6 +200,12 @@ std::vector<Component> components_of(const app::LaunchConfig& config, const std:
       // The launch as resolved here, handed over once: the learner resolves nothing again.
       {"learner", with({app::node_file(QUELL_LEARNER_BIN)}, {"--launch", (logs / "launch.json").string()}), ""},
   };
+}
+
+// Every node the launcher starts ignores the terminal's Ctrl-C (QUELL_SUPERVISED, node.cpp):
+// the launcher takes it and stops them, the learner first.
+void supervise_signals(std::vector<Component>& components) {
+  for (auto& c : components) c.env.push_back("QUELL_SUPERVISED=1");
 }
 
 // --deployment netns: the plant on host a, servo and shaper on b, accelerometer and learner on
@@ -293,19 +304,22 @@ int supervise(std::vector<Component>& components, const app::LaunchConfig& confi
 }  // namespace
 
 std::string stopped_text(int signal_number, const std::string& out_dir) {
-  std::size_t stored = 0;
-  try {
-    if (const auto launch = app::LearningDb::inspect(out_dir)) stored = launch->runs.size();
-  } catch (const app::LearningDbError&) {
-    // Not readable: its runs are not counted here; --resume says why.
-  }
   const char* name = sigabbrev_np(signal_number);
-  const std::string kept = stored == 0 ? "no run was complete"
-                           : stored == 1
-                               ? "run 0 and learning.db are kept"
-                               : "runs 0 to " + std::to_string(stored - 1) + " and learning.db are kept";
-  return "quell-launch: stopped by " + (name != nullptr ? "SIG" + std::string(name) : std::to_string(signal_number)) +
-         " in run " + std::to_string(stored) + ": " + kept + " (--resume " + out_dir + " continues)";
+  const std::string head =
+      "quell-launch: stopped by " + (name != nullptr ? "SIG" + std::string(name) : std::to_string(signal_number));
+  std::optional<app::StoredLaunch> launch;
+  try {
+    launch = app::LearningDb::inspect(out_dir);
+  } catch (const app::LearningDbError& e) {
+    return head + ": " + e.what();
+  }
+  if (!launch) return head + " before its first run: nothing was kept (run the launch again)";
+  const std::size_t stored = launch->runs.size();
+  if (launch->finished) return head + " after its last run: the launch is complete in " + out_dir;
+  const std::string kept = stored == 0   ? "no run was complete"
+                           : stored == 1 ? "run 0 and learning.db are kept"
+                                         : "runs 0 to " + std::to_string(stored - 1) + " and learning.db are kept";
+  return head + " in run " + std::to_string(stored) + ": " + kept + " (--resume " + out_dir + " continues)";
 }
 
 int run_processes(const app::LaunchConfig& config) {
@@ -317,6 +331,7 @@ int run_processes(const app::LaunchConfig& config) {
     setenv("QUELL_DDS_TAG", ("quell-launch-" + std::to_string(getpid())).c_str(), 1);
   app::write_resolved_launch((logs / "launch.json").string(), config);
   std::vector<Component> components = components_of(config, logs);
+  supervise_signals(components);
   std::optional<NetnsTopology> network;
   if (config.campaign.deployment == "netns") {
     if (const auto code = place_on_hosts(components, network)) return *code;

@@ -149,10 +149,12 @@ nlohmann::json answer_json(const quell::app::OfflineStep& step, const std::strin
 
 // The answer in words on stderr (the JSON on stdout is for programs): where the learning is and
 // what to do next.
-void say_next_step(const quell::app::OfflineStep& step, const std::string& state, const std::string& file) {
+void say_next_step(const quell::app::OfflineStep& step, const std::string& state, const std::string& file, bool again) {
   const double ratio = step.M_none > 0 ? step.last.M / step.M_none : 1.0;
-  std::fprintf(stderr, "quell-learn: recording %u (%s) taken: M %.4f m/s, %.3f x the first, unshaped one\n",
-               step.recordings - 1, step.recordings == 1 ? "unshaped" : step.mode.c_str(), step.last.M, ratio);
+  std::fprintf(stderr, "quell-learn: %s %u (%s): M %.4f m/s, %.3f x the first, unshaped one\n",
+               again ? "the last answer again, after recording" : "recording", step.recordings - 1,
+               step.recordings == 1 ? "unshaped" : step.mode.c_str(), step.last.M, ratio);
+  if (!step.report_warning.empty()) std::fprintf(stderr, "quell-learn: warning: %s\n", step.report_warning.c_str());
   const char* axes = step.machine ? "theta1..theta3: the sensor's x, y, z axes" : "theta1..theta3: the robot's joints";
   if (step.finished) {
     std::fprintf(stderr,
@@ -211,7 +213,7 @@ int main(int argc, char** argv) {
     write_shaper(file, step.shaper);
     std::cout << answer_json(step, file).dump(2) << "\n";
     std::cout.flush();
-    say_next_step(step, state, file);
+    say_next_step(step, state, file, f.again);
     return quell::kExitOk;
   } catch (const std::invalid_argument& e) {
     forget_folder();

@@ -13,7 +13,8 @@ Writes into DIR (quell-launch calls it after every launch; run it again to redra
   fig-mlist-shaper.png   MLIST's learned FIR, trial by trial (when MLIST ran)
   fig-delay.png          M against the delay each mode's shaper adds, a point per mode, and MLIST's budget
   report.md              the result table, every run, and the plots
-Exit codes: 0 drawn, 2 DIR is not a finished launch's output (named), 1 drawing failed.
+Exit codes: 0 drawn, 2 DIR is not a launch's output or a quell-learn state (named), 1 drawing
+failed. An unfinished launch or learning is drawn, and says so.
 
 Debian's python3 (python3-matplotlib, python3-scipy): it is /usr/bin/python3, not one on PATH.
 A Ctrl-C (or SIGTERM) stops it with exit 130 and one line: the figures drawn so far are kept,
@@ -24,11 +25,15 @@ import signal
 import sys
 
 
-class Stopped(Exception):
-    """A SIGINT or SIGTERM: the report stops where it is."""
+class Stopped(BaseException):
+    """A SIGINT or SIGTERM: the report stops where it is. Not an Exception: no library's broad
+    `except Exception` swallows it."""
 
 
 def stop(signal_number, _frame):
+    # One stop: a second signal (the terminal's Ctrl-C and the launcher's, forwarded) is ignored.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     raise Stopped(signal.Signals(signal_number).name)
 
 
@@ -108,6 +113,7 @@ def main(argv):
             figures = draw(d)
             print(f"report: {os.path.join(d, 'report.md')} ({', '.join(figures)})")
         if len(dirs) > 1:
+            outputs.stamp = None  # the comparison's own figure: no folder's stamp
             print(f"compared: {compare_launches(dirs, os.getcwd())} (fig-launches.png)")
     except Stopped as e:
         print(f"{NAME}: stopped by {e}: the figures drawn so far are kept ({NAME} {' '.join(dirs)} draws them all)",

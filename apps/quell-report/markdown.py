@@ -125,7 +125,10 @@ def compare_launches(dirs, where):
 
     def label(s, d):
         c = s["config"]
-        return f"{os.path.basename(os.path.normpath(d))}: trajectory {c['trajectory']}, {c['payload_kg']:g} kg, seed {c['seed']}"
+        name = os.path.basename(os.path.normpath(d))
+        if is_state(s):
+            return f"{name}: quell-learn state, {c['modes'][0]}, {len(s['runs'])} recordings"
+        return f"{name}: trajectory {c['trajectory']}, {c['payload_kg']:g} kg, seed {c['seed']}"
 
     rows = ["# Quell: launches compared", "", "M [m/s] of each mode's final run (and M / M_none).", "",
             "| launch | " + " | ".join(modes) + " |", "|---|" + "---|" * len(modes)]

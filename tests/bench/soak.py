@@ -102,7 +102,7 @@ def main():
         out, p, log, watch = segments[r][-1]
         code = stop(p, log)
         watch.finish()
-        if code != 130:
+        if code not in (0, 130):  # 0: it finished just before the stop
             sys.exit(f"soak: robot {r}'s launch ended with {code} when stopped (130 expected): see {out}.log")
 
     # Each robot alone in one process, to as many runs as its longest launch of the soak.

@@ -137,6 +137,8 @@ TEST_F(Report, EveryLaunchDrawsItsPlotsAndReportAndDeployReportRedrawsThem) {
   EXPECT_NE(stopped.log().find("quell-report: stopped by SIGINT"), std::string::npos) << stopped.log();
   EXPECT_EQ(stopped.log().find("Traceback"), std::string::npos) << stopped.log();
   EXPECT_GE(png_size(out + "/fig-compare.png").first, 600u);
+  for (const auto& entry : std::filesystem::directory_iterator(out))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path() << " left behind by the stopped report";
 }
 
 TEST_F(Report, AFolderThatIsNoLaunchOutputIsRefusedByName) {

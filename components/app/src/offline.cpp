@@ -370,11 +370,19 @@ Replayed replay(Campaign& campaign, const std::optional<StoredLaunch>& stored, c
 // What deploy/report draws a state from, as a launch's folder holds it: summary.json (its config
 // block names quell-learn, the machine or the robot's launch) and runs/NNN-MODE.csv of the new
 // recording. Written after the state took the recording: a failure here loses no learning.
+// A state made before Quell wrote these gets every recording's CSV from its stored samples.
 void write_state_report_files(const std::string& state_dir, const StateConfig& state, const Campaign& campaign,
                               const Replayed& replayed, const Recording& rec) {
   RunRecord fresh = replayed.seen.back();
   fresh.samples = rec.samples;
   write_run_csv(state_dir, fresh, campaign.config().dt_s);
+  for (std::size_t k = 0; k + 1 < replayed.seen.size(); ++k) {
+    const RunRecord& r = replayed.seen[k];
+    char name[64];
+    std::snprintf(name, sizeof name, "runs/%03u-%s.csv", r.index, r.mode.c_str());
+    if (r.samples.size() == campaign.tick_count() && !std::filesystem::exists(std::filesystem::path(state_dir) / name))
+      write_run_csv(state_dir, r, campaign.config().dt_s);
+  }
   nlohmann::json config = {{"version", version()},
                            {"commit", commit()},
                            {"tool", "quell-learn"},
@@ -450,8 +458,16 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
   // Accepted: stored (--again stores nothing), then answered. The state's summary.json and the
   // recording's CSV, as a launch's, are what deploy/report draws it from.
   store(state_dir, state, stored, again ? nullptr : &rec, replayed.seen.at(fresh), !replayed.next);
-  if (!again) write_state_report_files(state_dir, state, campaign, replayed, rec);
   OfflineStep out;
+  if (!again) {
+    // The learning has the recording: a report file that cannot be written is told, not fatal.
+    try {
+      write_state_report_files(state_dir, state, campaign, replayed, rec);
+    } catch (const std::exception& e) {
+      out.report_warning = std::string(e.what()) + " (the state took the recording; deploy/report " + state_dir +
+                           " draws it once the next call writes them)";
+    }
+  }
   out.recordings = static_cast<uint32_t>(replayed.seen.size());
   out.last = replayed.seen.at(fresh);
   out.last.samples.clear();

@@ -2,9 +2,9 @@
 // (quell/app/offline.hpp). Apart from the learning step so that its fuzzer instruments only
 // the reader.
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -141,7 +141,9 @@ void resample_evenly(const std::string& path, const std::vector<double>& t, std:
     const double tk = t.front() + static_cast<double>(k) / rate_Hz;
     while (j + 2 < t.size() && t[j + 1] <= tk) ++j;
     const double w = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
-    even[k] = (1 - w) * r.samples[j] + w * r.samples[j + 1];
+    // a + w (b - a): exactly a where the two are equal (a sensor held on its rail stays there,
+    // for check_clipping to see).
+    even[k] = r.samples[j] + w * (r.samples[j + 1] - r.samples[j]);
     even_rows[k] = rows[j];
   }
   r.samples = std::move(even);

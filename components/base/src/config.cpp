@@ -98,7 +98,8 @@ std::string closed_range(double min, double max, std::string_view unit) {
 
 ConfigReader::ConfigReader(const std::string& path) : name_(path) {
   // Why a file cannot be read, in the system's words (toml++ says only that it could not).
-  if (std::filesystem::is_directory(path)) throw ConfigError(path + ": is a folder, not a file");
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw ConfigError(path + ": is a folder, not a file");
   if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
     std::fclose(f);
   } else {

@@ -1,6 +1,8 @@
 #include "quell/node.hpp"
 
+#include <cstdlib>
 #include <iostream>
+#include <string_view>
 
 #include "quell/cli.hpp"
 #include "quell/dds/error.hpp"
@@ -52,7 +54,10 @@ int run_program(const std::string& program, CLI::App& app, int argc, char** argv
 }
 
 int run_node(const std::string& component, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  dds::ShutdownGuard::install();
+  // Started by quell-launch (QUELL_SUPERVISED=1): stopped by its SIGTERM, not by the terminal's
+  // Ctrl-C (waitset.hpp).
+  const char* supervised = std::getenv("QUELL_SUPERVISED");
+  dds::ShutdownGuard::install(supervised == nullptr || std::string_view(supervised) != "1");
   return run_program(component, app, argc, argv, [&] {
     try {
       return body();

@@ -30,12 +30,16 @@ void trigger_all() {
 
 }  // namespace
 
-void ShutdownGuard::install() {
+void ShutdownGuard::install(bool take_sigint) {
   static std::once_flag once;
-  std::call_once(once, [] {
+  std::call_once(once, [take_sigint] {
     sigset_t set;
     sigemptyset(&set);
-    sigaddset(&set, SIGINT);
+    if (take_sigint) {
+      sigaddset(&set, SIGINT);
+    } else {
+      std::signal(SIGINT, SIG_IGN);
+    }
     sigaddset(&set, SIGTERM);
     if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) throw std::runtime_error("pthread_sigmask failed");
     std::thread([set] {
@@ -84,8 +88,7 @@ WaitSet::WaitSet(const Participant& participant)
 WaitSet::~WaitSet() { ShutdownGuard::detach(shutdown_.handle()); }
 
 void WaitSet::attach(dds_entity_t entity, dds_attach_t token) {
-  check(dds_waitset_attach(waitset_.handle(), entity, token), "dds_waitset_attach",
-        "entity " + std::to_string(entity));
+  check(dds_waitset_attach(waitset_.handle(), entity, token), "dds_waitset_attach", "entity " + std::to_string(entity));
 }
 
 void WaitSet::detach(dds_entity_t entity) { dds_waitset_detach(waitset_.handle(), entity); }
@@ -95,10 +98,11 @@ const std::vector<dds_attach_t>& WaitSet::wait_until(Clock::time_point deadline)
   const auto remaining = std::max(Clock::duration::zero(), deadline - Clock::now());
   constexpr size_t kMaxTriggered = 16;
   triggered_.resize(kMaxTriggered);
-  const dds_return_t n = check(
-      dds_waitset_wait(waitset_.handle(), triggered_.data(), triggered_.size(),
-                       static_cast<dds_duration_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(remaining).count())),
-      "dds_waitset_wait", "waitset");
+  const dds_return_t n =
+      check(dds_waitset_wait(
+                waitset_.handle(), triggered_.data(), triggered_.size(),
+                static_cast<dds_duration_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(remaining).count())),
+            "dds_waitset_wait", "waitset");
   triggered_.resize(std::min(static_cast<size_t>(n), kMaxTriggered));
   if (const int signal_number = ShutdownGuard::requested(); signal_number != 0) throw ShutdownRequested(signal_number);
   return triggered_;

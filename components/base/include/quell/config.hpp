@@ -32,7 +32,8 @@ std::string number_text(double v);
 std::string closed_range(double min, double max, std::string_view unit);
 std::string_view trim(std::string_view s);
 // " (did you mean NAME?)" for the known name nearest a misspelt one (the same but for case, or
-// at most two letters changed, added, dropped or swapped in a name of five or more), else "".
+// at most two letters changed, added, dropped or swapped, one in a name under five letters),
+// else "".
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& known);
 
 class ConfigReader {

@@ -86,11 +86,12 @@ struct OfflineStep {
   campaign::RunRecord last;  // what the learner made of this recording: M, M_axis, LIST's rule, MLIST's step
   double M_none = 0;         // the first (unshaped) recording's M
   std::array<std::optional<campaign::IdentifiedMode>, 3> identified;
-  bool finished = false;      // the recording was the final trial's: nothing more to record
-  shaper::ShaperFile shaper;  // the shaper to record with next, or (finished) the final one
-  std::string mode;           // the state's: list or mlist
-  int64_t trials = 0;         // its budget of shaped recordings (the first, unshaped, not counted)
-  bool machine = false;       // a machine of the user's (--motion-end): the axes are the sensor's x, y, z
+  bool finished = false;       // the recording was the final trial's: nothing more to record
+  shaper::ShaperFile shaper;   // the shaper to record with next, or (finished) the final one
+  std::string mode;            // the state's: list or mlist
+  int64_t trials = 0;          // its budget of shaped recordings (the first, unshaped, not counted)
+  bool machine = false;        // a machine of the user's (--motion-end): the axes are the sensor's x, y, z
+  std::string report_warning;  // the state's summary.json or CSVs could not be written: why
 };
 
 // One step in `state_dir` (created on the first call). A refused recording or request (a

@@ -16,9 +16,12 @@ namespace quell::dds {
 // Process-wide: call install() at the top of main, before any thread (Cyclone's included)
 // starts, so that every thread inherits the blocked SIGINT/SIGTERM and only our thread takes
 // them. Every WaitSet then wakes up, and throws ShutdownRequested, on either signal.
+// `take_sigint` false (a node the launcher supervises): SIGINT is ignored, SIGTERM alone stops
+// it, so that a terminal's Ctrl-C, sent to the whole foreground group, reaches the launcher,
+// which stops its nodes in order.
 class ShutdownGuard {
  public:
-  static void install();
+  static void install(bool take_sigint = true);
   // The signal received, or 0.
   static int requested() noexcept;
   // Behave as if `signal_number` arrived (tests; a node stopping itself).
