@@ -312,7 +312,7 @@ TEST_F(Launch, SigtermWhileTheReportIsDrawnStopsItWith130AndKeepsEveryRun) {
   Child launcher(
       {QUELL_LAUNCH_BIN, "--config", config(), "--out", out, "--deployment", "single", "--mode", "none,ist", "--plots"},
       {}, dir + "/report-stopped.log");
-  ASSERT_TRUE(launcher.wait_for_log("mode          M", 120s)) << launcher.log();
+  ASSERT_TRUE(launcher.wait_for_log("less vibration  added delay", 120s)) << launcher.log();
   std::vector<pid_t> report;
   for (int n = 0; n < 3000 && report.empty() && launcher.running(); ++n) {
     report = children_of(launcher.pid());
