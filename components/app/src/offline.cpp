@@ -370,17 +370,13 @@ Replayed replay(Campaign& campaign, const std::optional<StoredLaunch>& stored, c
 // What deploy/report draws a state from, as a launch's folder holds it: summary.json (its config
 // block names quell-learn, the machine or the robot's launch) and runs/NNN-MODE.csv of the new
 // recording. Written after the state took the recording: a failure here loses no learning.
-// A state made before Quell wrote these gets every recording's CSV from its stored samples.
+// A state made before Quell wrote these gets every recording's CSV from its stored samples
+// (every run seen holds its samples: observed, or replayed from learning.db).
 void write_state_report_files(const std::string& state_dir, const StateConfig& state, const Campaign& campaign,
-                              const Replayed& replayed, const Recording& rec) {
-  RunRecord fresh = replayed.seen.back();
-  fresh.samples = rec.samples;
-  write_run_csv(state_dir, fresh, campaign.config().dt_s);
-  for (std::size_t k = 0; k + 1 < replayed.seen.size(); ++k) {
-    const RunRecord& r = replayed.seen[k];
-    char name[64];
-    std::snprintf(name, sizeof name, "runs/%03u-%s.csv", r.index, r.mode.c_str());
-    if (r.samples.size() == campaign.tick_count() && !std::filesystem::exists(std::filesystem::path(state_dir) / name))
+                              const Replayed& replayed) {
+  for (const RunRecord& r : replayed.seen) {
+    const bool fresh = &r == &replayed.seen.back();
+    if (fresh || (r.samples.size() == campaign.tick_count() && !std::filesystem::exists(run_csv_path(state_dir, r))))
       write_run_csv(state_dir, r, campaign.config().dt_s);
   }
   nlohmann::json config = {{"version", version()},
@@ -416,9 +412,10 @@ StateConfig state_of(const OfflineRequest& req, const Recording& rec, const std:
   return state;
 }
 
-// An accepted recording into the state (created by the first), and the learning's end.
+// An accepted recording (its run, with its samples; none for --again) into the state (created
+// by the first), and the learning's end.
 void store(const std::string& state_dir, const StateConfig& state, const std::optional<StoredLaunch>& stored,
-           const Recording* rec, const RunRecord& seen, bool finished) {
+           const RunRecord* fresh, bool finished) {
   if (stored && stored->finished) return;
   LearningDb db = stored ? LearningDb::resume(state_dir, stored->fingerprint) : [&] {
     const std::string description = fingerprint_items(state);
@@ -426,11 +423,7 @@ void store(const std::string& state_dir, const StateConfig& state, const std::op
     sha.update(description);
     return LearningDb::create(state_dir, sha.hex(), description, state_json(state).dump());
   }();
-  if (rec != nullptr) {
-    RunRecord last = seen;
-    last.samples = rec->samples;
-    db.append(last, true);
-  }
+  if (fresh != nullptr) db.append(*fresh, true);
   if (finished) db.finish();
 }
 }  // namespace
@@ -457,12 +450,12 @@ OfflineStep learn_step(const std::string& state_dir, const OfflineRequest& req, 
 
   // Accepted: stored (--again stores nothing), then answered. The state's summary.json and the
   // recording's CSV, as a launch's, are what deploy/report draws it from.
-  store(state_dir, state, stored, again ? nullptr : &rec, replayed.seen.at(fresh), !replayed.next);
+  store(state_dir, state, stored, again ? nullptr : &replayed.seen.at(fresh), !replayed.next);
   OfflineStep out;
   if (!again) {
     // The learning has the recording: a report file that cannot be written is told, not fatal.
     try {
-      write_state_report_files(state_dir, state, campaign, replayed, rec);
+      write_state_report_files(state_dir, state, campaign, replayed);
     } catch (const std::exception& e) {
       out.report_warning = std::string(e.what()) + " (the state took the recording; deploy/report " + state_dir +
                            " draws it once the next call writes them)";

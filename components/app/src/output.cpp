@@ -389,12 +389,16 @@ std::string run_csv(const std::vector<Vector3>& samples, double dt_s) {
   return text;
 }
 
-void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
-  const std::filesystem::path runs = std::filesystem::path(dir) / "runs";
-  std::filesystem::create_directories(runs);
+std::filesystem::path run_csv_path(const std::string& dir, const RunRecord& run) {
   char name[64];
   std::snprintf(name, sizeof name, "%03u-%s.csv", run.index, run.mode.c_str());
-  write_atomically(runs / name, run_csv(run.samples, dt_s));
+  return std::filesystem::path(dir) / "runs" / name;
+}
+
+void write_run_csv(const std::string& dir, const RunRecord& run, double dt_s) {
+  const std::filesystem::path path = run_csv_path(dir, run);
+  std::filesystem::create_directories(path.parent_path());
+  write_atomically(path, run_csv(run.samples, dt_s));
 }
 
 }  // namespace quell::app

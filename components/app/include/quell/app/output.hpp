@@ -2,6 +2,7 @@
 // runs/NNN-MODE.csv.
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -63,5 +64,7 @@ std::optional<double> added_delay_s(const campaign::RunRecord& run);
 std::string run_csv(const std::vector<campaign::Vector3>& samples, double dt_s);
 // Writes DIR/runs/NNN-MODE.csv (run_csv of the run's samples).
 void write_run_csv(const std::string& dir, const campaign::RunRecord& run, double dt_s);
+// Where write_run_csv puts a run's CSV: DIR/runs/NNN-MODE.csv.
+std::filesystem::path run_csv_path(const std::string& dir, const campaign::RunRecord& run);
 
 }  // namespace quell::app
